@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.25)
+project(granrheo VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+# All dependencies come from Debian 12 packages (see setup.sh).
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SUNDIALS REQUIRED)
+find_package(Boost 1.74 REQUIRED)          # Boost.Graph is header-only
+find_package(HDF5 REQUIRED COMPONENTS C CXX)
+find_package(Catch2 2 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+option(GRANRHEO_NATIVE "Tune for this machine's CPU (-march=native)" ON)
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  add_compile_options(-O3)
+  if(GRANRHEO_NATIVE)
+    add_compile_options(-march=native)
+  endif()
+endif()
+
+# Version string stored in every output file.
+execute_process(COMMAND git describe --always --dirty
+                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE GRANRHEO_GIT_VERSION OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET)
+if(NOT GRANRHEO_GIT_VERSION)
+  set(GRANRHEO_GIT_VERSION "unknown")
+endif()
+
+add_subdirectory(core)
+add_subdirectory(contact)
+add_subdirectory(apps)
+
+enable_testing()
+add_subdirectory(tests)

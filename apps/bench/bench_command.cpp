@@ -1,0 +1,153 @@
+#include "apps/bench/bench_command.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "apps/common/memory.hpp"
+#include "apps/common/output_file.hpp"
+#include "contact/model_choice.hpp"
+#include "core/packing.hpp"
+#include "core/soft_sphere_engine.hpp"
+
+namespace granrheo::apps {
+
+namespace {
+
+struct BenchOptions {
+  std::size_t grains = 10000;
+  double volume_fraction = 0.60;
+  std::size_t steps = 2000;
+  double speed = 0.5;               // [m/s] rms grain speed at start
+  double diameter = 1e-3;           // [m]
+  double skin_d = 0.1;              // [d]
+  double dt_fraction = 0.1;         // dt = fraction * Rayleigh time
+  contact::Material material{};
+  contact::FrictionSpec friction{};
+  std::vector<int> threads{1, 2};
+  std::uint64_t seed = 1;
+  std::string lammps_data;          // write the initial state as a LAMMPS data file
+};
+
+void write_lammps_data(const std::string& path, const core::Particles& p, const core::Box& box,
+                       double density) {
+  write_atomically(path, [&](std::ostream& out) {
+    out << std::setprecision(17);
+    out << "granrheo bench initial state (atom_style sphere)\n\n"
+        << p.size() << " atoms\n1 atom types\n\n";
+    const char* axis[3] = {"x", "y", "z"};
+    for (int k = 0; k < 3; ++k)
+      out << box.lo()[k] << ' ' << box.hi()[k] << ' ' << axis[k] << "lo " << axis[k] << "hi\n";
+    out << "\nAtoms # sphere\n\n";
+    for (std::size_t i = 0; i < p.size(); ++i)
+      out << i + 1 << " 1 " << 2.0 * p.radius[i] << ' ' << density << ' ' << p.position[i].x
+          << ' ' << p.position[i].y << ' ' << p.position[i].z << "\n";
+    out << "\nVelocities\n\n";
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const auto& v = p.velocity[i];
+      const auto& w = p.angular_velocity[i];
+      out << i + 1 << ' ' << v.x << ' ' << v.y << ' ' << v.z << ' ' << w.x << ' ' << w.y << ' '
+          << w.z << "\n";
+    }
+  });
+}
+
+int run_bench(const BenchOptions& o) {
+  o.material.validate();
+  const double d = o.diameter;
+  const double grain_volume = M_PI / 6.0 * d * d * d;
+  const double side = std::cbrt(o.grains * grain_volume / o.volume_fraction);
+  const core::Box box({0, 0, 0}, {side, side, side}, {true, true, true});
+  const double dt = o.material.time_step(0.5 * d, o.dt_fraction);
+  const auto model = contact::make_contact_model(o.material, o.friction, dt);
+
+  const long rss_start = peak_rss_bytes();
+  core::Particles initial;
+  const auto t0 = std::chrono::steady_clock::now();
+  core::add_random_packing(initial, box,
+                           {.count = o.grains, .diameter = d, .polydispersity = 0.0,
+                            .density = o.material.density, .overlap_tolerance = 1e-3,
+                            .seed = o.seed});
+  std::mt19937_64 rng(o.seed + 1);
+  std::normal_distribution<double> gauss(0.0, o.speed / std::sqrt(3.0));
+  core::Vec3 mean{};
+  for (auto& v : initial.velocity) {
+    v = {gauss(rng), gauss(rng), gauss(rng)};
+    mean += v;
+  }
+  mean *= 1.0 / initial.size();
+  for (auto& v : initial.velocity) v -= mean;
+  const double t_pack =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!o.lammps_data.empty()) write_lammps_data(o.lammps_data, initial, box, o.material.density);
+
+  std::cout << "granrheo bench: " << o.grains << " grains, phi = " << o.volume_fraction
+            << ", box " << side / d << " d periodic, friction " << contact::friction_law_name(model)
+            << ", E = " << o.material.youngs_modulus << " Pa, e = " << o.material.restitution
+            << ", dt = " << dt << " s, skin = " << o.skin_d << " d, " << o.steps << " steps\n"
+            << "packing built in " << std::fixed << std::setprecision(2) << t_pack << " s\n";
+
+  for (int nt : o.threads) {
+    omp_set_num_threads(nt);
+    core::Particles p = initial;
+    std::visit(
+        [&](const auto& m) {
+          core::SoftSphereEngine engine(p, box, m,
+                                        {.time_step = dt, .skin = o.skin_d * d});
+          const std::size_t builds0 = engine.list_builds();
+          const auto t1 = std::chrono::steady_clock::now();
+          engine.run(o.steps);
+          const double wall =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+          const double rate = static_cast<double>(o.grains) * o.steps / wall;
+          const std::size_t held = p.bytes() + engine.bytes();
+          std::cout << std::defaultfloat << std::setprecision(4) << "threads=" << nt
+                    << " particle_steps_per_s=" << rate << " wall_s=" << wall
+                    << " contacts_per_grain=" << 2.0 * engine.stats().contacts / o.grains
+                    << " list_builds=" << engine.list_builds() - builds0
+                    << " bytes_per_grain_held=" << static_cast<double>(held) / o.grains
+                    << " kinetic_energy_J=" << p.kinetic_energy() << "\n";
+        },
+        model);
+  }
+  const long rss_peak = peak_rss_bytes();
+  std::cout << "peak_rss_growth_bytes_per_grain="
+            << static_cast<double>(rss_peak - rss_start) / o.grains << "\n";
+  return 0;
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app) {
+  auto opt = std::make_shared<BenchOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "bench", "Throughput of the soft-sphere engine on a dense periodic random packing");
+  cmd->add_option("--grains", opt->grains, "number of grains")->check(CLI::Range(2, 100000000));
+  cmd->add_option("--phi", opt->volume_fraction, "volume fraction of the packing")
+      ->check(CLI::Range(0.01, 0.63));
+  cmd->add_option("--steps", opt->steps, "time steps per measurement")->check(CLI::PositiveNumber);
+  cmd->add_option("--speed", opt->speed, "[m/s] rms initial grain speed")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--youngs-modulus", opt->material.youngs_modulus, "[Pa] E");
+  cmd->add_option("--poisson-ratio", opt->material.poisson_ratio, "[-] nu");
+  cmd->add_option("--restitution", opt->material.restitution, "[-] true restitution e");
+  cmd->add_option("--friction", opt->friction.law, "none | coulomb | tanh | step");
+  cmd->add_option("--mu", opt->friction.mu, "[-] Coulomb friction coefficient");
+  cmd->add_option("--skin", opt->skin_d, "[d] Verlet skin")->check(CLI::PositiveNumber);
+  cmd->add_option("--dt-fraction", opt->dt_fraction, "dt as a fraction of the Rayleigh time");
+  cmd->add_option("--threads", opt->threads, "thread counts to measure")->delimiter(',');
+  cmd->add_option("--seed", opt->seed, "random seed");
+  cmd->add_option("--write-lammps", opt->lammps_data, "write the initial state as a LAMMPS data file");
+  cmd->callback([opt]() { throw CLI::RuntimeError(run_bench(*opt)); });
+}
+
+}  // namespace granrheo::apps

@@ -1,0 +1,24 @@
+// granrheo: command-line entry point. Subcommands register themselves on the CLI.
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "apps/bench/bench_command.hpp"
+#include "core/errors.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"granrheo: rheology of dry granular materials with force-dependent friction"};
+  app.require_subcommand(1);
+  granrheo::apps::add_bench_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const granrheo::InputError& e) {
+    std::cerr << "granrheo: input error: " << e.what() << "\n";
+    return 2;
+  } catch (const granrheo::SimulationError& e) {
+    std::cerr << "granrheo: simulation stopped: " << e.what() << "\n";
+    return 3;
+  }
+  return 0;
+}

@@ -1,0 +1,61 @@
+#pragma once
+// Orthorhombic simulation box, periodic in any subset of x, y, z.
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "core/vec3.hpp"
+
+namespace granrheo::core {
+
+class Box {
+ public:
+  Box() = default;
+  /// lo, hi [m] corners; periodic[k] makes axis k periodic.
+  Box(const Vec3& lo, const Vec3& hi, std::array<bool, 3> periodic);
+
+  const Vec3& lo() const { return lo_; }
+  const Vec3& hi() const { return hi_; }
+  double length(int k) const { return hi_[k] - lo_[k]; }
+  bool periodic(int k) const { return periodic_[k]; }
+  double volume() const { return length(0) * length(1) * length(2); }
+
+  /// Minimum-image separation for a vector whose components lie within one box length
+  /// of the nearest image (true for positions wrapped at the last neighbour-list build and
+  /// moved less than the skin since).
+  Vec3 minimum_image(Vec3 d) const {
+    for (int k = 0; k < 3; ++k) {
+      if (d[k] > half_[k]) d[k] -= len_[k];
+      else if (d[k] < -half_[k]) d[k] += len_[k];
+    }
+    return d;
+  }
+
+  /// Minimum-image separation for any vector (several box lengths allowed).
+  Vec3 minimum_image_any(Vec3 d) const {
+    for (int k = 0; k < 3; ++k)
+      if (periodic_[k]) d[k] -= len_[k] * std::round(d[k] / len_[k]);
+    return d;
+  }
+
+  /// Maps x into the primary cell along periodic axes; image[k] counts the box lengths
+  /// removed, so that x + image * L is the unwrapped position.
+  void wrap(Vec3& x, std::array<int, 3>& image) const {
+    for (int k = 0; k < 3; ++k) {
+      if (!periodic_[k]) continue;
+      const double shift = std::floor((x[k] - lo_[k]) / len_[k]);
+      if (shift != 0.0) {
+        x[k] -= shift * len_[k];
+        image[k] += static_cast<int>(shift);
+        if (x[k] >= hi_[k]) x[k] = lo_[k];  // round-off at the upper face
+      }
+    }
+  }
+
+ private:
+  Vec3 lo_{}, hi_{1.0, 1.0, 1.0};
+  std::array<bool, 3> periodic_{true, true, true};
+  Vec3 len_{}, half_{};  // len_ = L on periodic axes, 0 otherwise; half_ = L/2 or +inf
+};
+
+}  // namespace granrheo::core

@@ -1,0 +1,62 @@
+#include "core/cell_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace granrheo::core {
+
+void CellList::build(const std::vector<Vec3>& position, const Box& box, double min_cell_size) {
+  box_ = box;
+  for (int k = 0; k < 3; ++k) {
+    dims_[k] = std::max(1, static_cast<int>(std::floor(box.length(k) / min_cell_size)));
+    dims_[k] = std::min(dims_[k], 1024);  // bounds the cell count for dilute boxes
+    inv_size_[k] = dims_[k] / box.length(k);
+  }
+  const std::size_t ncell = static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2];
+  const std::size_t n = position.size();
+  cell_.resize(n);
+  start_.assign(ncell + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    cell_[i] = static_cast<std::uint32_t>(cell_of(position[i]));
+    ++start_[cell_[i] + 1];
+  }
+  for (std::size_t c = 0; c < ncell; ++c) start_[c + 1] += start_[c];
+  sorted_.resize(n);
+  std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) sorted_[fill[cell_[i]]++] = static_cast<std::uint32_t>(i);
+}
+
+int CellList::cell_of(const Vec3& x) const {
+  int c[3];
+  for (int k = 0; k < 3; ++k) {
+    c[k] = static_cast<int>(std::floor((x[k] - box_.lo()[k]) * inv_size_[k]));
+    c[k] = std::clamp(c[k], 0, dims_[k] - 1);  // non-periodic axes: grains beyond the faces
+  }
+  return (c[2] * dims_[1] + c[1]) * dims_[0] + c[0];
+}
+
+int CellList::neighbour_cells(int c, std::array<int, 27>& out) const {
+  const int cx = c % dims_[0], cy = (c / dims_[0]) % dims_[1], cz = c / (dims_[0] * dims_[1]);
+  std::array<int, 3> lists[3];
+  int counts[3];
+  const int centre[3] = {cx, cy, cz};
+  for (int k = 0; k < 3; ++k) {
+    counts[k] = 0;
+    for (int o = -1; o <= 1; ++o) {
+      int v = centre[k] + o;
+      if (box_.periodic(k)) v = (v + dims_[k]) % dims_[k];
+      else if (v < 0 || v >= dims_[k]) continue;
+      bool seen = false;
+      for (int q = 0; q < counts[k]; ++q) seen |= (lists[k][q] == v);
+      if (!seen) lists[k][counts[k]++] = v;
+    }
+  }
+  int m = 0;
+  for (int a = 0; a < counts[2]; ++a)
+    for (int b = 0; b < counts[1]; ++b)
+      for (int d = 0; d < counts[0]; ++d)
+        out[m++] = (lists[2][a] * dims_[1] + lists[1][b]) * dims_[0] + lists[0][d];
+  return m;
+}
+
+}  // namespace granrheo::core

@@ -1,0 +1,128 @@
+#include "core/packing.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <sstream>
+
+#include "core/errors.hpp"
+#include "core/neighbor_list.hpp"
+
+namespace granrheo::core {
+
+namespace {
+
+double sphere_volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
+
+// Keeps a grain of radius r inside the hard faces of non-periodic axes.
+void clamp_to_faces(Vec3& x, double r, const Box& box) {
+  for (int k = 0; k < 3; ++k)
+    if (!box.periodic(k)) x[k] = std::clamp(x[k], box.lo()[k] + r, box.hi()[k] - r);
+}
+
+// Gauss-Seidel overlap removal among the grains [first, n) at radius scale s (others fixed);
+// returns the largest remaining overlap [m].
+double relax(Particles& p, const Box& box, std::size_t first, double scale, double tol,
+             int max_sweeps, double skin) {
+  const std::size_t n = p.size();
+  std::vector<double> full_radius(p.radius);
+  for (std::size_t i = first; i < n; ++i) p.radius[i] = full_radius[i] * scale;
+  PairList list;
+  CellList cells;
+  std::vector<Vec3> reference;
+  auto rebuild = [&]() {
+    for (std::size_t i = first; i < n; ++i) box.wrap(p.position[i], p.image[i]);
+    list.build(p, box, skin, cells);
+    reference = p.position;
+  };
+  rebuild();
+  double worst = 0.0;
+  for (int sweep = 0; sweep < max_sweeps; ++sweep) {
+    worst = 0.0;
+    double moved2 = 0.0;
+    const auto& start = list.row_start();
+    const auto& nbr = list.neighbour();
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
+        const std::size_t j = nbr[k];
+        if (i < first && j < first) continue;
+        const Vec3 d = box.minimum_image(p.position[i] - p.position[j]);
+        const double r = norm(d);
+        const double overlap = p.radius[i] + p.radius[j] - r;
+        if (overlap <= 0.0) continue;
+        worst = std::max(worst, overlap);
+        const Vec3 u = r > 0.0 ? (1.0 / r) * d : Vec3{1.0, 0.0, 0.0};
+        // Push slightly beyond contact so that the sweep converges in few passes.
+        const double push = 1.02 * overlap;
+        const bool mi = i >= first, mj = j >= first;
+        const double wi = mi && mj ? 0.5 : (mi ? 1.0 : 0.0), wj = mi && mj ? 0.5 : (mj ? 1.0 : 0.0);
+        p.position[i] += (wi * push) * u;
+        p.position[j] -= (wj * push) * u;
+        clamp_to_faces(p.position[i], p.radius[i], box);
+        clamp_to_faces(p.position[j], p.radius[j], box);
+        moved2 = std::max({moved2, norm2(p.position[i] - reference[i]),
+                           norm2(p.position[j] - reference[j])});
+      }
+    }
+    if (worst <= tol) break;
+    if (moved2 > 0.25 * skin * skin) rebuild();
+  }
+  for (std::size_t i = first; i < n; ++i) p.radius[i] = full_radius[i];
+  return worst;
+}
+
+}  // namespace
+
+void add_random_packing(Particles& p, const Box& box, const PackingOptions& opt) {
+  require(opt.count > 0, "packing.count", opt.count, "> 0 grains");
+  require(opt.diameter > 0.0, "diameter", opt.diameter, "> 0 m");
+  require(opt.polydispersity >= 0.0 && opt.polydispersity < 1.0, "polydispersity",
+          opt.polydispersity, "in [0, 1)");
+  require(opt.density > 0.0, "density", opt.density, "> 0 kg/m^3");
+  std::mt19937_64 rng(opt.seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+
+  const std::size_t first = p.size();
+  double solid = 0.0;
+  for (std::size_t k = 0; k < opt.count; ++k) {
+    const double d = opt.diameter * (1.0 + opt.polydispersity * (2.0 * unit(rng) - 1.0));
+    Vec3 x;
+    for (int a = 0; a < 3; ++a) x[a] = box.lo()[a] + unit(rng) * box.length(a);
+    clamp_to_faces(x, 0.5 * d, box);
+    p.add(x, 0.5 * d, opt.density);
+    solid += sphere_volume(0.5 * d);
+  }
+  const double phi = solid / box.volume();
+  require(phi < 0.63, "packing volume fraction", phi,
+          "< 0.63 (random close packing of monodisperse spheres is 0.64)");
+
+  // Grow from a volume fraction of 0.2 (or the target) to full size in stages.
+  const double tol = opt.overlap_tolerance * opt.diameter;
+  const double s0 = std::min(1.0, std::cbrt(0.2 / phi));
+  const int stages = s0 < 1.0 ? 40 : 1;
+  const double skin = 0.2 * opt.diameter;
+  double worst = 0.0;
+  for (int stage = 1; stage <= stages; ++stage) {
+    const double s = s0 + (1.0 - s0) * stage / stages;
+    const bool last = stage == stages;
+    worst = relax(p, box, first, s, last ? tol : 0.01 * opt.diameter, last ? 20000 : 500, skin);
+  }
+  for (std::size_t i = first; i < p.size(); ++i) p.image[i] = {0, 0, 0};  // a fresh start
+  if (worst > tol) {
+    std::ostringstream msg;
+    msg << "random packing at volume fraction " << phi << " did not relax: largest overlap "
+        << worst / opt.diameter << " d after 20000 sweeps (tolerance " << opt.overlap_tolerance
+        << " d); lower the volume fraction";
+    throw SimulationError(msg.str());
+  }
+}
+
+double volume_fraction(const Particles& p, const Box& box) {
+  double solid = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (!p.frozen[i]) solid += sphere_volume(p.radius[i]);
+  return solid / box.volume();
+}
+
+}  // namespace granrheo::core

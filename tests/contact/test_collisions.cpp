@@ -1,0 +1,103 @@
+// Binary collisions run through the real engine: Hertz contact time, restitution over three
+// decades of impact speed (grain-grain and grain-wall), oblique sliding impulse ratio,
+// action-reaction and angular momentum balance.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "contact/restitution.hpp"
+#include "support/two_grains.hpp"
+
+using namespace granrheo;
+using namespace granrheo::contact;
+using core::Vec3;
+using testing::collide;
+
+namespace {
+const double d = 1e-3;
+const Material base{};
+double spec_dt() { return base.time_step(0.5 * d); }
+// Velocity-Verlet resolves the onset and end of a contact to first order in dt: at the SPEC
+// step (t_c = 8-33 dt here) e comes out 0.6-1.5% low for e = 0.2 (0.2% for e = 0.9); at
+// dt/8 (t_c >= 60 dt) the error is below 0.35%, which isolates the law from the integrator.
+double fine_dt() { return spec_dt() / 8.0; }
+double grain_mass() { return base.density * M_PI / 6.0 * d * d * d; }
+}  // namespace
+
+TEST_CASE("Undamped head-on collision lasts the Hertz contact time", "[contact][collision]") {
+  Material m = base;
+  m.restitution = 1.0;
+  const auto model = std::get<FrictionlessModel>(make_contact_model(m, {.law = "none"}, spec_dt()));
+  for (double v : {0.01, 0.1, 1.0}) {
+    // Grains touching at t = 0, approaching at relative speed v.
+    const auto r = collide(model, m, d, {0, 0, 0}, {d, 0, 0}, {0.5 * v, 0, 0}, {-0.5 * v, 0, 0},
+                           spec_dt());
+    const double exact = testing::hertz_contact_time_exact(0.5 * grain_mass(), 0.25 * d,
+                                                           m.effective_modulus(), v);
+    INFO("v = " << v << " m/s, measured " << r.duration << " s, Hertz " << exact << " s");
+    CHECK(std::abs(r.duration / exact - 1.0) < 0.02);
+    // SPEC's 2.87 prefactor agrees with the exact constant 2.868.
+    CHECK(hertz_collision_time(0.5 * grain_mass(), 0.25 * d, m.effective_modulus(), v) ==
+          Approx(exact).epsilon(2e-3));
+    const double v_after = r.final_state.velocity[1].x - r.final_state.velocity[0].x;
+    CHECK(v_after == Approx(v).epsilon(1e-3));  // elastic
+  }
+}
+
+TEST_CASE("Restitution equals e at any impact speed, grain-grain and grain-wall",
+          "[contact][collision][restitution]") {
+  for (double e : {0.2, 0.5, 0.9}) {
+    Material m = base;
+    m.restitution = e;
+    const auto model = std::get<FrictionlessModel>(make_contact_model(m, {.law = "none"}, fine_dt()));
+    for (bool wall : {false, true}) {
+      for (double v : {1e-3, 1e-2, 1e-1, 1.0}) {
+        const Vec3 v0 = wall ? Vec3{v, 0, 0} : Vec3{0.5 * v, 0, 0};
+        const Vec3 v1 = wall ? Vec3{} : Vec3{-0.5 * v, 0, 0};
+        const auto r = collide(model, m, d, {0, 0, 0}, {d, 0, 0}, v0, v1, fine_dt(), wall);
+        const double v_after = r.final_state.velocity[1].x - r.final_state.velocity[0].x;
+        INFO("e = " << e << ", v = " << v << " m/s, wall = " << wall << ": measured "
+                    << v_after / v);
+        CHECK(std::abs(v_after / v / e - 1.0) < 0.005);
+      }
+    }
+  }
+}
+
+TEST_CASE("Oblique sliding collision: tangential impulse is mu times the normal impulse",
+          "[contact][collision][friction]") {
+  for (double mu : {0.2, 0.5}) {
+    const auto model = std::get<FrictionalModel<CoulombFriction>>(
+        make_contact_model(base, {.law = "coulomb", .mu = mu}, spec_dt()));
+    // Approach at 0.1 m/s with a tangential speed 20x larger. Gross sliding needs
+    // v_t > (7/2) mu (1 + e) v_n (spin-up) and, while the normal load rises, a spring that
+    // keeps up with mu dFn/ddelta ~ 1.2 mu k_t: at smaller ratios the contact sticks now and
+    // then during loading and J_t falls below mu J_n, as Mindlin's theory says it should.
+    const double v = 0.1, vt = 2.0;
+    const auto r = collide(model, base, d, {0, 0, 0}, {d, 0, 0}, {0.5 * v, 0.5 * vt, 0},
+                           {-0.5 * v, -0.5 * vt, 0}, spec_dt());
+    const auto& q = r.final_state;
+    const double m0 = grain_mass();
+    INFO("mu = " << mu << ": J_t / J_n = " << r.tangential_impulse / r.normal_impulse);
+    CHECK(std::abs(r.tangential_impulse / (mu * r.normal_impulse) - 1.0) < 0.01);
+    // Action and reaction: the pair's total momentum is unchanged.
+    const Vec3 p_total = m0 * (q.velocity[0] + q.velocity[1]);
+    CHECK(norm(p_total) < 1e-15 * m0);
+    // Both grains spin the same way (torques of equal sign), opposing the sliding.
+    CHECK(q.angular_velocity[0].z < 0.0);
+    CHECK(q.angular_velocity[1].z < 0.0);
+    CHECK(q.angular_velocity[0].z == Approx(q.angular_velocity[1].z).epsilon(1e-12));
+    // Total angular momentum (orbital + spin) is conserved through the contact.
+    CHECK(r.angular_momentum_drift < 1e-12);
+  }
+}
+
+TEST_CASE("Sticking oblique collision conserves angular momentum and reverses spin",
+          "[contact][collision][friction]") {
+  const auto model = std::get<FrictionalModel<CoulombFriction>>(
+      make_contact_model(base, {.law = "coulomb", .mu = 10.0}, spec_dt()));
+  const auto r = collide(model, base, d, {0, 0, 0}, {d, 0, 0}, {0.05, 0.01, 0}, {-0.05, -0.01, 0},
+                         spec_dt());
+  CHECK(r.angular_momentum_drift < 1e-12);
+  // Large mu: the tangential spring stores and returns energy, so the grains leave spinning.
+  CHECK(std::abs(r.final_state.angular_velocity[0].z) > 0.0);
+}

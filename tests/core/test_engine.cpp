@@ -1,0 +1,286 @@
+// Engine invariants on dense packings: momentum and energy conservation, contact history
+// across rebuild and re-sort, determinism and thread independence, hard cases of SPEC §8.
+#include <omp.h>
+
+#include <catch2/catch.hpp>
+#include <map>
+
+#include "core/soft_sphere_engine.hpp"
+#include "support/dense_box.hpp"
+
+using namespace granrheo;
+using namespace granrheo::contact;
+using core::Vec3;
+
+namespace {
+
+template <class Law = CoulombFriction>
+FrictionalModel<Law> frictional(const Material& m, double dt, Law law = CoulombFriction(0.5)) {
+  return make_frictional_model(m, law, dt);
+}
+
+core::EngineOptions options(double dt, int resort = 20) {
+  return {.time_step = dt, .skin = 1e-4, .resort_every_builds = resort};
+}
+
+double momentum_scale(const core::Particles& p) {
+  double s = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) s += p.mass[i] * norm(p.velocity[i]);
+  return s;
+}
+
+struct ThreadCount {
+  int saved = omp_get_max_threads();
+  explicit ThreadCount(int n) { omp_set_num_threads(n); }
+  ~ThreadCount() { omp_set_num_threads(saved); }
+};
+
+}  // namespace
+
+TEST_CASE("Linear momentum is conserved to round-off in a dense periodic box with friction",
+          "[core][engine][conservation]") {
+  auto b = testing::make_dense_box(1000, 0.58, 0.5, 100.0);
+  Material m;
+  m.restitution = 0.9;  // keeps the packing agitated for the whole run
+  core::SoftSphereEngine engine(b.particles, b.box, frictional(m, b.dt), options(b.dt));
+  const Vec3 p0 = engine.particles().linear_momentum();
+  const double scale = momentum_scale(engine.particles());
+  engine.run(10000);
+  const Vec3 p1 = engine.particles().linear_momentum();
+  INFO("momentum change / sum m|v| = " << norm(p1 - p0) / scale << ", contacts "
+                                       << engine.stats().contacts << ", builds "
+                                       << engine.list_builds());
+  // Each pair force enters with both signs; the residual is summation round-off,
+  // ~ eps * sqrt(steps) relative to the momentum scale.
+  CHECK(norm(p1 - p0) < 1e-12 * scale);
+  CHECK(engine.stats().contacts > 50);  // an agitated dense gas: many brief collisions
+}
+
+TEST_CASE("Angular momentum (orbital plus spin) is conserved in a free dense cluster",
+          "[core][engine][conservation]") {
+  // Orbital angular momentum is not an invariant of a periodic box, so this uses a cluster
+  // with no periodic face (it expands freely; no walls act).
+  auto b = testing::make_dense_box(1000, 0.5, 0.5, 100.0, 9, {false, false, false});
+  core::SoftSphereEngine engine(b.particles, b.box, frictional(Material{}, b.dt), options(b.dt));
+  const std::array<double, 3> no_images{0, 0, 0};
+  const Vec3 c = (1.0 / 1000.0) * Vec3{} + 0.5 * (b.box.lo() + b.box.hi());
+  for (auto& x : engine.particles().position) x -= c;  // origin at the centre
+  engine.rebuild(false);
+  const Vec3 L0 = engine.particles().angular_momentum(no_images);
+  double scale = 0.0;
+  const auto& p = engine.particles();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    scale += p.mass[i] * norm(cross(p.position[i], p.velocity[i])) +
+             0.4 * p.mass[i] * p.radius[i] * p.radius[i] * norm(p.angular_velocity[i]);
+  engine.run(10000);
+  const Vec3 L1 = engine.particles().angular_momentum(no_images);
+  INFO("|L1 - L0| / scale = " << norm(L1 - L0) / scale);
+  CHECK(norm(L1 - L0) < 1e-12 * scale);
+}
+
+TEST_CASE("Energy is conserved for elastic frictionless grains", "[core][engine][conservation]") {
+  auto b = testing::make_dense_box(300, 0.55, 0.5, 0.0, 13);
+  Material m;
+  m.restitution = 1.0;
+  const FrictionlessModel model = make_frictionless_model(m);
+  // Half the SPEC step: the drift falls as ~dt^3 (2.5e-4 at dt, 3.9e-5 at dt/2, 1.6e-6 at
+  // dt/4 for this packing), the non-smooth onset of Hertz contacts being its source.
+  core::SoftSphereEngine engine(b.particles, b.box, model, options(0.5 * b.dt));
+  auto energy = [&] { return engine.particles().kinetic_energy() + engine.elastic_energy(); };
+  // Velocity-Verlet is symplectic: the energy error oscillates (O(dt^2) while grains are in
+  // contact) without drifting. Drift = change of the energy averaged over 10^4-step windows.
+  const double e0 = energy();
+  std::vector<double> samples;
+  for (int k = 0; k < 1000; ++k) {
+    engine.run(100);
+    samples.push_back(energy());
+  }
+  auto window_mean = [&](std::size_t from) {
+    double s = 0.0;
+    for (std::size_t k = from; k < from + 100; ++k) s += samples[k];
+    return s / 100.0;
+  };
+  const double drift = std::abs(window_mean(900) - window_mean(0)) / e0;
+  double fluctuation = 0.0;
+  for (double e : samples) fluctuation = std::max(fluctuation, std::abs(e / e0 - 1.0));
+  INFO("energy drift over 1e5 steps: " << drift << ", largest excursion " << fluctuation
+                                      << ", contacts " << engine.stats().contacts);
+  CHECK(drift < 1e-4);
+  CHECK(fluctuation < 2e-3);
+  CHECK(engine.stats().contacts > 50);
+}
+
+TEST_CASE("Contact history survives list rebuilds and spatial re-sorting", "[core][engine][history]") {
+  auto b = testing::make_dense_box(1500, 0.6, 0.2, 50.0, 21);
+  // No re-sort at start: ids are scattered in memory, so the re-sort below moves every pair.
+  core::SoftSphereEngine engine(b.particles, b.box, frictional(Material{}, b.dt, CoulombFriction(1.0)),
+                                options(b.dt, 0));
+  engine.run(300);
+  auto& p = engine.particles();
+  for (std::size_t i = 0; i < p.size(); ++i) p.velocity[i] = p.angular_velocity[i] = {};
+  engine.rebuild(false);  // forces at rest: springs no longer change
+
+  auto springs = [&] {
+    std::map<std::pair<std::uint32_t, std::uint32_t>, Vec3> out;
+    const auto& h = engine.neighbor_list().history_values();
+    engine.for_each_overlap([&](std::size_t i, std::size_t j, std::size_t k, const core::PairInput&) {
+      const bool flip = p.id[i] > p.id[j];
+      out[{std::min(p.id[i], p.id[j]), std::max(p.id[i], p.id[j])}] = flip ? -h[k].xi : h[k].xi;
+    });
+    return out;
+  };
+  auto forces = [&] {
+    std::vector<Vec3> f(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) f[p.id[i]] = p.force[i];
+    return f;
+  };
+  const auto before = springs();
+  const auto f_before = forces();
+  std::size_t nonzero = 0;
+  for (const auto& [key, xi] : before) nonzero += norm(xi) > 0.0;
+  REQUIRE(nonzero > 500);
+
+  engine.rebuild(true);   // re-sort: rows and orientation of most pairs change
+  engine.rebuild(false);  // and a plain rebuild
+  const auto after = springs();
+  REQUIRE(after.size() == before.size());
+  // Each force evaluation re-projects the spring onto the tangent plane, which changes it at
+  // round-off level only (the grains are at rest).
+  std::size_t same = 0;
+  for (const auto& [key, xi] : before) same += norm(after.at(key) - xi) <= 1e-13 * norm(xi);
+  CHECK(same == before.size());
+  const auto f_after = forces();
+  double worst = 0.0, scale = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    worst = std::max(worst, norm(f_after[i] - f_before[i]));
+    scale = std::max(scale, norm(f_before[i]));
+  }
+  CHECK(worst <= 1e-13 * scale);  // only the summation order changed
+}
+
+TEST_CASE("Same seed and thread count give a bit-identical trajectory; 1 and 2 threads agree",
+          "[core][engine][determinism]") {
+  auto run = [](int threads, int steps) {
+    ThreadCount tc(threads);
+    auto b = testing::make_dense_box(1000, 0.6, 0.5, 0.0, 5);
+    core::SoftSphereEngine engine(b.particles, b.box, frictional(Material{}, b.dt), options(b.dt));
+    engine.run(steps);
+    std::vector<Vec3> x(engine.particles().size());
+    for (std::size_t i = 0; i < x.size(); ++i)
+      x[engine.particles().id[i]] = engine.particles().position[i];
+    return x;
+  };
+  const auto a = run(2, 400), b = run(2, 400);
+  bool identical = true;
+  for (std::size_t i = 0; i < a.size(); ++i) identical &= a[i].x == b[i].x && a[i].y == b[i].y && a[i].z == b[i].z;
+  CHECK(identical);
+  const auto c = run(1, 50), e = run(2, 50);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < c.size(); ++i) worst = std::max(worst, norm(c[i] - e[i]));
+  INFO("max |x(1 thread) - x(2 threads)| after 50 steps: " << worst << " m");
+  CHECK(worst < 1e-12);  // round-off in force summation, amplified by a few collisions
+}
+
+TEST_CASE("Hard cases stay finite or stop with a clear diagnostic", "[core][engine][hard]") {
+  const double d = 1e-3;
+  const Material mat{};
+  const double dt = mat.time_step(0.5 * d);
+
+  SECTION("a large initial overlap stops the run, naming the grains") {
+    core::Particles p;
+    p.add({0, 0, 0}, 0.5 * d, 2500);
+    p.add({0.7 * d, 0, 0}, 0.5 * d, 2500);
+    const core::Box box({-10 * d, -10 * d, -10 * d}, {10 * d, 10 * d, 10 * d}, {false, false, false});
+    try {
+      core::SoftSphereEngine engine(p, box, frictional(mat, dt), options(dt));
+      FAIL("no error");
+    } catch (const SimulationError& e) {
+      CHECK_THAT(std::string(e.what()), Catch::Contains("grains 0 and 1") &&
+                                            Catch::Contains("overlap 0.3") &&
+                                            Catch::Contains("max_overlap_fraction"));
+    }
+  }
+
+  SECTION("very stiff grains (P/E <= 1e-6) run at their own Rayleigh time step") {
+    Material stiff;
+    stiff.youngs_modulus = 1e11;
+    auto b = testing::make_dense_box(500, 0.6, 0.5, 0.0, 17);
+    const double dts = stiff.time_step(0.5 * d);
+    core::SoftSphereEngine engine(b.particles, b.box, frictional(stiff, dts), options(dts));
+    const double e0 = engine.particles().kinetic_energy() + engine.elastic_energy();
+    engine.run(2000);
+    const double e1 = engine.particles().kinetic_energy() + engine.elastic_energy();
+    CHECK(std::isfinite(e1));
+    CHECK(e1 < e0);  // dissipative contacts never create energy
+    CHECK(engine.stats().max_overlap_fraction < 1e-3);
+  }
+
+  SECTION("sharp step friction stays bounded") {
+    auto b = testing::make_dense_box(800, 0.6, 0.5, 50.0, 19);
+    // F* near the typical collision force, so that many contacts switch.
+    const StepFriction law(0.2, 0.7, 1e-3);
+    core::SoftSphereEngine engine(b.particles, b.box, frictional(mat, dt, law), options(dt));
+    const double e0 = engine.particles().kinetic_energy() + engine.elastic_energy();
+    double worst = 0.0;
+    for (int k = 0; k < 20; ++k) {
+      engine.run(100);
+      worst = std::max(worst, engine.particles().kinetic_energy() + engine.elastic_energy());
+    }
+    CHECK(std::isfinite(worst));
+    CHECK(worst <= e0 * 1.0001);
+  }
+
+  SECTION("a grain crossing a periodic face at high speed collides across it") {
+    // 50 m/s is 0.43 radii per step: the list is rebuilt nearly every step and the grain
+    // wraps around x many times; it grazes a resting grain across the face (impact
+    // parameter 0.95 d keeps the Hertz overlap within the limit).
+    const double L = 8 * d;
+    const core::Box box({0, 0, 0}, {L, L, L}, {true, true, true});
+    core::Particles p;
+    const double v = 50.0;
+    p.add({0.6 * d, 4 * d, 4 * d}, 0.5 * d, 2500, {-v, 0, 0});
+    p.add({L - 2.0 * d, 4.95 * d, 4 * d}, 0.5 * d, 2500, {});
+    core::SoftSphereEngine engine(p, box, frictional(mat, dt), options(dt));
+    engine.run(400);
+    const auto& q = engine.particles();
+    const Vec3 momentum = q.linear_momentum();
+    const double m0 = q.mass[0];
+    CHECK(std::abs(momentum.x / (m0 * -v) - 1.0) < 1e-12);
+    CHECK(std::abs(momentum.y) < 1e-12 * m0 * v);
+    const std::size_t struck = q.id[0] == 1 ? 0 : 1;
+    CHECK(q.velocity[struck].x < -0.1);  // pushed along -x across the face
+    CHECK(q.velocity[struck].y > 0.1);   // and away from the line of flight
+    CHECK(engine.list_builds() > 100);
+    for (std::size_t i = 0; i < 2; ++i) {
+      CHECK(std::isfinite(q.position[i].x));
+      CHECK(q.position[i].x > -0.5 * d);  // wrapped, up to half a skin between rebuilds
+      CHECK(q.position[i].x < L + 0.5 * d);
+    }
+    const std::size_t fast = 1 - struck;
+    CHECK(q.image[fast][0] <= -2);  // crossed the x faces at least twice
+  }
+
+  SECTION("a grain too fast for the time step stops the run") {
+    const core::Box box({0, 0, 0}, {8 * d, 8 * d, 8 * d}, {true, true, true});
+    core::Particles p;
+    p.add({d, d, d}, 0.5 * d, 2500, {200.0, 0, 0});
+    p.add({4 * d, 4 * d, 4 * d}, 0.5 * d, 2500);
+    core::SoftSphereEngine engine(p, box, frictional(mat, dt), options(dt));
+    CHECK_THROWS_WITH(engine.step(), Catch::Contains("grain 0 moved") && Catch::Contains("radii in one step"));
+  }
+
+  SECTION("a NaN velocity is caught at once") {
+    const core::Box box({0, 0, 0}, {8 * d, 8 * d, 8 * d}, {true, true, true});
+    core::Particles p;
+    p.add({d, d, d}, 0.5 * d, 2500, {std::nan(""), 0, 0});
+    p.add({4 * d, 4 * d, 4 * d}, 0.5 * d, 2500);
+    core::SoftSphereEngine engine(p, box, frictional(mat, dt), options(dt));
+    CHECK_THROWS_AS(engine.step(), SimulationError);
+  }
+
+  SECTION("a non-positive time step is rejected") {
+    auto b = testing::make_dense_box(100, 0.3, 0.0, 0.0);
+    CHECK_THROWS_WITH(core::SoftSphereEngine(b.particles, b.box, frictional(mat, dt), options(0.0)),
+                      Catch::Contains("time step dt = 0"));
+  }
+}
