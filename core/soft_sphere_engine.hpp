@@ -172,7 +172,8 @@ class SoftSphereEngine {
   }
 
   struct OverlapRecord {
-    double fraction = 0.0;
+    double fraction = 0.0;  ///< overlap / smaller diameter
+    double overlap = 0.0;   ///< [m] of that contact: any larger fraction needs a larger overlap
     std::size_t i = 0, j = 0;
   };
 
@@ -233,7 +234,8 @@ class SoftSphereEngine {
           const std::size_t j = nbr[k];
           PairInput in;
           if (!pair_input(i, j, in)) {
-            if constexpr (NeighborList<History>::has_history) history[k].reset();
+            if constexpr (NeighborList<History>::has_history)
+              if (history[k].active()) history[k].reset();  // a store only when it separates
             continue;
           }
           History& h = [&]() -> History& {
@@ -250,8 +252,10 @@ class SoftSphereEngine {
             foreign.push_back({static_cast<std::uint32_t>(j), pf.force, pf.torque_j});
           }
           ++contacts;
-          const double frac = in.overlap / (2.0 * std::min(in.radius_i, in.radius_j));
-          if (frac > w.fraction) w = {frac, i, j};
+          if (in.overlap > w.overlap) {  // cheap pre-check; the fraction needs a division
+            const double frac = in.overlap / (2.0 * std::min(in.radius_i, in.radius_j));
+            if (frac > w.fraction) w = {frac, in.overlap, i, j};
+          }
         }
         f[i] += fi;
         if constexpr (rotation) tq[i] += ti;

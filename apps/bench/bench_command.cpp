@@ -62,6 +62,12 @@ void write_lammps_data(const std::string& path, const core::Particles& p, const 
   });
 }
 
+double translational_energy(const core::Particles& p) {
+  double e = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) e += 0.5 * p.mass[i] * norm2(p.velocity[i]);
+  return e;
+}
+
 int run_bench(const BenchOptions& o) {
   o.material.validate();
   const double d = o.diameter;
@@ -116,7 +122,7 @@ int run_bench(const BenchOptions& o) {
                     << " contacts_per_grain=" << 2.0 * engine.stats().contacts / o.grains
                     << " list_builds=" << engine.list_builds() - builds0
                     << " bytes_per_grain_held=" << static_cast<double>(held) / o.grains
-                    << " kinetic_energy_J=" << p.kinetic_energy() << "\n";
+                    << " translational_ke_J=" << translational_energy(p) << "\n";
         },
         model);
   }

@@ -43,10 +43,11 @@ fi
 
 # "Loop time of T on P procs for S steps with N atoms" / "Neighbor list builds = B"
 awk -v want="$steps" '
+  $1 == want && NF == 4 { ke = $3 }   # last thermo line: step atoms ke cpu
   /^Loop time of/      { t = $4; p = $6; s = $9; n = $12 }
   /^Neighbor list builds =/ { b = $5 }
   END {
     if (t == "" || b == "" || s != want) { print "run_bench.sh: error: could not parse LAMMPS log" > "/dev/stderr"; exit 1 }
-    printf "lammps_particle_steps_per_s=%.6g loop_time_s=%s natoms=%s steps=%s ranks=%s neigh_builds=%s\n",
-           (t > 0 ? n * s / t : 0), t, n, s, p, b
+    printf "lammps_particle_steps_per_s=%.6g loop_time_s=%s natoms=%s steps=%s ranks=%s neigh_builds=%s translational_ke_J=%s\n",
+           (t > 0 ? n * s / t : 0), t, n, s, p, b, ke
   }' log.lammps
