@@ -77,7 +77,6 @@ int run_bench(const BenchOptions& o) {
   const double dt = o.material.time_step(0.5 * d, o.dt_fraction);
   const auto model = contact::make_contact_model(o.material, o.friction, dt);
 
-  const long rss_start = peak_rss_bytes();
   core::Particles initial;
   const auto t0 = std::chrono::steady_clock::now();
   core::add_random_packing(initial, box,
@@ -103,6 +102,10 @@ int run_bench(const BenchOptions& o) {
             << ", dt = " << dt << " s, skin = " << o.skin_d << " d, " << o.steps << " steps\n"
             << "packing built in " << std::fixed << std::setprecision(2) << t_pack << " s\n";
 
+  // Peak memory of the runs alone: the packing's temporaries and the saved initial state are
+  // resident before this point and are not counted.
+  const bool peak_reset = reset_peak_rss();
+  const long rss_start = current_rss_bytes();
   for (int nt : o.threads) {
     omp_set_num_threads(nt);
     core::Particles p = initial;
@@ -128,7 +131,10 @@ int run_bench(const BenchOptions& o) {
   }
   const long rss_peak = peak_rss_bytes();
   std::cout << "peak_rss_growth_bytes_per_grain="
-            << static_cast<double>(rss_peak - rss_start) / o.grains << "\n";
+            << static_cast<double>(rss_peak - rss_start) / o.grains
+            << (peak_reset ? " (runs only: state copy, lists, history, buffers)"
+                           : " (whole process: peak reset unsupported here)")
+            << "\n";
   return 0;
 }
 

@@ -5,12 +5,12 @@
 
 namespace granrheo::apps {
 
-/// [bytes] VmHWM from /proc/self/status (0 where unavailable).
-inline long peak_rss_bytes() {
+/// [bytes] a field of /proc/self/status such as "VmHWM:" (peak) or "VmRSS:" (0 if absent).
+inline long status_bytes(const std::string& field) {
   std::ifstream in("/proc/self/status");
   std::string key;
   while (in >> key) {
-    if (key == "VmHWM:") {
+    if (key == field) {
       long kb = 0;
       in >> kb;
       return kb * 1024;
@@ -18,6 +18,17 @@ inline long peak_rss_bytes() {
     std::getline(in, key);
   }
   return 0;
+}
+
+/// [bytes] peak resident memory since start or since the last reset_peak_rss().
+inline long peak_rss_bytes() { return status_bytes("VmHWM:"); }
+inline long current_rss_bytes() { return status_bytes("VmRSS:"); }
+
+/// Resets the peak to the current resident size (Linux >= 4.0); false where unsupported.
+inline bool reset_peak_rss() {
+  std::ofstream out("/proc/self/clear_refs");
+  out << "5";
+  return static_cast<bool>(out.flush());
 }
 
 }  // namespace granrheo::apps
