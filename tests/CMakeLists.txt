@@ -11,3 +11,5 @@ endfunction()
 
 granrheo_test_binary(test_core main.cpp core/test_box_and_lists.cpp core/test_engine.cpp)
 granrheo_test_binary(test_contact main.cpp contact/test_laws.cpp contact/test_collisions.cpp)
+
+add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bad_input.sh $<TARGET_FILE:granrheo>)
