@@ -1,7 +1,8 @@
 #pragma once
 // ContactModel<Normal, Damping, Tangential>: the soft-sphere contact strategy. Each policy is
 // a small value type; absent physics (NoTangential) is skipped at compile time, so a
-// frictionless model carries no history and asks for no rotation update.
+// frictionless model carries no history and asks for no rotation update. evaluate() takes
+// one contact (T = double) or one contact per lane of a SIMD pack.
 #include <type_traits>
 
 #include "contact/hertz_mindlin.hpp"
@@ -9,6 +10,8 @@
 
 namespace granrheo::contact {
 
+using core::BasicPairForce;
+using core::BasicPairInput;
 using core::PairForce;
 using core::PairInput;
 
@@ -16,38 +19,43 @@ template <class Normal, class Damping, class Tangential>
 struct ContactModel {
   static constexpr bool has_friction = !std::is_same_v<Tangential, NoTangential>;
   static constexpr bool needs_rotation = Tangential::needs_rotation;
-  using History = typename Tangential::History;
+  template <class T>
+  using HistoryT = typename Tangential::template HistoryT<T>;
+  using History = HistoryT<double>;
 
   Normal normal;
   Damping damping;
   Tangential tangential;
 
-  static double effective_radius(const PairInput& in) {
+  template <class T>
+  GRANRHEO_INLINE static T effective_radius(const BasicPairInput<T>& in) {
     return in.radius_i * in.radius_j / (in.radius_i + in.radius_j);
   }
 
-  PairForce evaluate(const PairInput& in, History& history) const {
-    const Vec3& n = in.normal;
-    const double delta = in.overlap;
-    const double a = Normal::contact_radius(effective_radius(in), delta);
-    const double k = normal.secant_stiffness(a);
-    const double eta_n = damping.coefficient(in.effective_mass, k);
-    PairForce out;
+  template <class T>
+  GRANRHEO_INLINE BasicPairForce<T> evaluate(const BasicPairInput<T>& in, HistoryT<T>& history) const {
+    const auto& n = in.normal;
+    const T& delta = in.overlap;
+    const T a = Normal::contact_radius(effective_radius(in), delta);
+    const T k = normal.secant_stiffness(a);
+    const T eta_n = damping.coefficient(in.effective_mass, k);
+    BasicPairForce<T> out;
     if constexpr (!has_friction) {
-      const double vn = core::dot(in.relative_velocity, n);
+      const T vn = core::dot(in.relative_velocity, n);
       out.normal_force = k * delta - eta_n * vn;
       out.force = out.normal_force * n;
     } else {
       // Lever arms to the contact point (mid-overlap): they add up to the centre distance, so
       // the torques conserve total angular momentum exactly (SPEC §1 writes R_i; see docs).
-      const double arm_i = in.radius_i - 0.5 * delta, arm_j = in.radius_j - 0.5 * delta;
-      const Vec3 vrel = in.relative_velocity - core::cross(arm_i * in.omega_i + arm_j * in.omega_j, n);
-      const double vn = core::dot(vrel, n);
-      const Vec3 vt = vrel - vn * n;
+      const T arm_i = in.radius_i - 0.5 * delta, arm_j = in.radius_j - 0.5 * delta;
+      const auto vrel =
+          in.relative_velocity - core::cross(arm_i * in.omega_i + arm_j * in.omega_j, n);
+      const T vn = core::dot(vrel, n);
+      const auto vt = vrel - vn * n;
       out.normal_force = k * delta - eta_n * vn;
-      const Vec3 ft = tangential.force(n, vt, a, eta_n, out.normal_force, history);
+      const auto ft = tangential.force(n, vt, a, eta_n, out.normal_force, history);
       out.force = out.normal_force * n + ft;
-      const Vec3 nxft = core::cross(n, ft);
+      const auto nxft = core::cross(n, ft);
       out.torque_i = -arm_i * nxft;
       out.torque_j = -arm_j * nxft;
     }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/simd.hpp"
 #include "core/vec3.hpp"
 
 namespace granrheo::core {
@@ -23,10 +24,13 @@ class Box {
   /// Minimum-image separation for a vector whose components lie within one box length
   /// of the nearest image (true for positions wrapped at the last neighbour-list build and
   /// moved less than the skin since).
-  Vec3 minimum_image(Vec3 d) const {
+  Vec3 minimum_image(const Vec3& d) const { return minimum_image<double>(d); }
+  /// The same for a SIMD pack of separations (one pair per lane).
+  template <class T>
+  BasicVec3<T> minimum_image(BasicVec3<T> d) const {
     for (int k = 0; k < 3; ++k) {
-      if (d[k] > half_[k]) d[k] -= len_[k];
-      else if (d[k] < -half_[k]) d[k] += len_[k];
+      d[k] = simd::select(d[k] > half_[k], d[k] - len_[k], d[k]);
+      d[k] = simd::select(d[k] < -half_[k], d[k] + len_[k], d[k]);
     }
     return d;
   }

@@ -65,8 +65,12 @@ void PairList::build(const Particles& p, const Box& box, double skin, CellList& 
     {
       for (std::size_t i = 0; i < n; ++i) row_start_[i + 1] += row_start_[i];
       neighbour_.resize(row_start_[n]);
+      owner_.resize(row_start_[n]);
     }
     std::copy(out.begin(), out.end(), neighbour_.begin() + row_start_[first]);
+    for (std::size_t i = first; i < last; ++i)
+      std::fill(owner_.begin() + row_start_[i], owner_.begin() + row_start_[i + 1],
+                static_cast<std::uint32_t>(i));
   }
 }
 

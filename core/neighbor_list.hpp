@@ -25,16 +25,19 @@ class PairList {
   std::size_t pairs() const { return neighbour_.size(); }
   const std::vector<std::uint32_t>& row_start() const { return row_start_; }
   const std::vector<std::uint32_t>& neighbour() const { return neighbour_; }
+  /// Row (grain i) of each entry, for loops over entries rather than rows.
+  const std::vector<std::uint32_t>& owner() const { return owner_; }
   /// Index of pair (i, j), i < j, in neighbour(); -1 if absent.
   std::int64_t find(std::uint32_t i, std::uint32_t j) const;
   std::size_t bytes() const {
-    std::size_t b = (row_start_.capacity() + neighbour_.capacity()) * sizeof(std::uint32_t);
+    std::size_t b =
+        (row_start_.capacity() + neighbour_.capacity() + owner_.capacity()) * sizeof(std::uint32_t);
     for (const auto& l : local_) b += l.capacity() * sizeof(std::uint32_t);
     return b;
   }
 
  private:
-  std::vector<std::uint32_t> row_start_, neighbour_;
+  std::vector<std::uint32_t> row_start_, neighbour_, owner_;
   std::vector<std::vector<std::uint32_t>> local_;  // per-thread build buffers
 };
 

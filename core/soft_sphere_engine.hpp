@@ -16,11 +16,15 @@
 #include "core/neighbor_list.hpp"
 #include "core/pair_input.hpp"
 #include "core/particles.hpp"
+#include "core/simd.hpp"
 
 namespace granrheo::core {
 
 template <class M>
-concept SoftContactModel = requires(const M m, const PairInput& in, typename M::History& h) {
+concept SoftContactModel = requires(const M m, const PairInput& in, typename M::History& h,
+                                    const BasicPairInput<simd::Pack>& pack,
+                                    typename M::template HistoryT<simd::Pack>& hp) {
+  { m.evaluate(pack, hp) } -> std::same_as<BasicPairForce<simd::Pack>>;
   { m.evaluate(in, h) } -> std::same_as<PairForce>;
   { M::needs_rotation } -> std::convertible_to<bool>;
   { m.elastic_energy(in) } -> std::convertible_to<double>;
@@ -83,6 +87,7 @@ class SoftSphereEngine {
   std::size_t bytes() const {
     std::size_t b = list_.bytes() + block_.capacity() * sizeof(std::size_t);
     for (const auto& f : foreign_) b += f.capacity() * sizeof(ForeignReaction);
+    b += batch_.size() * sizeof(ContactBatch);
     return b;
   }
   const StepStats& stats() const { return stats_; }
@@ -122,19 +127,24 @@ class SoftSphereEngine {
     const double rsum = p_.radius[i] + p_.radius[j];
     const double r2 = norm2(d);
     if (r2 >= rsum * rsum) return false;
+    fill_pair_input(i, j, d, r2, in);
+    return true;
+  }
+
+  /// PairInput of an overlapping pair with minimum-image separation d, r2 = |d|^2.
+  void fill_pair_input(std::size_t i, std::size_t j, const Vec3& d, double r2, PairInput& in) const {
     const double r = std::sqrt(r2);
     in.distance = r;
     in.normal = (1.0 / r) * d;
-    in.overlap = rsum - r;
     in.radius_i = p_.radius[i];
     in.radius_j = p_.radius[j];
+    in.overlap = in.radius_i + in.radius_j - r;
     in.effective_mass = 1.0 / (p_.inv_mass[i] + p_.inv_mass[j]);
     in.relative_velocity = p_.velocity[i] - p_.velocity[j];
     if constexpr (rotation) {
       in.omega_i = p_.angular_velocity[i];
       in.omega_j = p_.angular_velocity[j];
     }
-    return true;
   }
 
   bool needs_rebuild() const {
@@ -183,6 +193,80 @@ class SoftSphereEngine {
     Vec3 force, torque;
   };
 
+  /// Scratch of one thread: up to `size` contacts between detection and scatter.
+  struct ContactBatch {
+    static constexpr int size = 128;
+    std::uint32_t i[size], j[size], k[size];
+    Vec3 separation[size];
+    double distance2[size], overlap[size];
+    Vec3 force[size], torque_i[size], torque_j[size];
+  };
+
+  // Full packs of contacts go through the SIMD instantiation of the model (gathers in,
+  // scatters out); the remainder through the scalar one. Both are the same source.
+  void evaluate_batch(ContactBatch& b, int nc, History* history) const {
+    using simd::Pack;
+    constexpr int W = simd::width;
+    int c = 0;
+    for (; c + W <= nc; c += W) {
+      auto gather = [&](const auto& field) { return Pack([&](auto l) { return field(c + l); }); };
+      auto gather3 = [&](const std::vector<Vec3>& v, const std::uint32_t* idx) {
+        return BasicVec3<Pack>{gather([&](int q) { return v[idx[q]].x; }),
+                               gather([&](int q) { return v[idx[q]].y; }),
+                               gather([&](int q) { return v[idx[q]].z; })};
+      };
+      BasicPairInput<Pack> in;
+      const Pack r2 = gather([&](int q) { return b.distance2[q]; });
+      const Pack r = std::experimental::sqrt(r2);
+      const Pack inv_r = 1.0 / r;
+      in.distance = r;
+      in.normal = {gather([&](int q) { return b.separation[q].x; }) * inv_r,
+                   gather([&](int q) { return b.separation[q].y; }) * inv_r,
+                   gather([&](int q) { return b.separation[q].z; }) * inv_r};
+      in.radius_i = gather([&](int q) { return p_.radius[b.i[q]]; });
+      in.radius_j = gather([&](int q) { return p_.radius[b.j[q]]; });
+      in.overlap = in.radius_i + in.radius_j - r;
+      in.effective_mass = 1.0 / (gather([&](int q) { return p_.inv_mass[b.i[q]]; }) +
+                                 gather([&](int q) { return p_.inv_mass[b.j[q]]; }));
+      in.relative_velocity = gather3(p_.velocity, b.i) - gather3(p_.velocity, b.j);
+      if constexpr (rotation) {
+        in.omega_i = gather3(p_.angular_velocity, b.i);
+        in.omega_j = gather3(p_.angular_velocity, b.j);
+      }
+      typename Model::template HistoryT<Pack> h{};
+      if constexpr (NeighborList<History>::has_history)
+        h.xi = {gather([&](int q) { return history[b.k[q]].xi.x; }),
+                gather([&](int q) { return history[b.k[q]].xi.y; }),
+                gather([&](int q) { return history[b.k[q]].xi.z; })};
+      const BasicPairForce<Pack> pf = model_.evaluate(in, h);
+      for (int l = 0; l < W; ++l) {
+        const int q = c + l;
+        if constexpr (NeighborList<History>::has_history)
+          history[b.k[q]].xi = {h.xi.x[l], h.xi.y[l], h.xi.z[l]};
+        b.force[q] = {pf.force.x[l], pf.force.y[l], pf.force.z[l]};
+        if constexpr (rotation) {
+          b.torque_i[q] = {pf.torque_i.x[l], pf.torque_i.y[l], pf.torque_i.z[l]};
+          b.torque_j[q] = {pf.torque_j.x[l], pf.torque_j.y[l], pf.torque_j.z[l]};
+        }
+        b.overlap[q] = in.overlap[l];
+      }
+    }
+    for (; c < nc; ++c) {
+      PairInput in;
+      fill_pair_input(b.i[c], b.j[c], b.separation[c], b.distance2[c], in);
+      History no_history{};
+      History& h = [&]() -> History& {
+        if constexpr (NeighborList<History>::has_history) return history[b.k[c]];
+        else return no_history;
+      }();
+      const PairForce pf = model_.evaluate(in, h);
+      b.force[c] = pf.force;
+      b.torque_i[c] = pf.torque_i;
+      b.torque_j[c] = pf.torque_j;
+      b.overlap[c] = in.overlap;
+    }
+  }
+
   /// Splits rows into one contiguous block per thread with equal numbers of list entries.
   void split_rows(int nthreads) {
     const auto& start = list_.pairs().row_start();
@@ -198,6 +282,7 @@ class SoftSphereEngine {
     blocks_for_build_ = list_.builds();
     foreign_.resize(static_cast<std::size_t>(nthreads));
     for (auto& f : foreign_) f.reserve(n / static_cast<std::size_t>(nthreads) + 64);
+    batch_.resize(static_cast<std::size_t>(nthreads));
   }
 
   // Newton's third law without races: thread t owns the rows of its block and the force and
@@ -222,44 +307,83 @@ class SoftSphereEngine {
       const int t = omp_get_thread_num();
       const std::size_t first = block_[t], last = block_[t + 1];
       std::vector<ForeignReaction>& foreign = foreign_[static_cast<std::size_t>(t)];
+      ContactBatch& batch = batch_[static_cast<std::size_t>(t)];
       foreign.clear();
       std::fill(f + first, f + last, Vec3{});
       if constexpr (rotation) std::fill(tq + first, tq + last, Vec3{});
       OverlapRecord w;
-      History no_history{};
 
-      for (std::size_t i = first; i < last; ++i) {
-        Vec3 fi{}, ti{};
-        for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
-          const std::size_t j = nbr[k];
-          PairInput in;
-          if (!pair_input(i, j, in)) {
-            if constexpr (NeighborList<History>::has_history)
-              if (history[k].active()) history[k].reset();  // a store only when it separates
-            continue;
-          }
-          History& h = [&]() -> History& {
-            if constexpr (NeighborList<History>::has_history) return history[k];
-            else return no_history;
-          }();
-          const PairForce pf = model_.evaluate(in, h);
-          fi += pf.force;
-          if constexpr (rotation) ti += pf.torque_i;
-          if (j < last) {
-            f[j] -= pf.force;
-            if constexpr (rotation) tq[j] += pf.torque_j;
+      // Contacts are detected over the block's list entries a SIMD pack at a time, collected
+      // into a batch, evaluated by the SIMD instantiation of the model, then scattered.
+      using simd::Pack;
+      constexpr int W = simd::width;
+      const std::uint32_t* owner = list_.pairs().owner().data();
+      const std::uint32_t* j_of = nbr.data();
+      int nc = 0;
+      auto flush = [&]() {
+        evaluate_batch(batch, nc, history);
+        for (int c = 0; c < nc; ++c) {
+          const std::size_t ci = batch.i[c], cj = batch.j[c];
+          f[ci] += batch.force[c];
+          if constexpr (rotation) tq[ci] += batch.torque_i[c];
+          if (cj < last) {
+            f[cj] -= batch.force[c];
+            if constexpr (rotation) tq[cj] += batch.torque_j[c];
           } else {
-            foreign.push_back({static_cast<std::uint32_t>(j), pf.force, pf.torque_j});
+            foreign.push_back({static_cast<std::uint32_t>(cj), batch.force[c], batch.torque_j[c]});
           }
-          ++contacts;
-          if (in.overlap > w.overlap) {  // cheap pre-check; the fraction needs a division
-            const double frac = in.overlap / (2.0 * std::min(in.radius_i, in.radius_j));
-            if (frac > w.fraction) w = {frac, in.overlap, i, j};
+          if (batch.overlap[c] > w.overlap) {  // cheap pre-check; the fraction needs a division
+            const double frac =
+                batch.overlap[c] / (2.0 * std::min(p_.radius[ci], p_.radius[cj]));
+            if (frac > w.fraction) w = {frac, batch.overlap[c], ci, cj};
           }
         }
-        f[i] += fi;
-        if constexpr (rotation) tq[i] += ti;
+        contacts += static_cast<std::size_t>(nc);
+        nc = 0;
+      };
+      auto keep = [&](std::uint32_t k, const Vec3& d, double r2) {
+        batch.i[nc] = owner[k];
+        batch.j[nc] = j_of[k];
+        batch.k[nc] = k;
+        batch.separation[nc] = d;
+        batch.distance2[nc] = r2;
+        ++nc;
+      };
+      auto separated = [&](std::uint32_t k) {
+        if constexpr (NeighborList<History>::has_history)
+          if (history[k].active()) history[k].reset();  // a store only when it separates
+      };
+      const std::uint32_t k_end = start[last];
+      std::uint32_t k = start[first];
+      for (; k + W <= k_end; k += W) {
+        if (nc > ContactBatch::size - W) flush();
+        auto gather = [&](const std::vector<double>& v, const std::uint32_t* idx) {
+          return Pack([&](auto l) { return v[idx[k + l]]; });
+        };
+        auto gather3 = [&](const std::vector<Vec3>& v, const std::uint32_t* idx) {
+          return BasicVec3<Pack>{Pack([&](auto l) { return v[idx[k + l]].x; }),
+                                 Pack([&](auto l) { return v[idx[k + l]].y; }),
+                                 Pack([&](auto l) { return v[idx[k + l]].z; })};
+        };
+        const BasicVec3<Pack> d =
+            box_.minimum_image(gather3(p_.position, owner) - gather3(p_.position, j_of));
+        const Pack r2 = norm2(d);
+        const Pack rsum = gather(p_.radius, owner) + gather(p_.radius, j_of);
+        const auto touching = r2 < rsum * rsum;
+        for (int l = 0; l < W; ++l) {
+          if (touching[l]) keep(k + l, {d.x[l], d.y[l], d.z[l]}, r2[l]);
+          else separated(k + l);
+        }
       }
+      for (; k < k_end; ++k) {
+        if (nc == ContactBatch::size) flush();
+        const Vec3 d = box_.minimum_image(p_.position[owner[k]] - p_.position[j_of[k]]);
+        const double rsum = p_.radius[owner[k]] + p_.radius[j_of[k]];
+        const double r2 = norm2(d);
+        if (r2 < rsum * rsum) keep(k, d, r2);
+        else separated(k);
+      }
+      flush();
       worst_[static_cast<std::size_t>(t)] = w;
       if (nthreads > 1) {
 #pragma omp barrier
@@ -307,6 +431,7 @@ class SoftSphereEngine {
   std::vector<std::size_t> block_;  // thread t owns rows [block_[t], block_[t+1])
   std::size_t blocks_for_build_ = 0;
   std::vector<std::vector<ForeignReaction>> foreign_;
+  std::vector<ContactBatch> batch_;
   std::vector<OverlapRecord> worst_;
   double max_displacement2_ = 0.0;
   std::size_t steps_ = 0;
