@@ -39,6 +39,7 @@ endif()
 
 add_subdirectory(core)
 add_subdirectory(contact)
+add_subdirectory(meanfield)
 add_subdirectory(apps)
 
 enable_testing()

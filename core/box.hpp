@@ -27,7 +27,7 @@ class Box {
   Vec3 minimum_image(const Vec3& d) const { return minimum_image<double>(d); }
   /// The same for a SIMD pack of separations (one pair per lane).
   template <class T>
-  BasicVec3<T> minimum_image(BasicVec3<T> d) const {
+  GRANRHEO_INLINE BasicVec3<T> minimum_image(BasicVec3<T> d) const {
     for (int k = 0; k < 3; ++k) {
       d[k] = simd::select(d[k] > half_[k], d[k] - len_[k], d[k]);
       d[k] = simd::select(d[k] < -half_[k], d[k] + len_[k], d[k]);

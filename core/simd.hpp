@@ -12,12 +12,89 @@ inline constexpr int width = static_cast<int>(Pack::size());
 
 /// Kernels on packs must be inlined: an out-of-line call passes every pack through memory.
 #define GRANRHEO_INLINE [[gnu::always_inline]] inline
+#define GRANRHEO_LAMBDA_INLINE __attribute__((always_inline))
 
 /// a where m holds, b elsewhere.
 GRANRHEO_INLINE double select(bool m, double a, double b) { return m ? a : b; }
 GRANRHEO_INLINE Pack select(const Pack::mask_type& m, const Pack& a, Pack b) {
   stdx::where(m, b) = a;
   return b;
+}
+
+}  // namespace granrheo::simd
+
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+#include <immintrin.h>
+#define GRANRHEO_AVX512 1
+#endif
+
+#include <cstdint>
+
+namespace granrheo::simd {
+
+/// Pack of base[stride * idx[l]] for the lanes l of one pack (hardware gather where present).
+GRANRHEO_INLINE Pack gather(const double* base, const std::uint32_t* idx, int stride) {
+#ifdef GRANRHEO_AVX512
+  if constexpr (width == 8) {
+    __m256i vi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(idx));
+    if (stride != 1) vi = _mm256_mullo_epi32(vi, _mm256_set1_epi32(stride));
+    return Pack(_mm512_i32gather_pd(vi, base, 8));
+  }
+#endif
+  return Pack([&](auto l) { return base[static_cast<std::size_t>(stride) * idx[l]]; });
+}
+
+/// base[stride * idx[l]] = value[l] for every lane (indices distinct).
+GRANRHEO_INLINE void scatter(double* base, const std::uint32_t* idx, int stride, const Pack& value) {
+#ifdef GRANRHEO_AVX512
+  if constexpr (width == 8) {
+    __m256i vi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(idx));
+    if (stride != 1) vi = _mm256_mullo_epi32(vi, _mm256_set1_epi32(stride));
+    _mm512_i32scatter_pd(base, vi, static_cast<__m512d>(value), 8);
+    return;
+  }
+#endif
+  for (int l = 0; l < width; ++l) base[static_cast<std::size_t>(stride) * idx[l]] = value[l];
+}
+
+/// Bit l set where a[l] < b[l].
+GRANRHEO_INLINE unsigned less_bits(const Pack& a, const Pack& b) {
+#ifdef GRANRHEO_AVX512
+  if constexpr (width == 8)
+    return _mm512_cmp_pd_mask(static_cast<__m512d>(a), static_cast<__m512d>(b), _CMP_LT_OQ);
+#endif
+  unsigned m = 0;
+  for (int l = 0; l < width; ++l) m |= static_cast<unsigned>(a[l] < b[l]) << l;
+  return m;
+}
+
+/// Appends the lanes of v selected by `bits` to out (in lane order); returns their count.
+GRANRHEO_INLINE int compress_store(double* out, unsigned bits, const Pack& v) {
+#ifdef GRANRHEO_AVX512
+  if constexpr (width == 8) {
+    _mm512_mask_compressstoreu_pd(out, static_cast<__mmask8>(bits), static_cast<__m512d>(v));
+    return __builtin_popcount(bits);
+  }
+#endif
+  int n = 0;
+  for (int l = 0; l < width; ++l)
+    if (bits >> l & 1u) out[n++] = v[l];
+  return n;
+}
+
+/// The same for 32-bit indices idx[0..width) selected by `bits`.
+GRANRHEO_INLINE int compress_store(std::uint32_t* out, unsigned bits, const std::uint32_t* idx) {
+#ifdef GRANRHEO_AVX512
+  if constexpr (width == 8) {
+    const __m256i vi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(idx));
+    _mm256_mask_compressstoreu_epi32(out, static_cast<__mmask8>(bits), vi);
+    return __builtin_popcount(bits);
+  }
+#endif
+  int n = 0;
+  for (int l = 0; l < width; ++l)
+    if (bits >> l & 1u) out[n++] = idx[l];
+  return n;
 }
 
 }  // namespace granrheo::simd

@@ -193,13 +193,17 @@ class SoftSphereEngine {
     Vec3 force, torque;
   };
 
-  /// Scratch of one thread: up to `size` contacts between detection and scatter.
-  struct ContactBatch {
-    static constexpr int size = 128;
+  /// Scratch of one thread: up to `size` contacts between detection and scatter, as
+  /// structure of arrays so that packs load and store whole.
+  struct alignas(64) ContactBatch {
+    static constexpr int size = 256;
     std::uint32_t i[size], j[size], k[size];
-    Vec3 separation[size];
-    double distance2[size], overlap[size];
-    Vec3 force[size], torque_i[size], torque_j[size];
+    double dx[size], dy[size], dz[size], distance2[size], overlap[size];
+    double fx[size], fy[size], fz[size];
+    double tix[size], tiy[size], tiz[size], tjx[size], tjy[size], tjz[size];
+    Vec3 force(int c) const { return {fx[c], fy[c], fz[c]}; }
+    Vec3 torque_i(int c) const { return {tix[c], tiy[c], tiz[c]}; }
+    Vec3 torque_j(int c) const { return {tjx[c], tjy[c], tjz[c]}; }
   };
 
   // Full packs of contacts go through the SIMD instantiation of the model (gathers in,
@@ -207,62 +211,71 @@ class SoftSphereEngine {
   void evaluate_batch(ContactBatch& b, int nc, History* history) const {
     using simd::Pack;
     constexpr int W = simd::width;
+    const auto aligned = std::experimental::element_aligned;
+    const double* v = &p_.velocity[0].x;
+    const double* w = &p_.angular_velocity[0].x;
     int c = 0;
     for (; c + W <= nc; c += W) {
-      auto gather = [&](const auto& field) { return Pack([&](auto l) { return field(c + l); }); };
-      auto gather3 = [&](const std::vector<Vec3>& v, const std::uint32_t* idx) {
-        return BasicVec3<Pack>{gather([&](int q) { return v[idx[q]].x; }),
-                               gather([&](int q) { return v[idx[q]].y; }),
-                               gather([&](int q) { return v[idx[q]].z; })};
-      };
+      const std::uint32_t* bi = b.i + c;
+      const std::uint32_t* bj = b.j + c;
       BasicPairInput<Pack> in;
-      const Pack r2 = gather([&](int q) { return b.distance2[q]; });
+      const Pack r2(b.distance2 + c, aligned);
       const Pack r = std::experimental::sqrt(r2);
       const Pack inv_r = 1.0 / r;
       in.distance = r;
-      in.normal = {gather([&](int q) { return b.separation[q].x; }) * inv_r,
-                   gather([&](int q) { return b.separation[q].y; }) * inv_r,
-                   gather([&](int q) { return b.separation[q].z; }) * inv_r};
-      in.radius_i = gather([&](int q) { return p_.radius[b.i[q]]; });
-      in.radius_j = gather([&](int q) { return p_.radius[b.j[q]]; });
+      in.normal = {Pack(b.dx + c, aligned) * inv_r, Pack(b.dy + c, aligned) * inv_r,
+                   Pack(b.dz + c, aligned) * inv_r};
+      in.radius_i = simd::gather(p_.radius.data(), bi, 1);
+      in.radius_j = simd::gather(p_.radius.data(), bj, 1);
       in.overlap = in.radius_i + in.radius_j - r;
-      in.effective_mass = 1.0 / (gather([&](int q) { return p_.inv_mass[b.i[q]]; }) +
-                                 gather([&](int q) { return p_.inv_mass[b.j[q]]; }));
-      in.relative_velocity = gather3(p_.velocity, b.i) - gather3(p_.velocity, b.j);
+      in.effective_mass = 1.0 / (simd::gather(p_.inv_mass.data(), bi, 1) +
+                                 simd::gather(p_.inv_mass.data(), bj, 1));
+      in.relative_velocity = {simd::gather(v, bi, 3) - simd::gather(v, bj, 3),
+                              simd::gather(v + 1, bi, 3) - simd::gather(v + 1, bj, 3),
+                              simd::gather(v + 2, bi, 3) - simd::gather(v + 2, bj, 3)};
       if constexpr (rotation) {
-        in.omega_i = gather3(p_.angular_velocity, b.i);
-        in.omega_j = gather3(p_.angular_velocity, b.j);
+        in.omega_i = {simd::gather(w, bi, 3), simd::gather(w + 1, bi, 3), simd::gather(w + 2, bi, 3)};
+        in.omega_j = {simd::gather(w, bj, 3), simd::gather(w + 1, bj, 3), simd::gather(w + 2, bj, 3)};
       }
       typename Model::template HistoryT<Pack> h{};
-      if constexpr (NeighborList<History>::has_history)
-        h.xi = {gather([&](int q) { return history[b.k[q]].xi.x; }),
-                gather([&](int q) { return history[b.k[q]].xi.y; }),
-                gather([&](int q) { return history[b.k[q]].xi.z; })};
-      const BasicPairForce<Pack> pf = model_.evaluate(in, h);
-      for (int l = 0; l < W; ++l) {
-        const int q = c + l;
-        if constexpr (NeighborList<History>::has_history)
-          history[b.k[q]].xi = {h.xi.x[l], h.xi.y[l], h.xi.z[l]};
-        b.force[q] = {pf.force.x[l], pf.force.y[l], pf.force.z[l]};
-        if constexpr (rotation) {
-          b.torque_i[q] = {pf.torque_i.x[l], pf.torque_i.y[l], pf.torque_i.z[l]};
-          b.torque_j[q] = {pf.torque_j.x[l], pf.torque_j.y[l], pf.torque_j.z[l]};
-        }
-        b.overlap[q] = in.overlap[l];
+      double* xi = nullptr;
+      if constexpr (NeighborList<History>::has_history) {
+        static_assert(sizeof(History) == 3 * sizeof(double));
+        xi = &history[0].xi.x;
+        h.xi = {simd::gather(xi, b.k + c, 3), simd::gather(xi + 1, b.k + c, 3),
+                simd::gather(xi + 2, b.k + c, 3)};
       }
+      const BasicPairForce<Pack> pf = model_.evaluate(in, h);
+      if constexpr (NeighborList<History>::has_history) {
+        simd::scatter(xi, b.k + c, 3, h.xi.x);
+        simd::scatter(xi + 1, b.k + c, 3, h.xi.y);
+        simd::scatter(xi + 2, b.k + c, 3, h.xi.z);
+      }
+      pf.force.x.copy_to(b.fx + c, aligned);
+      pf.force.y.copy_to(b.fy + c, aligned);
+      pf.force.z.copy_to(b.fz + c, aligned);
+      if constexpr (rotation) {
+        pf.torque_i.x.copy_to(b.tix + c, aligned);
+        pf.torque_i.y.copy_to(b.tiy + c, aligned);
+        pf.torque_i.z.copy_to(b.tiz + c, aligned);
+        pf.torque_j.x.copy_to(b.tjx + c, aligned);
+        pf.torque_j.y.copy_to(b.tjy + c, aligned);
+        pf.torque_j.z.copy_to(b.tjz + c, aligned);
+      }
+      in.overlap.copy_to(b.overlap + c, aligned);
     }
     for (; c < nc; ++c) {
       PairInput in;
-      fill_pair_input(b.i[c], b.j[c], b.separation[c], b.distance2[c], in);
+      fill_pair_input(b.i[c], b.j[c], {b.dx[c], b.dy[c], b.dz[c]}, b.distance2[c], in);
       History no_history{};
       History& h = [&]() -> History& {
         if constexpr (NeighborList<History>::has_history) return history[b.k[c]];
         else return no_history;
       }();
       const PairForce pf = model_.evaluate(in, h);
-      b.force[c] = pf.force;
-      b.torque_i[c] = pf.torque_i;
-      b.torque_j[c] = pf.torque_j;
+      b.fx[c] = pf.force.x, b.fy[c] = pf.force.y, b.fz[c] = pf.force.z;
+      b.tix[c] = pf.torque_i.x, b.tiy[c] = pf.torque_i.y, b.tiz[c] = pf.torque_i.z;
+      b.tjx[c] = pf.torque_j.x, b.tjy[c] = pf.torque_j.y, b.tjz[c] = pf.torque_j.z;
       b.overlap[c] = in.overlap;
     }
   }
@@ -324,13 +337,14 @@ class SoftSphereEngine {
         evaluate_batch(batch, nc, history);
         for (int c = 0; c < nc; ++c) {
           const std::size_t ci = batch.i[c], cj = batch.j[c];
-          f[ci] += batch.force[c];
-          if constexpr (rotation) tq[ci] += batch.torque_i[c];
+          const Vec3 fc = batch.force(c);
+          f[ci] += fc;
+          if constexpr (rotation) tq[ci] += batch.torque_i(c);
           if (cj < last) {
-            f[cj] -= batch.force[c];
-            if constexpr (rotation) tq[cj] += batch.torque_j[c];
+            f[cj] -= fc;
+            if constexpr (rotation) tq[cj] += batch.torque_j(c);
           } else {
-            foreign.push_back({static_cast<std::uint32_t>(cj), batch.force[c], batch.torque_j[c]});
+            foreign.push_back({static_cast<std::uint32_t>(cj), fc, batch.torque_j(c)});
           }
           if (batch.overlap[c] > w.overlap) {  // cheap pre-check; the fraction needs a division
             const double frac =
@@ -341,47 +355,52 @@ class SoftSphereEngine {
         contacts += static_cast<std::size_t>(nc);
         nc = 0;
       };
-      auto keep = [&](std::uint32_t k, const Vec3& d, double r2) {
-        batch.i[nc] = owner[k];
-        batch.j[nc] = j_of[k];
-        batch.k[nc] = k;
-        batch.separation[nc] = d;
-        batch.distance2[nc] = r2;
-        ++nc;
-      };
-      auto separated = [&](std::uint32_t k) {
+      auto separated = [&](std::uint32_t k) GRANRHEO_LAMBDA_INLINE {
         if constexpr (NeighborList<History>::has_history)
           if (history[k].active()) history[k].reset();  // a store only when it separates
       };
+      const double* x = &p_.position[0].x;
       const std::uint32_t k_end = start[last];
       std::uint32_t k = start[first];
+      alignas(64) std::uint32_t lane_k[W];
       for (; k + W <= k_end; k += W) {
         if (nc > ContactBatch::size - W) flush();
-        auto gather = [&](const std::vector<double>& v, const std::uint32_t* idx) {
-          return Pack([&](auto l) { return v[idx[k + l]]; });
-        };
-        auto gather3 = [&](const std::vector<Vec3>& v, const std::uint32_t* idx) {
-          return BasicVec3<Pack>{Pack([&](auto l) { return v[idx[k + l]].x; }),
-                                 Pack([&](auto l) { return v[idx[k + l]].y; }),
-                                 Pack([&](auto l) { return v[idx[k + l]].z; })};
-        };
-        const BasicVec3<Pack> d =
-            box_.minimum_image(gather3(p_.position, owner) - gather3(p_.position, j_of));
+        const std::uint32_t* oi = owner + k;
+        const std::uint32_t* oj = j_of + k;
+        const BasicVec3<Pack> d = box_.minimum_image(BasicVec3<Pack>{
+            simd::gather(x, oi, 3) - simd::gather(x, oj, 3),
+            simd::gather(x + 1, oi, 3) - simd::gather(x + 1, oj, 3),
+            simd::gather(x + 2, oi, 3) - simd::gather(x + 2, oj, 3)});
         const Pack r2 = norm2(d);
-        const Pack rsum = gather(p_.radius, owner) + gather(p_.radius, j_of);
-        const auto touching = r2 < rsum * rsum;
-        for (int l = 0; l < W; ++l) {
-          if (touching[l]) keep(k + l, {d.x[l], d.y[l], d.z[l]}, r2[l]);
-          else separated(k + l);
-        }
+        const Pack rsum = simd::gather(p_.radius.data(), oi, 1) + simd::gather(p_.radius.data(), oj, 1);
+        const unsigned touching = simd::less_bits(r2, rsum * rsum);
+        for (int l = 0; l < W; ++l) lane_k[l] = k + static_cast<std::uint32_t>(l);
+        simd::compress_store(batch.i + nc, touching, oi);
+        simd::compress_store(batch.j + nc, touching, oj);
+        simd::compress_store(batch.k + nc, touching, lane_k);
+        simd::compress_store(batch.dx + nc, touching, d.x);
+        simd::compress_store(batch.dy + nc, touching, d.y);
+        simd::compress_store(batch.dz + nc, touching, d.z);
+        nc += simd::compress_store(batch.distance2 + nc, touching, r2);
+        if constexpr (NeighborList<History>::has_history)
+          for (unsigned apart = ~touching & ((1u << W) - 1u); apart; apart &= apart - 1)
+            separated(k + static_cast<std::uint32_t>(__builtin_ctz(apart)));
       }
       for (; k < k_end; ++k) {
         if (nc == ContactBatch::size) flush();
         const Vec3 d = box_.minimum_image(p_.position[owner[k]] - p_.position[j_of[k]]);
         const double rsum = p_.radius[owner[k]] + p_.radius[j_of[k]];
         const double r2 = norm2(d);
-        if (r2 < rsum * rsum) keep(k, d, r2);
-        else separated(k);
+        if (r2 < rsum * rsum) {
+          batch.i[nc] = owner[k];
+          batch.j[nc] = j_of[k];
+          batch.k[nc] = k;
+          batch.dx[nc] = d.x, batch.dy[nc] = d.y, batch.dz[nc] = d.z;
+          batch.distance2[nc] = r2;
+          ++nc;
+        } else {
+          separated(k);
+        }
       }
       flush();
       worst_[static_cast<std::size_t>(t)] = w;

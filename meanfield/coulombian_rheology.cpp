@@ -11,12 +11,12 @@ double ExponentialLaw::operator()(double mu_p) const {
 }
 
 double CoulombianParameters::friction(double inertial_number) const {
-  require(inertial_number >= 0.0, "inertial_number", inertial_number, ">= 0");
+  if (!(inertial_number >= 0.0)) require(false, "inertial_number", inertial_number, ">= 0");
   return mu_c + (mu_inf - mu_c) * inertial_number / (inertial_scale + inertial_number);
 }
 
 double CoulombianParameters::volume_fraction(double inertial_number) const {
-  require(inertial_number >= 0.0, "inertial_number", inertial_number, ">= 0");
+  if (!(inertial_number >= 0.0)) require(false, "inertial_number", inertial_number, ">= 0");
   return phi_c - (phi_c - phi_m) * inertial_number;
 }
 
@@ -29,7 +29,7 @@ CoulombianRheology CoulombianRheology::paper() {
 }
 
 CoulombianParameters CoulombianRheology::at(double mu_p) const {
-  require(mu_p >= 0.0, "mu_p", mu_p, ">= 0");
+  if (!(mu_p >= 0.0)) require(false, "mu_p", mu_p, ">= 0");
   return {mu_c(mu_p), mu_inf(mu_p), inertial_scale, phi_c(mu_p), phi_m(mu_p)};
 }
 
