@@ -24,7 +24,9 @@ option(GRANRHEO_NATIVE "Tune for this machine's CPU (-march=native)" ON)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   add_compile_options(-O3 -fno-math-errno)
   if(GRANRHEO_NATIVE)
-    add_compile_options(-march=native)
+    # GCC 12's AVX-512 intrinsic headers (_mm512_sqrt_pd, inlined from std::experimental::simd)
+    # trip a false -Wmaybe-uninitialized on their _mm512_undefined_pd() placeholders.
+    add_compile_options(-march=native -Wno-maybe-uninitialized)
   endif()
 endif()
 

@@ -38,7 +38,7 @@ GRANRHEO_INLINE Pack gather(const double* base, const std::uint32_t* idx, int st
   if constexpr (width == 8) {
     __m256i vi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(idx));
     if (stride != 1) vi = _mm256_mullo_epi32(vi, _mm256_set1_epi32(stride));
-    return Pack(_mm512_i32gather_pd(vi, base, 8));
+    return Pack(_mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xFF, vi, base, 8));
   }
 #endif
   return Pack([&](auto l) { return base[static_cast<std::size_t>(stride) * idx[l]]; });
