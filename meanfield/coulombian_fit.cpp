@@ -1,10 +1,12 @@
 #include "meanfield/coulombian_fit.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "meanfield/number_text.hpp"
 
 namespace granrheo::meanfield {
 
@@ -28,6 +30,16 @@ std::vector<double> weights_of(const std::vector<double>& errors, const std::str
   std::vector<double> sigma(errors.size(), 1.0);
   if (any_known) sigma = errors;
   return sigma;
+}
+
+/// Throws unless `values` holds at least `needed` different numbers.
+void require_distinct(std::vector<double> values, int needed, const std::string& fit,
+                      const std::string& what) {
+  std::sort(values.begin(), values.end());
+  const auto distinct = std::unique(values.begin(), values.end()) - values.begin();
+  if (distinct < needed)
+    throw InputError("fit of " + fit + ": needs at least " + std::to_string(needed) + " different " +
+                     what + " values to constrain its parameters, got " + std::to_string(distinct));
 }
 
 double rms(const Eigen::VectorXd& r, const std::vector<double>& sigma) {
@@ -64,6 +76,9 @@ ConstantFrictionFit fit_constant_friction(double mu_p, std::span<const RheologyP
     mu_err.push_back(p.friction_error);
     phi_err.push_back(p.volume_fraction_error);
   }
+  std::vector<double> rates;
+  for (const auto& p : data) rates.push_back(p.inertial_number);
+  require_distinct(rates, options.free_inertial_scale ? 3 : 2, "the laws (Eqs. 4-5) at " + where, "I");
   const auto mu_sigma = weights_of(mu_err, "mu error at " + where);
   const auto phi_sigma = weights_of(phi_err, "phi error at " + where);
   const bool mu_known = mu_err.front() > 0.0, phi_known = phi_err.front() > 0.0;
@@ -134,7 +149,7 @@ ConstantFrictionFit fit_constant_friction(double mu_p, std::span<const RheologyP
   fit.mu_inf = mu_fit.parameters[1];
   fit.inertial_scale = free ? mu_fit.parameters[2] : Estimate{i0_fixed, 0.0};
   if (free && !(fit.inertial_scale.value > 0.0))
-    throw InputError("fit of " + friction.name + ": I0 = " + std::to_string(fit.inertial_scale.value) +
+    throw InputError("fit of " + friction.name + ": I0 = " + detail::number_text(fit.inertial_scale.value) +
                      " is not positive; the data cannot constrain I0 (hold it fixed)");
   {
     Eigen::VectorXd r;
@@ -196,10 +211,12 @@ ParameterLawFit fit_parameter_law(const std::string& name, std::span<const doubl
   std::vector<double> errors;
   for (int k = 0; k < n; ++k) {
     require(std::isfinite(mu_p[k]) && mu_p[k] >= 0.0, name + " against mu_p: mu_p", mu_p[k], ">= 0");
-    require(std::isfinite(values[k].value), name + " at mu_p = " + std::to_string(mu_p[k]),
+    require(std::isfinite(values[k].value), name + " at mu_p = " + detail::number_text(mu_p[k]),
             values[k].value, "finite");
     errors.push_back(values[k].standard_error);
   }
+  require_distinct(std::vector<double>(mu_p.begin(), mu_p.end()), form == LawForm::constant ? 1 : 3,
+                   name + " against mu_p", "mu_p");
   bool known = true;
   for (double e : errors) known = known && e > 0.0;
   std::vector<double> sigma(n, 1.0);
@@ -290,7 +307,7 @@ CoulombianRheologyFit fit_coulombian_rheology(std::span<const ConstantFrictionFi
   if (all_fixed) {
     for (const auto& e : i0)
       require(e.value == i0.front().value, "I0", e.value,
-              "the same fixed value in every run (" + std::to_string(i0.front().value) + ")");
+              "the same fixed value in every run (" + detail::number_text(i0.front().value) + ")");
     fit.inertial_scale = i0.front();
   } else {
     fit.inertial_scale = fit_parameter_law("I0", mu_p, i0, LawForm::constant).asymptote;

@@ -45,6 +45,12 @@ struct ConstantFrictionFit {
 ConstantFrictionFit fit_constant_friction(double mu_p, std::span<const RheologyPoint> data,
                                           const ConstantFrictionFitOptions& options = {});
 
+/// The steady states of the runs at one constant mu_p.
+struct RheologyRun {
+  double mu_p = 0.0;
+  std::vector<RheologyPoint> points;
+};
+
 enum class LawForm { exponential, constant };
 
 /// One parameter of Eqs. (4)-(5) as a function of mu_p.

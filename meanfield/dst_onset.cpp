@@ -4,10 +4,10 @@
 #include <boost/math/tools/minima.hpp>
 #include <cmath>
 #include <limits>
-#include <sstream>
 
 #include "core/errors.hpp"
 #include "meanfield/bracketed_root.hpp"
+#include "meanfield/number_text.hpp"
 #include "meanfield/rigid_volume_imposed.hpp"
 
 namespace granrheo::meanfield {
@@ -33,21 +33,15 @@ SteepestPoint steepest_point(const VolumeImposedModel& model, double s_min, doub
 DstOnset dst_onset(const VolumeImposedFamily& family, double phi_low, double phi_high) {
   require(phi_low > 0.0 && phi_low < 1.0, "phi_low", phi_low, "in (0, 1)");
   require(phi_high > phi_low && phi_high < 1.0, "phi_high", phi_high,
-          "in (phi_low = " + std::to_string(phi_low) + ", 1)");
+          "in (phi_low = " + detail::number_text(phi_low) + ", 1)");
   auto steepest = [&](double phi) { return steepest_point(*family(phi)).log_rate_slope; };
   const double low = steepest(phi_low), high = steepest(phi_high);
-  auto phi_text = [](double phi) {
-    std::ostringstream s;
-    s.precision(6);
-    s << phi;
-    return s.str();
-  };
   if (!(low < 0.0))
     throw InputError("DST onset: the flow curve already turns vertical at phi_low = " +
-                     phi_text(phi_low) + " (choose a lower phi_low)");
+                     detail::number_text(phi_low) + " (choose a lower phi_low)");
   if (!(high > 0.0))
     throw InputError("DST onset: the flow curve is still monotone at phi_high = " +
-                     phi_text(phi_high) + " (choose a higher phi_high, or no DST for this law)");
+                     detail::number_text(phi_high) + " (choose a higher phi_high, or no DST for this law)");
   const double phi = detail::bracketed_root(steepest, phi_low, phi_high, low, high, 40);
   const auto model = family(phi);
   const SteepestPoint at = steepest_point(*model);
@@ -72,7 +66,7 @@ DstOnset onset_with_default_bracket(const MeanFieldModel& model, const VolumeImp
     if (steepest_point(*family(low)).log_rate_slope < 0.0) return dst_onset(family, low, high);
   }
   throw InputError("DST onset: the flow curve turns vertical at every phi down to " +
-                   std::to_string(phi_floor) + "; give --phi-min");
+                   detail::number_text(phi_floor) + "; give --phi-min");
 }
 
 }  // namespace

@@ -1,26 +1,22 @@
 #include "meanfield/effective_friction.hpp"
 
 #include <algorithm>
-#include <boost/math/quadrature/gauss_kronrod.hpp>
 #include <cmath>
-#include <limits>
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "meanfield/adaptive_quadrature.hpp"
 
 namespace granrheo::meanfield {
 
 namespace {
 
-constexpr double relative_tolerance = 1e-12;  // of each adaptive Gauss-Kronrod piece
-constexpr unsigned max_depth = 40;            // bisections per piece
-constexpr double negligible_tail = 745.0;     // exp(-745) underflows to 0
+constexpr double absolute_tolerance = 1e-14;  // per segment; mu_p is O(0.1-1)
+constexpr double negligible_tail = 745.0;      // exp(-745) underflows to 0
 
 template <class F>
 double integrate(F f, double a, double b) {
-  if (!(b > a)) return 0.0;
-  return boost::math::quadrature::gauss_kronrod<double, 15>::integrate(f, a, b, max_depth,
-                                                                       relative_tolerance);
+  return detail::adaptive_gauss_kronrod(f, a, b, absolute_tolerance);
 }
 
 /// Sorted breakpoints of [a, b] made of a, b and the points of `inner` strictly inside.
@@ -32,6 +28,16 @@ std::vector<double> breakpoints(double a, double b, const std::vector<double>& i
   std::sort(points.begin(), points.end());
   points.erase(std::unique(points.begin(), points.end()), points.end());
   return points;
+}
+
+/// (1/(b - a)) integral_a^b mu_p(F) dF, split at the law's features.
+double interval_average(const FrictionFunction& law, double a, double b) {
+  if (!(b > a)) return law.mu(a);
+  const auto points = breakpoints(a, b, law.features);
+  double sum = 0.0;
+  for (std::size_t k = 0; k + 1 < points.size(); ++k)
+    sum += integrate([&](double f) { return law.mu(f); }, points[k], points[k + 1]);
+  return sum / (b - a);
 }
 
 }  // namespace
@@ -64,29 +70,34 @@ double exponential_average(const FrictionFunction& law, double mean_force) {
   return sum;
 }
 
-namespace {
-
-/// (1/(b - a)) integral_a^b mu_p(F) dF, split at the law's features.
-double interval_average(const FrictionFunction& law, double a, double b) {
-  if (!(b > a)) return law.mu(a);
-  const auto points = breakpoints(a, b, law.features);
-  double sum = 0.0;
-  for (std::size_t k = 0; k + 1 < points.size(); ++k)
-    sum += integrate([&](double f) { return law.mu(f); }, points[k], points[k + 1]);
-  return sum / (b - a);
-}
-
-}  // namespace
-
 double shape_average(const FrictionFunction& law, const ForceShape& shape, double mean_force) {
   if (shape.is_exponential()) return exponential_average(law, mean_force);
   if (!(mean_force >= 0.0)) require(false, "mean normal force F0", mean_force, ">= 0 N");
-  const auto& e = shape.edges();
-  const auto& m = shape.masses();
+  if (mean_force == 0.0) return law.mu(0.0);
+  // integral of mu_p(F0 f) p(f) df with p linear on each piece, split at the features / F0.
+  const auto& x = shape.nodes();
+  const auto& y = shape.densities();
+  std::vector<double> inner;
+  for (double f : law.features) inner.push_back(f / mean_force);
   double sum = 0.0;
-  for (std::size_t k = 0; k < m.size(); ++k)
-    if (m[k] > 0.0) sum += m[k] * interval_average(law, mean_force * e[k], mean_force * e[k + 1]);
+  for (std::size_t j = 0; j + 1 < x.size(); ++j) {
+    const double slope = (y[j + 1] - y[j]) / (x[j + 1] - x[j]);
+    auto weighted = [&](double f) { return law.mu(mean_force * f) * (y[j] + slope * (f - x[j])); };
+    const auto points = breakpoints(x[j], x[j + 1], inner);
+    for (std::size_t k = 0; k + 1 < points.size(); ++k) sum += integrate(weighted, points[k], points[k + 1]);
+  }
   return sum;
+}
+
+double histogram_average(const FrictionFunction& law, std::span<const double> edges,
+                         std::span<const double> weights) {
+  require_valid_histogram(edges, weights);
+  double total = 0.0, sum = 0.0;
+  for (std::size_t k = 0; k < weights.size(); ++k) {
+    total += weights[k];
+    if (weights[k] > 0.0) sum += weights[k] * interval_average(law, edges[k], edges[k + 1]);
+  }
+  return sum / total;
 }
 
 EffectiveFriction::EffectiveFriction(FrictionFunction law, double reference_force,

@@ -71,6 +71,10 @@ double sharp_effective_friction(double mu_low, double mu_high, double critical_f
 double exponential_average(const FrictionFunction& law, double mean_force);
 /// Mean of mu_p over a force distribution of the given shape and mean F0 [N].
 double shape_average(const FrictionFunction& law, const ForceShape& shape, double mean_force);
+/// Mean of mu_p over a histogram of forces: edges [N], weights per bin (any normalisation),
+/// uniform density within each bin (the bin masses are kept exactly).
+double histogram_average(const FrictionFunction& law, std::span<const double> edges,
+                         std::span<const double> weights);
 
 /// mu~_p(I, F*/(P d^2)): Eq. (6) with the force distribution of Eq. (7) (or a measured shape)
 /// whose mean F0 follows Eq. (8). `reference_force` [N] is the F* that makes x = F*/(P d^2)
@@ -134,8 +138,7 @@ class EffectiveFriction {
 /// Empirical mu~_p = <mu_p(Fn)> over measured contact normal forces [N] (SPEC §5).
 template <NormalForceFriction L>
 double effective_friction_of_samples(const L& law, std::span<const double> normal_forces) {
-  const ForceShape checked = ForceShape::from_samples(normal_forces, 1);  // validates
-  (void)checked;
+  require_valid_forces(normal_forces);
   double sum = 0.0;
   for (double f : normal_forces) sum += law.mu(f);
   return sum / static_cast<double>(normal_forces.size());
@@ -146,8 +149,7 @@ double effective_friction_of_samples(const L& law, std::span<const double> norma
 template <NormalForceFriction L>
 double effective_friction_of_histogram(const L& law, std::span<const double> edges,
                                        std::span<const double> weights) {
-  const ForceShape shape = ForceShape::from_histogram(edges, weights);
-  return shape_average(as_friction_function(law), shape, shape.source_mean());
+  return histogram_average(as_friction_function(law), edges, weights);
 }
 
 }  // namespace granrheo::meanfield

@@ -6,6 +6,7 @@
 
 #include "core/errors.hpp"
 #include "meanfield/bracketed_root.hpp"
+#include "meanfield/number_text.hpp"
 
 namespace granrheo::meanfield {
 
@@ -45,7 +46,7 @@ double VolumeImposedModel::log_rate_slope(double s) const {
 FlowCurve trace_flow_curve(const VolumeImposedModel& model, const FlowCurveOptions& o) {
   require(o.shear_rate_min > 0.0, "shear_rate_min", o.shear_rate_min, "> 0");
   require(o.shear_rate_max > o.shear_rate_min, "shear_rate_max", o.shear_rate_max,
-          "> shear_rate_min (" + std::to_string(o.shear_rate_min) + ")");
+          "> shear_rate_min (" + detail::number_text(o.shear_rate_min) + ")");
   require(o.points >= 2, "points", o.points, ">= 2");
   require(o.fold_resolution > 0.0 && o.fold_resolution <= 0.5, "fold_resolution",
           o.fold_resolution, "in (0, 0.5]");
@@ -59,11 +60,14 @@ FlowCurve trace_flow_curve(const VolumeImposedModel& model, const FlowCurveOptio
       if (!start && model.state(s)) start = s;
   if (!start) {
     curve.note = "no flowing state at any pressure (F*/(P d^2) from 1e-26 to 1e26): phi = " +
-                 std::to_string(curve.volume_fraction) + " is jammed at every shear rate";
+                 detail::number_text(curve.volume_fraction) + " is jammed at every shear rate";
     return curve;
   }
-  // March to low pressure (large s) until Gamma < Gamma_min, and to high pressure until
-  // Gamma > Gamma_max or the flowing states end (jamming).
+  // March to low pressure (large s) until Gamma is below the scan range, and to high pressure
+  // until it is above or the flowing states end (jamming). The scan range covers the output
+  // range and at least 1e-4 <= Gamma <= 1e4, so folds outside the output range still count.
+  const double scan_rate_min = std::min(o.shear_rate_min, 1e-4);
+  const double scan_rate_max = std::max(o.shear_rate_max, 1e4);
   double s_max = *start, s_min = *start;
   while (s_max < s_limit) {
     const auto st = model.state(s_max + 2.0);
@@ -72,7 +76,7 @@ FlowCurve trace_flow_curve(const VolumeImposedModel& model, const FlowCurveOptio
       break;
     }
     s_max += 2.0;
-    if (st->shear_rate < o.shear_rate_min) break;
+    if (st->shear_rate < scan_rate_min) break;
   }
   while (s_min > -s_limit) {
     const auto st = model.state(s_min - 2.0);
@@ -82,17 +86,24 @@ FlowCurve trace_flow_curve(const VolumeImposedModel& model, const FlowCurveOptio
       break;
     }
     s_min -= 2.0;
-    if (st->shear_rate > o.shear_rate_max) break;
+    if (st->shear_rate > scan_rate_max) break;
   }
   curve.log_force_ratio_min = s_min;
   curve.log_force_ratio_max = s_max;
 
   // Folds: sign changes of d ln Gamma/ds on a fine scan, refined by a bracketed root.
   const int scan = std::max(2, static_cast<int>(std::ceil((s_max - s_min) / o.fold_resolution)) + 1);
+  const double ds = (s_max - s_min) / (scan - 1);
   std::vector<double> s_scan(scan), slope(scan);
+  double s_out_min = s_max, s_out_max = s_min;  // s hull of the scan points in the output range
   for (int k = 0; k < scan; ++k) {
-    s_scan[k] = s_max - (s_max - s_min) * k / (scan - 1);
+    s_scan[k] = s_max - ds * k;
     slope[k] = model.log_rate_slope(s_scan[k]);
+    const auto st = model.state(s_scan[k]);
+    if (st && st->shear_rate >= o.shear_rate_min && st->shear_rate <= o.shear_rate_max) {
+      s_out_min = std::min(s_out_min, std::max(s_min, s_scan[k] - ds));
+      s_out_max = std::max(s_out_max, std::min(s_max, s_scan[k] + ds));
+    }
   }
   auto D = [&](double s) { return model.log_rate_slope(s); };
   for (int k = 0; k + 1 < scan; ++k) {
@@ -107,11 +118,13 @@ FlowCurve trace_flow_curve(const VolumeImposedModel& model, const FlowCurveOptio
     }
   }
 
-  for (int k = 0; k < o.points; ++k) {
-    const double s = s_max - (s_max - s_min) * k / (o.points - 1);
-    const auto st = model.state(s);
-    if (!st || st->shear_rate < o.shear_rate_min || st->shear_rate > o.shear_rate_max) continue;
-    curve.points.push_back(point_at(model, s, *st));
+  if (s_out_max >= s_out_min) {
+    for (int k = 0; k < o.points; ++k) {
+      const double s = s_out_max - (s_out_max - s_out_min) * k / (o.points - 1);
+      const auto st = model.state(s);
+      if (!st || st->shear_rate < o.shear_rate_min || st->shear_rate > o.shear_rate_max) continue;
+      curve.points.push_back(point_at(model, s, *st));
+    }
   }
   for (const auto& f : curve.folds)
     if (f.shear_rate >= o.shear_rate_min && f.shear_rate <= o.shear_rate_max)
@@ -126,8 +139,8 @@ FlowCurve trace_flow_curve(const VolumeImposedModel& model, const FlowCurveOptio
   }
   curve.branches = curve.points.empty() && curve.folds.empty() ? 0 : static_cast<int>(curve.folds.size()) + 1;
   if (curve.points.empty())
-    curve.note = "no flowing state with Gamma in [" + std::to_string(o.shear_rate_min) + ", " +
-                 std::to_string(o.shear_rate_max) + "]";
+    curve.note = "no flowing state with Gamma in [" + detail::number_text(o.shear_rate_min) + ", " +
+                 detail::number_text(o.shear_rate_max) + "]";
   return curve;
 }
 

@@ -44,6 +44,7 @@ struct FlowPoint : FlowState {
   int branch = 0;               ///< 0 at the low-pressure end, +1 past each fold
 };
 
+/// The folds are searched for over this Gamma range widened to at least [1e-4, 1e4].
 struct FlowCurveOptions {
   double shear_rate_min = 1e-3;   ///< [-] Gamma range of the output points
   double shear_rate_max = 10.0;   ///< [-]
@@ -54,7 +55,7 @@ struct FlowCurveOptions {
 struct FlowCurve {
   double volume_fraction = 0.0;   ///< [-] phi
   std::vector<FlowPoint> points;  ///< by increasing pressure, folds included
-  std::vector<FlowPoint> folds;   ///< the turning points, by increasing pressure
+  std::vector<FlowPoint> folds;   ///< all turning points, by increasing pressure (any Gamma)
   int branches = 0;               ///< folds + 1; 0 when nothing flows
   /// [-] P d^2/F* where the curve ends at high pressure (shear jamming: Gamma -> 0 there),
   /// if it ends.

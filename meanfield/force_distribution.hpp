@@ -16,31 +16,38 @@ struct MeanForceLaw {
   double ratio(double inertial_number) const;
 };
 
+/// Checks a histogram of normal forces: bin edges strictly increasing and >= 0, one weight
+/// >= 0 per bin, a positive total; throws InputError naming the first fault.
+void require_valid_histogram(std::span<const double> edges, std::span<const double> weights);
+
+/// Checks measured normal forces: at least one, each finite and >= 0.
+void require_valid_forces(std::span<const double> normal_forces);
+
 /// Shape of the normal-force distribution P(Fn) scaled to unit mean: P(Fn) = p(Fn/F0)/F0.
-/// Exponential (Eq. 7) or piecewise uniform from a measured histogram.
+/// Exponential (Eq. 7), or a continuous piecewise-linear density made from a measured
+/// histogram. Continuity matters: with a density that jumps at the bin edges, d mu~_p/d F0 jumps
+/// too, and the folds of the volume-imposed curves (zeros of a derivative) become spurious.
 class ForceShape {
  public:
   /// Eq. (7): p(f) = exp(-f).
   static ForceShape exponential();
-  /// A histogram of normal forces in any unit: bin edges (strictly increasing, >= 0) and one
-  /// non-negative weight per bin (counts or probability masses; normalised here). The shape is
-  /// uniform within each bin and rescaled so that its mean is 1.
+  /// A histogram of normal forces in any unit: bin edges and one weight per bin (counts or
+  /// masses; see require_valid_histogram). The density is interpolated linearly between the
+  /// bin centres (extrapolated to the outer edges, clipped at 0), then scaled to unit mass and
+  /// unit mean; a single bin stays uniform.
   static ForceShape from_histogram(std::span<const double> edges, std::span<const double> weights);
   /// Measured normal forces (any unit, >= 0) binned into `bins` equal bins on [0, max].
   static ForceShape from_samples(std::span<const double> normal_forces, int bins = 64);
 
-  bool is_exponential() const { return edges_.empty(); }
-  /// Bin edges in units of the mean force (empty for the exponential).
-  const std::vector<double>& edges() const { return edges_; }
-  /// Probability mass of each bin (sums to 1; empty for the exponential).
-  const std::vector<double>& masses() const { return masses_; }
-  /// Mean force of the histogram in its own unit (1 for the exponential).
-  double source_mean() const { return source_mean_; }
+  bool is_exponential() const { return nodes_.empty(); }
+  /// Abscissae f = Fn/F0 of the piecewise-linear density (empty for the exponential).
+  const std::vector<double>& nodes() const { return nodes_; }
+  /// p(f) at the nodes: continuous, piecewise linear, unit mass and unit mean.
+  const std::vector<double>& densities() const { return densities_; }
 
  private:
-  std::vector<double> edges_;
-  std::vector<double> masses_;
-  double source_mean_ = 1.0;
+  std::vector<double> nodes_;
+  std::vector<double> densities_;
 };
 
 }  // namespace granrheo::meanfield

@@ -62,8 +62,8 @@ LeastSquaresFit solve_least_squares(const LeastSquaresProblem& problem, Eigen::V
   for (int j = 0; j < n; ++j) {
     column[j] = jac.col(j).norm();
     if (!(column[j] > 0.0))
-      throw InputError(fit_error(problem, "parameter " + problem.parameter_names[j] +
-                                              " has no effect on these data and cannot be fitted"));
+      throw InputError(fit_error(problem, "the data cannot constrain " + problem.parameter_names[j] +
+                                              " (it has no effect on them)"));
   }
   const Eigen::MatrixXd scaled = jac * column.cwiseInverse().asDiagonal();
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(scaled, Eigen::ComputeThinV);

@@ -5,6 +5,7 @@
 
 #include "core/errors.hpp"
 #include "meanfield/bracketed_root.hpp"
+#include "meanfield/number_text.hpp"
 
 namespace granrheo::meanfield {
 
@@ -15,7 +16,7 @@ RigidVolumeImposed::RigidVolumeImposed(MeanFieldModel model, double volume_fract
   const auto& mu = model_.effective();
   const double phi_m = std::max(laws.at(mu.low_force_limit()).phi_m, laws.at(mu.high_force_limit()).phi_m);
   require(volume_fraction > phi_m, "phi", volume_fraction,
-          "> phi_m = " + std::to_string(phi_m) + " (Eq. 5 is used for inertial numbers I <= 1)");
+          "> phi_m = " + detail::number_text(phi_m) + " (Eq. 5 is used for inertial numbers I <= 1)");
   mu.require_non_decreasing("the volume-imposed inversion");
 }
 

@@ -6,6 +6,7 @@
 
 #include "core/errors.hpp"
 #include "meanfield/bracketed_root.hpp"
+#include "meanfield/number_text.hpp"
 
 namespace granrheo::meanfield {
 
@@ -24,10 +25,11 @@ double SoftParticleLaw::pressure_over_modulus(double g) const {
 double SoftParticleLaw::reduced_rate(double pressure_over_modulus) const {
   if (!(pressure_over_modulus >= 0.0)) require(false, "P/E", pressure_over_modulus, ">= 0");
   if (pressure_over_modulus == 0.0) return 0.0;
-  // h(g) = P/(E a) lies between min(g^2, b g^(1/2))/2 and min(g^2, b g^(1/2)).
+  // h(g) = P/(E a) lies between min(g^2, b g^(1/2))/2 and min(g^2, b g^(1/2)); the bracket
+  // is widened by 2 so that round-off cannot close it.
   const double h = pressure_over_modulus / a;
-  const double lo = std::max(std::sqrt(h), (h / b) * (h / b));
-  const double hi = std::max(std::sqrt(2.0 * h), (2.0 * h / b) * (2.0 * h / b));
+  const double lo = 0.5 * std::max(std::sqrt(h), (h / b) * (h / b));
+  const double hi = 2.0 * std::max(std::sqrt(2.0 * h), (2.0 * h / b) * (2.0 * h / b));
   auto f = [&](double g) { return std::log(this->pressure_over_modulus(g) / pressure_over_modulus); };
   return detail::bracketed_root(f, lo, hi, f(lo), f(hi));
 }
@@ -39,7 +41,7 @@ double reduced_shear_rate(double shear_rate, double diameter, double density,
   require(density > 0.0, "density", density, "> 0 kg/m^3");
   require(youngs_modulus > 0.0, "youngs_modulus", youngs_modulus, "> 0 Pa");
   require(phi > 0.0 && phi < phi_c, "phi", phi,
-          "in (0, phi_c = " + std::to_string(phi_c) + ") (Eq. 9 holds below phi_c)");
+          "in (0, phi_c = " + detail::number_text(phi_c) + ") (Eq. 9 holds below phi_c)");
   return std::sqrt(density) * diameter * shear_rate / (std::sqrt(youngs_modulus) * (phi_c - phi));
 }
 

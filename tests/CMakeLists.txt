@@ -10,6 +10,12 @@ function(granrheo_test_binary name)
 endfunction()
 
 granrheo_test_binary(test_core main.cpp core/test_box_and_lists.cpp core/test_engine.cpp)
-granrheo_test_binary(test_contact main.cpp contact/test_laws.cpp contact/test_collisions.cpp)
+granrheo_test_binary(test_contact main.cpp contact/test_laws.cpp contact/test_collisions.cpp
+                     contact/test_table_friction.cpp)
+granrheo_test_binary(test_meanfield main.cpp meanfield/test_coulombian_laws.cpp
+                     meanfield/test_effective_friction.cpp meanfield/test_volume_imposed.cpp
+                     meanfield/test_soft_particles.cpp meanfield/test_fit.cpp)
+target_link_libraries(test_meanfield PRIVATE granrheo::meanfield)
 
 add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bad_input.sh $<TARGET_FILE:granrheo>)
+add_test(NAME cli_meanfield_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_meanfield_bad_input.sh $<TARGET_FILE:granrheo>)

@@ -3,12 +3,14 @@
 #include <iostream>
 
 #include "apps/bench/bench_command.hpp"
+#include "apps/meanfield/meanfield_command.hpp"
 #include "core/errors.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"granrheo: rheology of dry granular materials with force-dependent friction"};
   app.require_subcommand(1);
   granrheo::apps::add_bench_command(app);
+  granrheo::apps::add_meanfield_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
