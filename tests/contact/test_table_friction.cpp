@@ -1,6 +1,8 @@
 // Tabulated friction law: monotone-cubic (Fritsch-Carlson) interpolation through the nodes,
 // no overshoot, constant beyond the ends, and rejection of malformed tables.
 #include <catch2/catch.hpp>
+
+#include "support/error_message.hpp"
 #include <cmath>
 #include <string>
 
@@ -10,18 +12,7 @@
 using namespace granrheo;
 using namespace granrheo::contact;
 
-namespace {
-
-std::string message_of(const auto& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
-}
-
-}  // namespace
+using granrheo::testing::message_of;
 
 TEST_CASE("Table friction passes through its nodes and is constant beyond the ends",
           "[contact][friction][table]") {

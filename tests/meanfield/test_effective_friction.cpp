@@ -2,6 +2,8 @@
 // quadrature, the S*^2 approach to it, any law of the contact module, and measured
 // force distributions (samples, histograms).
 #include <catch2/catch.hpp>
+
+#include "support/error_message.hpp"
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -15,18 +17,7 @@ using namespace granrheo::meanfield;
 using contact::StepFriction;
 using contact::TanhFriction;
 
-namespace {
-
-std::string message_of(const auto& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
-}
-
-}  // namespace
+using granrheo::testing::message_of;
 
 TEST_CASE("Mean force of Eq. (8) and the sharp closed form", "[meanfield][effective]") {
   const MeanForceLaw f0;

@@ -2,6 +2,8 @@
 // recovery of the paper's parameters, honest standard errors, and refusal of data that cannot
 // constrain a parameter.
 #include <catch2/catch.hpp>
+
+#include "support/error_message.hpp"
 #include <cmath>
 #include <random>
 #include <vector>
@@ -12,6 +14,8 @@
 
 using namespace granrheo;
 using namespace granrheo::meanfield;
+
+using granrheo::testing::message_of;
 
 namespace {
 
@@ -50,14 +54,6 @@ std::vector<Recovered> recovered(const CoulombianRheologyFit& f) {
           {"phi_c rate", f.phi_c.rate, 3.868},           {"phi_m", f.phi_m.asymptote, 0.454}};
 }
 
-std::string message_of(const auto& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
-}
 
 }  // namespace
 

@@ -2,6 +2,8 @@
 // fractions, round trip phi -> (I, x) -> phi on every branch, folds and stability, the DST
 // onset and the jump of rate-imposed sweeps, and the jammed curves above phi_c(mu_2).
 #include <catch2/catch.hpp>
+
+#include "support/error_message.hpp"
 #include <cmath>
 
 #include "core/errors.hpp"
@@ -11,20 +13,14 @@
 using namespace granrheo;
 using namespace granrheo::meanfield;
 
+using granrheo::testing::message_of;
+
 namespace {
 
 MeanFieldModel paper_model() {
   return {CoulombianRheology::paper(), EffectiveFriction(contact::StepFriction(0.2, 0.7, 1.0))};
 }
 
-std::string message_of(const auto& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
-}
 
 }  // namespace
 
