@@ -305,8 +305,7 @@ class SoftSphereEngine {
   void compute_forces() {
     const int nthreads = omp_get_max_threads();
     if (block_.size() != static_cast<std::size_t>(nthreads) + 1 || blocks_for_build_ != list_.builds())
-      split_rows(nthreads);
-    foreign_.resize(static_cast<std::size_t>(nthreads));
+      split_rows(nthreads);  // also sizes the per-thread foreign lists and batches
     worst_.assign(static_cast<std::size_t>(nthreads), OverlapRecord{});
     std::size_t contacts = 0;
     const auto& start = list_.pairs().row_start();
