@@ -1,0 +1,703 @@
+// Result file of one run: HDF5 layout, XDMF companion, atomic write, reader (docs/output.md).
+#include "rheometer/run_file.hpp"
+
+#include <H5Cpp.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <string_view>
+#include <system_error>
+#include <utility>
+
+#include "core/errors.hpp"
+
+namespace granrheo::rheometer {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kFormat = "granrheo-run";
+constexpr int kFormatVersion = 1;
+constexpr int kSnapshotDigits = 6;
+
+static_assert(sizeof(std::array<double, 3>) == 3 * sizeof(double),
+              "N x 3 datasets are written straight from std::array<double, 3>");
+
+// Root attributes that the layout itself uses; text and numeric attributes may not take them.
+const std::set<std::string, std::less<>> kReservedRootAttributes = {
+    "format", "format_version", "code_version", "seed", "box_lo", "box_hi"};
+
+/// A file that opens as HDF5 but does not have the layout; turned into InputError with the path.
+struct Malformed : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// ---- HDF5 helpers -------------------------------------------------------------------------
+
+H5::StrType utf8_string_type() {
+  H5::StrType t(H5::PredType::C_S1, H5T_VARIABLE);
+  t.setCset(H5T_CSET_UTF8);
+  return t;
+}
+
+template <class T>
+struct H5Types;
+template <>
+struct H5Types<double> {
+  static const H5::PredType& file() { return H5::PredType::IEEE_F64LE; }
+  static const H5::PredType& memory() { return H5::PredType::NATIVE_DOUBLE; }
+};
+template <>
+struct H5Types<std::uint32_t> {
+  static const H5::PredType& file() { return H5::PredType::STD_U32LE; }
+  static const H5::PredType& memory() { return H5::PredType::NATIVE_UINT32; }
+};
+template <>
+struct H5Types<std::uint8_t> {
+  static const H5::PredType& file() { return H5::PredType::STD_U8LE; }
+  static const H5::PredType& memory() { return H5::PredType::NATIVE_UINT8; }
+};
+
+void write_string_attribute(const H5::H5Object& object, const std::string& name,
+                            const std::string& value) {
+  const H5::StrType type = utf8_string_type();
+  H5::Attribute a = object.createAttribute(name, type, H5::DataSpace(H5S_SCALAR));
+  a.write(type, value);
+}
+
+void write_double_attribute(const H5::H5Object& object, const std::string& name, double value) {
+  H5::Attribute a =
+      object.createAttribute(name, H5::PredType::IEEE_F64LE, H5::DataSpace(H5S_SCALAR));
+  a.write(H5::PredType::NATIVE_DOUBLE, &value);
+}
+
+void write_vector3_attribute(const H5::H5Object& object, const std::string& name,
+                             const std::array<double, 3>& value) {
+  const hsize_t dims[1] = {3};
+  H5::Attribute a = object.createAttribute(name, H5::PredType::IEEE_F64LE, H5::DataSpace(1, dims));
+  a.write(H5::PredType::NATIVE_DOUBLE, value.data());
+}
+
+/// A group whose links remember their creation order (so columns come back in order).
+H5::Group create_ordered_group(const H5::H5Location& parent, const std::string& name) {
+  const hid_t gcpl = H5Pcreate(H5P_GROUP_CREATE);
+  if (gcpl < 0) throw H5::GroupIException("create_ordered_group", "H5Pcreate failed");
+  const herr_t set =
+      H5Pset_link_creation_order(gcpl, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
+  const hid_t id =
+      set < 0 ? -1 : H5Gcreate2(parent.getId(), name.c_str(), H5P_DEFAULT, gcpl, H5P_DEFAULT);
+  H5Pclose(gcpl);
+  if (id < 0) throw H5::GroupIException("create_ordered_group", "H5Gcreate2 failed for " + name);
+  H5::Group group(id);  // takes its own reference
+  H5Gclose(id);
+  return group;
+}
+
+/// rows x cols dataset (cols == 0: 1-d of length rows) from contiguous data.
+template <class T>
+H5::DataSet write_dataset(const H5::Group& group, const std::string& name, const T* data,
+                          std::size_t rows, std::size_t cols = 0) {
+  const hsize_t dims[2] = {static_cast<hsize_t>(rows), static_cast<hsize_t>(cols)};
+  const H5::DataSpace space(cols == 0 ? 1 : 2, dims);
+  H5::DataSet ds = group.createDataSet(name, H5Types<T>::file(), space);
+  if (rows > 0) ds.write(data, H5Types<T>::memory());
+  return ds;
+}
+
+template <class T>
+H5::DataSet write_column(const H5::Group& group, const std::string& name, const std::vector<T>& v,
+                         const char* unit = nullptr) {
+  H5::DataSet ds = write_dataset(group, name, v.data(), v.size());
+  if (unit != nullptr) write_string_attribute(ds, "unit", unit);
+  return ds;
+}
+
+H5::DataSet write_rows3(const H5::Group& group, const std::string& name,
+                        const std::vector<std::array<double, 3>>& v, const char* unit) {
+  H5::DataSet ds = write_dataset(group, name, v.empty() ? nullptr : v.front().data(), v.size(), 3);
+  write_string_attribute(ds, "unit", unit);
+  return ds;
+}
+
+// ---- reading helpers ----------------------------------------------------------------------
+
+std::string read_string(const H5::Attribute& a, const std::string& where) {
+  if (a.getTypeClass() != H5T_STRING) throw Malformed(where + " is not a string");
+  std::string s;
+  a.read(a.getStrType(), s);
+  return s;
+}
+
+std::string read_string_attribute(const H5::H5Object& object, const std::string& name,
+                                  const std::string& where) {
+  if (!object.attrExists(name)) throw Malformed("missing attribute " + where + "@" + name);
+  return read_string(object.openAttribute(name), where + "@" + name);
+}
+
+std::string read_optional_string_attribute(const H5::H5Object& object, const std::string& name,
+                                           const std::string& where) {
+  if (!object.attrExists(name)) return {};
+  return read_string(object.openAttribute(name), where + "@" + name);
+}
+
+/// A scalar (or one-element) numeric attribute read as T.
+template <class T>
+T read_number_attribute(const H5::H5Object& object, const std::string& name,
+                        const std::string& where, const H5::PredType& memory_type) {
+  if (!object.attrExists(name)) throw Malformed("missing attribute " + where + "@" + name);
+  H5::Attribute a = object.openAttribute(name);
+  const H5T_class_t c = a.getTypeClass();
+  if (c != H5T_FLOAT && c != H5T_INTEGER) throw Malformed(where + "@" + name + " is not a number");
+  if (a.getSpace().getSimpleExtentNpoints() != 1)
+    throw Malformed(where + "@" + name + " is not a single number");
+  T value{};
+  a.read(memory_type, &value);
+  return value;
+}
+
+std::array<double, 3> read_vector3_attribute(const H5::H5Object& object, const std::string& name,
+                                             const std::string& where) {
+  if (!object.attrExists(name)) throw Malformed("missing attribute " + where + "@" + name);
+  H5::Attribute a = object.openAttribute(name);
+  if (a.getTypeClass() != H5T_FLOAT || a.getSpace().getSimpleExtentNpoints() != 3)
+    throw Malformed(where + "@" + name + " is not 3 floating-point numbers");
+  std::array<double, 3> v{};
+  a.read(H5::PredType::NATIVE_DOUBLE, v.data());
+  return v;
+}
+
+/// Dataset `name` of `group`: 1-d (cols == 0) or rows x cols; returns the rows.
+template <class T>
+std::vector<T> read_dataset(const H5::Group& group, const std::string& name,
+                            const std::string& where, std::size_t cols = 0) {
+  const std::string full = where + "/" + name;
+  if (!group.nameExists(name)) throw Malformed("missing dataset " + full);
+  if (group.childObjType(name) != H5O_TYPE_DATASET) throw Malformed(full + " is not a dataset");
+  H5::DataSet ds = group.openDataSet(name);
+  const H5T_class_t c = ds.getTypeClass();
+  if (c != H5T_FLOAT && c != H5T_INTEGER) throw Malformed(full + " is not numeric");
+  const H5::DataSpace space = ds.getSpace();
+  const int rank = space.getSimpleExtentNdims();
+  hsize_t dims[2] = {0, 0};
+  if (cols == 0) {
+    if (rank != 1) throw Malformed(full + " is not 1-d");
+    space.getSimpleExtentDims(dims);
+  } else {
+    if (rank != 2) throw Malformed(full + " is not 2-d");
+    space.getSimpleExtentDims(dims);
+    if (dims[1] != cols)
+      throw Malformed(full + " has " + std::to_string(dims[1]) + " columns, expected " +
+                      std::to_string(cols));
+  }
+  std::vector<T> v(static_cast<std::size_t>(dims[0]) * std::max<std::size_t>(cols, 1));
+  if (!v.empty()) ds.read(v.data(), H5Types<T>::memory());
+  return v;
+}
+
+std::vector<std::array<double, 3>> read_rows3(const H5::Group& group, const std::string& name,
+                                              const std::string& where) {
+  const std::vector<double> flat = read_dataset<double>(group, name, where, 3);
+  std::vector<std::array<double, 3>> v(flat.size() / 3);
+  for (std::size_t r = 0; r < v.size(); ++r) v[r] = {flat[3 * r], flat[3 * r + 1], flat[3 * r + 2]};
+  return v;
+}
+
+H5::Group open_group(const H5::Group& parent, const std::string& name, const std::string& where) {
+  if (!parent.nameExists(name)) throw Malformed("missing group " + where + name);
+  if (parent.childObjType(name) != H5O_TYPE_GROUP) throw Malformed(where + name + " is not a group");
+  return parent.openGroup(name);
+}
+
+/// Member names in creation order where the group tracks it, else in name order.
+std::vector<std::string> member_names(const H5::Group& group) {
+  std::vector<std::string> names;
+  H5_index_t index = H5_INDEX_NAME;
+  const hid_t gcpl = H5Gget_create_plist(group.getId());
+  if (gcpl >= 0) {
+    unsigned flags = 0;
+    if (H5Pget_link_creation_order(gcpl, &flags) >= 0 && (flags & H5P_CRT_ORDER_INDEXED) != 0)
+      index = H5_INDEX_CRT_ORDER;
+    H5Pclose(gcpl);
+  }
+  hsize_t position = 0;
+  const auto collect = [](hid_t, const char* name, const H5L_info_t*, void* out) -> herr_t {
+    static_cast<std::vector<std::string>*>(out)->emplace_back(name);
+    return 0;
+  };
+  if (H5Literate(group.getId(), index, H5_ITER_INC, &position, collect, &names) < 0)
+    throw H5::GroupIException("member_names", "H5Literate failed");
+  return names;
+}
+
+/// Names of the attributes of an object (name order).
+std::vector<std::string> attribute_names(const H5::H5Object& object) {
+  std::vector<std::string> names;
+  hsize_t position = 0;
+  const auto collect = [](hid_t, const char* name, const H5A_info_t*, void* out) -> herr_t {
+    static_cast<std::vector<std::string>*>(out)->emplace_back(name);
+    return 0;
+  };
+  if (H5Aiterate2(object.getId(), H5_INDEX_NAME, H5_ITER_INC, &position, collect, &names) < 0)
+    throw H5::AttributeIException("attribute_names", "H5Aiterate2 failed");
+  return names;
+}
+
+// ---- layout -------------------------------------------------------------------------------
+
+std::string snapshot_name(std::size_t k) {
+  std::string digits = std::to_string(k);
+  if (digits.size() < static_cast<std::size_t>(kSnapshotDigits))
+    digits.insert(0, kSnapshotDigits - digits.size(), '0');
+  return digits;
+}
+
+/// Rejects records that the layout cannot hold, before any file is created.
+void validate(const std::string& path, const RunRecord& r) {
+  const auto fail = [&](const std::string& what) {
+    throw InputError("cannot write run file '" + path + "': " + what);
+  };
+  const auto check_link_name = [&](const std::string& kind, const std::string& name) {
+    if (name.empty() || name == "." || name.find('/') != std::string::npos)
+      fail(kind + " name '" + name + "' is not allowed (must be non-empty, without '/')");
+  };
+  const TimeSeries& s = r.series;
+  if (s.units.size() != s.names.size() || s.columns.size() != s.names.size())
+    fail("series has " + std::to_string(s.names.size()) + " names, " +
+         std::to_string(s.units.size()) + " units and " + std::to_string(s.columns.size()) +
+         " columns");
+  std::set<std::string> seen;
+  for (std::size_t c = 0; c < s.names.size(); ++c) {
+    check_link_name("series column", s.names[c]);
+    if (!seen.insert(s.names[c]).second) fail("series column '" + s.names[c] + "' appears twice");
+    if (s.columns[c].size() != s.columns.front().size())
+      fail("series column '" + s.names[c] + "' has " + std::to_string(s.columns[c].size()) +
+           " rows, column '" + s.names.front() + "' has " +
+           std::to_string(s.columns.front().size()));
+  }
+  const Profile& p = r.profile;
+  for (const auto* v : {&p.velocity_x, &p.velocity_x_error, &p.volume_fraction,
+                        &p.volume_fraction_error})
+    if (v->size() != p.z.size())
+      fail("profile arrays differ in length (z has " + std::to_string(p.z.size()) + " bins)");
+  seen.clear();
+  for (const SteadyValue& v : r.results) {
+    check_link_name("result", v.name);
+    if (!seen.insert(v.name).second) fail("result '" + v.name + "' appears twice");
+  }
+  for (std::size_t k = 0; k < r.snapshots.size(); ++k) {
+    const Snapshot& sn = r.snapshots[k];
+    const std::size_t n = sn.position.size();
+    if (sn.velocity.size() != n || sn.radius.size() != n || sn.id.size() != n ||
+        sn.body.size() != n)
+      fail("snapshot " + std::to_string(k) + " has arrays of different lengths (" +
+           std::to_string(n) + " positions)");
+    if (!sn.has_contacts && !sn.contacts.empty())
+      fail("snapshot " + std::to_string(k) + " has contacts but has_contacts is false");
+  }
+  for (const auto& [name, value] : r.text_attributes) {
+    (void)value;
+    if (name.empty()) fail("an attribute name is empty");
+    if (kReservedRootAttributes.count(name) != 0)
+      fail("attribute name '" + name + "' is reserved by the file layout");
+    if (r.numeric_attributes.count(name) != 0)
+      fail("attribute '" + name + "' is both a text and a numeric attribute");
+  }
+  for (const auto& [name, value] : r.numeric_attributes) {
+    (void)value;
+    if (name.empty()) fail("an attribute name is empty");
+    if (kReservedRootAttributes.count(name) != 0)
+      fail("attribute name '" + name + "' is reserved by the file layout");
+  }
+}
+
+void write_snapshot(const H5::Group& snapshots, const std::string& name, const Snapshot& s) {
+  H5::Group g = snapshots.createGroup(name);
+  write_double_attribute(g, "time", s.time);
+  write_double_attribute(g, "strain", s.strain);
+  write_rows3(g, "position", s.position, "m");
+  write_rows3(g, "velocity", s.velocity, "m/s");
+  write_column(g, "radius", s.radius, "m");
+  write_column(g, "id", s.id);
+  write_column(g, "body", s.body);
+  if (!s.has_contacts) return;
+  H5::Group c = g.createGroup("contacts");
+  const std::size_t m = s.contacts.size();
+  std::vector<std::uint32_t> i(m), j(m);
+  std::vector<double> fn(m), ft(m), mu(m);
+  std::vector<std::uint8_t> sliding(m);
+  std::vector<std::array<double, 3>> branch(m), force(m);
+  for (std::size_t k = 0; k < m; ++k) {
+    const ContactRow& row = s.contacts[k];
+    i[k] = row.i;
+    j[k] = row.j;
+    fn[k] = row.normal_force;
+    ft[k] = row.tangential_force;
+    sliding[k] = row.sliding;
+    mu[k] = row.friction_coefficient;
+    branch[k] = row.branch;
+    force[k] = row.force;
+  }
+  write_column(c, "i", i);
+  write_column(c, "j", j);
+  write_column(c, "normal_force", fn, "N");
+  write_column(c, "tangential_force", ft, "N");
+  write_column(c, "sliding", sliding);
+  write_column(c, "friction_coefficient", mu, "-");
+  write_rows3(c, "branch", branch, "m");
+  write_rows3(c, "force", force, "N");
+}
+
+void write_hdf5(const std::string& file_name, const RunRecord& r) {
+  H5::H5File file(file_name, H5F_ACC_TRUNC);
+  {
+    write_string_attribute(file, "format", kFormat);
+    {
+      H5::Attribute a =
+          file.createAttribute("format_version", H5::PredType::STD_I32LE, H5::DataSpace(H5S_SCALAR));
+      const int version = kFormatVersion;
+      a.write(H5::PredType::NATIVE_INT, &version);
+    }
+    write_string_attribute(file, "code_version", r.code_version);
+    {
+      H5::Attribute a =
+          file.createAttribute("seed", H5::PredType::STD_U64LE, H5::DataSpace(H5S_SCALAR));
+      const std::uint64_t seed = r.seed;
+      a.write(H5::PredType::NATIVE_UINT64, &seed);
+    }
+    write_vector3_attribute(file, "box_lo", r.box_lo);
+    write_vector3_attribute(file, "box_hi", r.box_hi);
+    for (const auto& [name, value] : r.text_attributes) write_string_attribute(file, name, value);
+    for (const auto& [name, value] : r.numeric_attributes) write_double_attribute(file, name, value);
+
+    {
+      const H5::StrType type = utf8_string_type();
+      H5::DataSet scene = file.createDataSet("scene", type, H5::DataSpace(H5S_SCALAR));
+      scene.write(r.scene_toml, type);
+    }
+    {
+      H5::Group series = create_ordered_group(file, "series");
+      for (std::size_t c = 0; c < r.series.names.size(); ++c)
+        write_column(series, r.series.names[c], r.series.columns[c], r.series.units[c].c_str());
+    }
+    {
+      H5::Group profile = create_ordered_group(file, "profile");
+      const Profile& p = r.profile;
+      write_column(profile, "z", p.z, "m");
+      write_column(profile, "velocity_x", p.velocity_x, "m/s");
+      write_column(profile, "velocity_x_error", p.velocity_x_error, "m/s");
+      write_column(profile, "volume_fraction", p.volume_fraction, "-");
+      write_column(profile, "volume_fraction_error", p.volume_fraction_error, "-");
+    }
+    {
+      H5::Group results = create_ordered_group(file, "results");
+      for (const SteadyValue& v : r.results) {
+        const std::vector<double> pair = {v.mean, v.error};
+        H5::DataSet ds = write_column(results, v.name, pair, v.unit.c_str());
+        write_double_attribute(ds, "mean", v.mean);
+        write_double_attribute(ds, "error", v.error);
+      }
+    }
+    {
+      H5::Group snapshots = create_ordered_group(file, "snapshots");
+      for (std::size_t k = 0; k < r.snapshots.size(); ++k)
+        write_snapshot(snapshots, snapshot_name(k), r.snapshots[k]);
+    }
+  }
+  file.close();
+}
+
+// ---- XDMF ---------------------------------------------------------------------------------
+
+std::string xml_escape(std::string_view s) {
+  std::string out;
+  for (const char ch : s) {
+    switch (ch) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&apos;"; break;
+      default: out += ch;
+    }
+  }
+  return out;
+}
+
+std::string exact(double x) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.17g", x);
+  return buffer;
+}
+
+void write_xdmf(const std::string& file_name, const std::string& h5_basename, const RunRecord& r) {
+  std::ofstream out(file_name, std::ios::trunc);
+  if (!out) throw std::system_error(errno, std::generic_category(), "cannot create " + file_name);
+  const std::string h5 = xml_escape(h5_basename);
+  out << "<?xml version=\"1.0\" ?>\n"
+      << "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
+      << "<Xdmf Version=\"3.0\">\n"
+      << "  <Domain>\n"
+      << "    <Grid Name=\"grains\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  for (std::size_t k = 0; k < r.snapshots.size(); ++k) {
+    const Snapshot& s = r.snapshots[k];
+    const std::string n = std::to_string(s.position.size());
+    const std::string where = h5 + ":/snapshots/" + snapshot_name(k) + "/";
+    const auto item = [&](const std::string& dims, const char* type, int precision,
+                          const char* dataset) {
+      out << "          <DataItem Dimensions=\"" << dims << "\" NumberType=\"" << type
+          << "\" Precision=\"" << precision << "\" Format=\"HDF\">" << where << dataset
+          << "</DataItem>\n";
+    };
+    out << "      <Grid Name=\"snapshot_" << snapshot_name(k) << "\" GridType=\"Uniform\">\n"
+        << "        <Time Value=\"" << exact(s.time) << "\"/>\n"
+        << "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n
+        << "\" NodesPerElement=\"1\"/>\n"
+        << "        <Geometry GeometryType=\"XYZ\">\n";
+    item(n + " 3", "Float", 8, "position");
+    out << "        </Geometry>\n"
+        << "        <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\">\n";
+    item(n, "Float", 8, "radius");
+    out << "        </Attribute>\n"
+        << "        <Attribute Name=\"id\" AttributeType=\"Scalar\" Center=\"Node\">\n";
+    item(n, "UInt", 4, "id");
+    out << "        </Attribute>\n"
+        << "        <Attribute Name=\"body\" AttributeType=\"Scalar\" Center=\"Node\">\n";
+    item(n, "UChar", 1, "body");
+    out << "        </Attribute>\n"
+        << "        <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">\n";
+    item(n + " 3", "Float", 8, "velocity");
+    out << "        </Attribute>\n"
+        << "      </Grid>\n";
+  }
+  out << "    </Grid>\n"
+      << "  </Domain>\n"
+      << "</Xdmf>\n";
+  out.close();
+  if (!out) throw std::system_error(EIO, std::generic_category(), "cannot write " + file_name);
+}
+
+fs::path xdmf_path_for(const fs::path& h5_path) {
+  fs::path x = h5_path;
+  x.replace_extension(".xdmf");
+  return x;
+}
+
+std::string h5_message(const H5::Exception& e) {
+  std::string m = e.getFuncName();
+  const std::string detail = e.getDetailMsg();
+  if (!detail.empty()) m += (m.empty() ? "" : ": ") + detail;
+  return m.empty() ? "HDF5 error" : m;
+}
+
+// ---- reading ------------------------------------------------------------------------------
+
+Snapshot read_snapshot(const H5::Group& snapshots, const std::string& name) {
+  const std::string where = "/snapshots/" + name;
+  const H5::Group g = open_group(snapshots, name, "/snapshots/");
+  Snapshot s;
+  s.time = read_number_attribute<double>(g, "time", where, H5::PredType::NATIVE_DOUBLE);
+  s.strain = read_number_attribute<double>(g, "strain", where, H5::PredType::NATIVE_DOUBLE);
+  s.position = read_rows3(g, "position", where);
+  s.velocity = read_rows3(g, "velocity", where);
+  s.radius = read_dataset<double>(g, "radius", where);
+  s.id = read_dataset<std::uint32_t>(g, "id", where);
+  s.body = read_dataset<std::uint8_t>(g, "body", where);
+  const std::size_t n = s.position.size();
+  if (s.velocity.size() != n || s.radius.size() != n || s.id.size() != n || s.body.size() != n)
+    throw Malformed(where + " has datasets of different lengths");
+  s.has_contacts = g.nameExists("contacts");
+  if (!s.has_contacts) return s;
+  const std::string cw = where + "/contacts";
+  const H5::Group c = open_group(g, "contacts", where + "/");
+  const auto i = read_dataset<std::uint32_t>(c, "i", cw);
+  const auto j = read_dataset<std::uint32_t>(c, "j", cw);
+  const auto fn = read_dataset<double>(c, "normal_force", cw);
+  const auto ft = read_dataset<double>(c, "tangential_force", cw);
+  const auto sliding = read_dataset<std::uint8_t>(c, "sliding", cw);
+  const auto mu = read_dataset<double>(c, "friction_coefficient", cw);
+  const auto branch = read_rows3(c, "branch", cw);
+  const auto force = read_rows3(c, "force", cw);
+  const std::size_t m = i.size();
+  if (j.size() != m || fn.size() != m || ft.size() != m || sliding.size() != m ||
+      mu.size() != m || branch.size() != m || force.size() != m)
+    throw Malformed(cw + " has datasets of different lengths");
+  s.contacts.resize(m);
+  for (std::size_t k = 0; k < m; ++k)
+    s.contacts[k] = ContactRow{.i = i[k],
+                               .j = j[k],
+                               .normal_force = fn[k],
+                               .tangential_force = ft[k],
+                               .sliding = sliding[k],
+                               .friction_coefficient = mu[k],
+                               .branch = branch[k],
+                               .force = force[k]};
+  return s;
+}
+
+RunRecord read_layout(const H5::H5File& file) {
+  RunRecord r;
+  r.code_version = read_string_attribute(file, "code_version", "/");
+  r.seed = read_number_attribute<std::uint64_t>(file, "seed", "/", H5::PredType::NATIVE_UINT64);
+  r.box_lo = read_vector3_attribute(file, "box_lo", "/");
+  r.box_hi = read_vector3_attribute(file, "box_hi", "/");
+  for (const std::string& name : attribute_names(file)) {
+    if (kReservedRootAttributes.count(name) != 0) continue;
+    H5::Attribute a = file.openAttribute(name);
+    const H5T_class_t c = a.getTypeClass();
+    if (c == H5T_STRING) {
+      r.text_attributes[name] = read_string(a, "/@" + name);
+    } else if ((c == H5T_FLOAT || c == H5T_INTEGER) && a.getSpace().getSimpleExtentNpoints() == 1) {
+      double v = 0.0;
+      a.read(H5::PredType::NATIVE_DOUBLE, &v);
+      r.numeric_attributes[name] = v;
+    }
+  }
+
+  if (!file.nameExists("scene") || file.childObjType("scene") != H5O_TYPE_DATASET)
+    throw Malformed("missing dataset /scene");
+  {
+    const H5::DataSet scene = file.openDataSet("scene");
+    if (scene.getTypeClass() != H5T_STRING) throw Malformed("/scene is not a string");
+    if (scene.getSpace().getSimpleExtentNpoints() != 1) throw Malformed("/scene is not scalar");
+    scene.read(r.scene_toml, scene.getStrType());
+  }
+
+  {
+    const H5::Group series = open_group(file, "series", "/");
+    for (const std::string& name : member_names(series)) {
+      r.series.columns.push_back(read_dataset<double>(series, name, "/series"));
+      r.series.names.push_back(name);
+      r.series.units.push_back(
+          read_optional_string_attribute(series.openDataSet(name), "unit", "/series/" + name));
+    }
+  }
+  {
+    const H5::Group profile = open_group(file, "profile", "/");
+    Profile& p = r.profile;
+    p.z = read_dataset<double>(profile, "z", "/profile");
+    p.velocity_x = read_dataset<double>(profile, "velocity_x", "/profile");
+    p.velocity_x_error = read_dataset<double>(profile, "velocity_x_error", "/profile");
+    p.volume_fraction = read_dataset<double>(profile, "volume_fraction", "/profile");
+    p.volume_fraction_error = read_dataset<double>(profile, "volume_fraction_error", "/profile");
+  }
+  {
+    const H5::Group results = open_group(file, "results", "/");
+    for (const std::string& name : member_names(results)) {
+      const std::string where = "/results/" + name;
+      if (results.childObjType(name) != H5O_TYPE_DATASET) throw Malformed(where + " is not a dataset");
+      const H5::DataSet ds = results.openDataSet(name);
+      SteadyValue v;
+      v.name = name;
+      v.mean = read_number_attribute<double>(ds, "mean", where, H5::PredType::NATIVE_DOUBLE);
+      v.error = read_number_attribute<double>(ds, "error", where, H5::PredType::NATIVE_DOUBLE);
+      v.unit = read_optional_string_attribute(ds, "unit", where);
+      r.results.push_back(std::move(v));
+    }
+  }
+  {
+    const H5::Group snapshots = open_group(file, "snapshots", "/");
+    std::vector<std::pair<unsigned long long, std::string>> order;
+    for (const std::string& name : member_names(snapshots)) {
+      if (name.empty() || name.size() > 18 ||
+          !std::all_of(name.begin(), name.end(), [](char ch) { return ch >= '0' && ch <= '9'; }))
+        throw Malformed("/snapshots/" + name + " is not a snapshot number");
+      order.emplace_back(std::stoull(name), name);
+    }
+    std::sort(order.begin(), order.end());
+    for (const auto& [k, name] : order) {
+      (void)k;
+      r.snapshots.push_back(read_snapshot(snapshots, name));
+    }
+  }
+  return r;
+}
+
+}  // namespace
+
+void write_run_file(const std::string& path, const RunRecord& record) {
+  H5::Exception::dontPrint();
+  if (path.empty()) throw InputError("cannot write run file: the path is empty");
+  validate(path, record);
+  const fs::path h5_path(path);
+  const fs::path xdmf_path = xdmf_path_for(h5_path);
+  if (xdmf_path == h5_path)
+    throw InputError("cannot write run file '" + path + "': the name must not end in .xdmf");
+  const fs::path parent = h5_path.parent_path();
+  std::error_code ec;
+  if (!parent.empty() && !fs::is_directory(parent, ec))
+    throw InputError("cannot write run file '" + path + "': directory '" + parent.string() +
+                     "' does not exist");
+
+  const std::string h5_tmp = path + ".tmp";
+  const std::string xdmf_tmp = xdmf_path.string() + ".tmp";
+  const bool with_xdmf = !record.snapshots.empty();
+  const auto remove_temporaries = [&] {
+    std::error_code ignored;
+    fs::remove(h5_tmp, ignored);
+    fs::remove(xdmf_tmp, ignored);
+  };
+  try {
+    write_hdf5(h5_tmp, record);
+    if (with_xdmf) write_xdmf(xdmf_tmp, h5_path.filename().string(), record);
+    fs::rename(h5_tmp, h5_path);
+    if (with_xdmf) {
+      fs::rename(xdmf_tmp, xdmf_path);
+    } else {
+      // An XDMF file left by an earlier run would point at snapshots this file lacks.
+      std::error_code ignored;
+      fs::remove(xdmf_path, ignored);
+    }
+  } catch (const H5::Exception& e) {
+    remove_temporaries();
+    throw InputError("cannot write run file '" + path + "': " + h5_message(e));
+  } catch (const std::system_error& e) {
+    remove_temporaries();
+    throw InputError("cannot write run file '" + path + "': " + e.what());
+  } catch (...) {
+    remove_temporaries();
+    throw;
+  }
+}
+
+RunRecord read_run_file(const std::string& path) {
+  H5::Exception::dontPrint();
+  const std::string prefix = "cannot read run file '" + path + "': ";
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError(prefix + "no such file");
+  if (fs::is_directory(path, ec)) throw InputError(prefix + "it is a directory");
+  const htri_t is_hdf5 = H5Fis_hdf5(path.c_str());
+  if (is_hdf5 < 0) throw InputError(prefix + "it cannot be opened (check its permissions)");
+  if (is_hdf5 == 0) throw InputError(prefix + "not an HDF5 file, so not a granrheo run file");
+  try {
+    const H5::H5File file(path, H5F_ACC_RDONLY);
+    std::string format;
+    if (file.attrExists("format")) {
+      const H5::Attribute a = file.openAttribute("format");
+      if (a.getTypeClass() == H5T_STRING) a.read(a.getStrType(), format);
+    }
+    if (format != kFormat)
+      throw InputError(prefix + "not a granrheo run file (root attribute format is " +
+                       (file.attrExists("format") ? "'" + format + "'" : "missing") +
+                       ", expected '" + kFormat + "')");
+    const int version =
+        read_number_attribute<int>(file, "format_version", "/", H5::PredType::NATIVE_INT);
+    if (version != kFormatVersion)
+      throw InputError(prefix + "format_version " + std::to_string(version) +
+                       " is not supported (this build reads version " +
+                       std::to_string(kFormatVersion) + ")");
+    return read_layout(file);
+  } catch (const H5::Exception& e) {
+    throw InputError(prefix + h5_message(e));
+  } catch (const Malformed& e) {
+    throw InputError(prefix + "malformed granrheo run file: " + e.what());
+  }
+}
+
+}  // namespace granrheo::rheometer
