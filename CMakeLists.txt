@@ -42,6 +42,7 @@ endif()
 add_subdirectory(core)
 add_subdirectory(contact)
 add_subdirectory(meanfield)
+add_subdirectory(rheometer)
 add_subdirectory(apps)
 
 enable_testing()

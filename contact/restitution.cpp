@@ -81,3 +81,21 @@ double damping_factor_closed_form(double e) {
 }
 
 }  // namespace granrheo::contact
+
+namespace granrheo::contact {
+
+double lammps_tsuji_restitution_input(double restitution) {
+  const double alpha = damping_factor_from_restitution(restitution);
+  auto marshall = [](double e) {
+    return 1.2728 + e * (-4.2783 + e * (11.087 + e * (-22.348 + e * (27.467 + e * (-18.022 + e * 4.8218)))));
+  };
+  // The polynomial falls monotonically from 1.2728 at 0 to ~0 at 1: bisect.
+  double lo = 0.0, hi = 1.0;
+  for (int k = 0; k < 60; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (marshall(mid) > alpha ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+}  // namespace granrheo::contact

@@ -16,3 +16,13 @@ double damping_factor_closed_form(double restitution);
 double restitution_from_damping_factor(double alpha);
 
 }  // namespace granrheo::contact
+
+namespace granrheo::contact {
+
+/// The input e_in that LAMMPS' `damping tsuji` (version 29 Sep 2021, Debian 12) needs to give
+/// the true restitution e: LAMMPS takes alpha = Marshall's polynomial of e_in
+/// (1.2728 - 4.2783 e_in + ... + 4.8218 e_in^6), so e_in solves poly(e_in) = alpha(e).
+/// Matches the two-grain LAMMPS calibration (apps/bench/lammps/calibrate_restitution.sh).
+double lammps_tsuji_restitution_input(double restitution);
+
+}  // namespace granrheo::contact

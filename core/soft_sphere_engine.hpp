@@ -39,6 +39,14 @@ struct EngineOptions {
   double max_step_fraction = 1.0;
 };
 
+/// One contact as evaluated in the force loop: force on grain i from grain j and the branch
+/// vector x_i - x_j (minimum image), for stress tensors and contact snapshots.
+struct ContactForce {
+  std::uint32_t i = 0, j = 0;  ///< particle indices at the time of the evaluation
+  Vec3 branch;                 ///< [m]
+  Vec3 force;                  ///< [N] total (normal + tangential) force on i
+};
+
 struct StepStats {
   std::size_t contacts = 0;  ///< overlapping pairs at the last force evaluation
   double max_overlap_fraction = 0.0;  ///< max delta / min(d_i, d_j) at the last evaluation
@@ -87,10 +95,17 @@ class SoftSphereEngine {
   std::size_t bytes() const {
     std::size_t b = list_.bytes() + block_.capacity() * sizeof(std::size_t);
     for (const auto& f : foreign_) b += f.capacity() * sizeof(ForeignReaction);
+    for (const auto& r : recorded_) b += r.capacity() * sizeof(ContactForce);
     b += batch_.size() * sizeof(ContactBatch);
     return b;
   }
   const StepStats& stats() const { return stats_; }
+
+  /// The next force evaluation also records every contact (costs one store per contact,
+  /// only on that evaluation); read them with recorded_contacts().
+  void record_contacts_at_next_evaluation() { record_next_ = true; }
+  /// Contacts of the last recording evaluation, one list per thread (empty if none).
+  const std::vector<std::vector<ContactForce>>& recorded_contacts() const { return recorded_; }
   /// Forces a list rebuild (optionally with re-sort) and a fresh force evaluation.
   void rebuild(bool resort) {
     list_.rebuild(p_, box_, resort);
@@ -307,6 +322,9 @@ class SoftSphereEngine {
     if (block_.size() != static_cast<std::size_t>(nthreads) + 1 || blocks_for_build_ != list_.builds())
       split_rows(nthreads);  // also sizes the per-thread foreign lists and batches
     worst_.assign(static_cast<std::size_t>(nthreads), OverlapRecord{});
+    const bool record = record_next_;
+    record_next_ = false;
+    if (record) recorded_.resize(static_cast<std::size_t>(nthreads));
     std::size_t contacts = 0;
     const auto& start = list_.pairs().row_start();
     const auto& nbr = list_.pairs().neighbour();
@@ -320,6 +338,8 @@ class SoftSphereEngine {
       const std::size_t first = block_[t], last = block_[t + 1];
       std::vector<ForeignReaction>& foreign = foreign_[static_cast<std::size_t>(t)];
       ContactBatch& batch = batch_[static_cast<std::size_t>(t)];
+      std::vector<ContactForce>* recorded = record ? &recorded_[static_cast<std::size_t>(t)] : nullptr;
+      if (recorded) recorded->clear();
       foreign.clear();
       std::fill(f + first, f + last, Vec3{});
       if constexpr (rotation) std::fill(tq + first, tq + last, Vec3{});
@@ -334,6 +354,10 @@ class SoftSphereEngine {
       int nc = 0;
       auto flush = [&]() {
         evaluate_batch(batch, nc, history);
+        if (recorded)
+          for (int c = 0; c < nc; ++c)
+            recorded->push_back({batch.i[c], batch.j[c], {batch.dx[c], batch.dy[c], batch.dz[c]},
+                                 batch.force(c)});
         for (int c = 0; c < nc; ++c) {
           const std::size_t ci = batch.i[c], cj = batch.j[c];
           const Vec3 fc = batch.force(c);
@@ -451,6 +475,8 @@ class SoftSphereEngine {
   std::vector<std::vector<ForeignReaction>> foreign_;
   std::vector<ContactBatch> batch_;
   std::vector<OverlapRecord> worst_;
+  bool record_next_ = false;
+  std::vector<std::vector<ContactForce>> recorded_;
   double max_displacement2_ = 0.0;
   std::size_t steps_ = 0;
   StepStats stats_;

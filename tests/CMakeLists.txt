@@ -19,3 +19,11 @@ target_link_libraries(test_meanfield PRIVATE granrheo::meanfield)
 
 add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bad_input.sh $<TARGET_FILE:granrheo>)
 add_test(NAME cli_meanfield_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_meanfield_bad_input.sh $<TARGET_FILE:granrheo>)
+
+granrheo_test_binary(test_rheometer_io main.cpp rheometer/test_scene.cpp rheometer/test_run_file.cpp)
+target_link_libraries(test_rheometer_io PRIVATE granrheo::rheometer_io)
+
+granrheo_test_binary(test_rheometer main.cpp rheometer/test_building_blocks.cpp
+                     rheometer/test_shear_cell.cpp)
+target_link_libraries(test_rheometer PRIVATE granrheo::rheometer granrheo::meanfield)
+add_test(NAME cli_scene_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_scene_bad_input.sh $<TARGET_FILE:granrheo>)

@@ -4,6 +4,8 @@
 
 #include "apps/bench/bench_command.hpp"
 #include "apps/meanfield/meanfield_command.hpp"
+#include "apps/run/export_lammps.hpp"
+#include "apps/run/run_command.hpp"
 #include "core/errors.hpp"
 
 int main(int argc, char** argv) {
@@ -11,6 +13,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   granrheo::apps::add_bench_command(app);
   granrheo::apps::add_meanfield_command(app);
+  granrheo::apps::add_run_command(app);
+  granrheo::apps::add_export_lammps_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

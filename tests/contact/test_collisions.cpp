@@ -101,3 +101,10 @@ TEST_CASE("Sticking oblique collision conserves angular momentum and reverses sp
   // Large mu: the tangential spring stores and returns energy, so the grains leave spinning.
   CHECK(std::abs(r.final_state.angular_velocity[0].z) > 0.0);
 }
+
+TEST_CASE("LAMMPS tsuji input reproduces the two-grain calibration", "[contact]") {
+  // Bisected with two-grain LAMMPS runs (apps/bench/lammps/calibrate_restitution.sh).
+  CHECK(granrheo::contact::lammps_tsuji_restitution_input(0.2) == Approx(0.07036).margin(2e-4));
+  CHECK(granrheo::contact::lammps_tsuji_restitution_input(0.5) == Approx(0.3667).margin(2e-3));
+  CHECK(granrheo::contact::lammps_tsuji_restitution_input(0.9) == Approx(0.8621).margin(2e-3));
+}

@@ -111,7 +111,7 @@ TEST_CASE("an empty scene is the quick defaults", "[scene]") {
   CHECK(s.servo.mass_ratio == 1.0);
   CHECK(s.servo.damping_ratio == 0.0);
   CHECK(s.servo.layer_stiffness);
-  CHECK(s.servo.relative_tolerance == 1e-8);
+  CHECK(s.servo.relative_tolerance == 1e-6);
   CHECK(s.time.dt_fraction == 0.1);
   CHECK(s.time.time_step == 0.0);
   CHECK(s.time.skin_d == 0.1);

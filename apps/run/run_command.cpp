@@ -1,0 +1,94 @@
+#include "apps/run/run_command.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "core/errors.hpp"
+#include "rheometer/run_file.hpp"
+#include "rheometer/scene.hpp"
+#include "rheometer/shear_run.hpp"
+
+namespace granrheo::apps {
+
+namespace {
+
+struct RunOptions {
+  std::string scene;
+  std::vector<std::string> overrides;
+  bool quiet = false;
+};
+
+std::string clock_text(double seconds) {
+  std::ostringstream s;
+  const long t = std::lround(seconds);
+  s << t / 3600 << ':' << std::setw(2) << std::setfill('0') << (t / 60) % 60 << ':' << std::setw(2)
+    << t % 60;
+  return s.str();
+}
+
+void print_progress(const rheometer::RunProgress& p) {
+  std::ostringstream line;
+  line << std::fixed;
+  if (p.stage == "compression") {
+    line << "[compression] " << clock_text(p.wall_seconds) << "  P_top = " << std::setprecision(1)
+         << p.pressure << " Pa  phi_global = " << std::setprecision(4) << p.volume_fraction;
+  } else {
+    line << "[shear] strain " << std::setprecision(2) << p.strain << " / " << p.target_strain
+         << "  elapsed " << clock_text(p.wall_seconds) << "  ETA " << clock_text(p.eta_seconds)
+         << "  mu = " << std::setprecision(4) << p.mu << "  phi = " << p.volume_fraction
+         << "  I = " << std::setprecision(4) << p.inertial_number << "  P = " << std::setprecision(1)
+         << p.pressure << " Pa";
+  }
+  std::cout << line.str() << std::endl;
+}
+
+void print_summary(const rheometer::RunOutcome& out) {
+  std::cout << "\nsteady state (" << out.stop_reason << ")\n";
+  std::cout << std::left << std::setw(26) << "quantity" << std::right << std::setw(16) << "mean"
+            << std::setw(14) << "std. error" << "  unit\n";
+  for (const auto& v : out.record.results)
+    std::cout << std::left << std::setw(26) << v.name << std::right << std::setw(16)
+              << std::setprecision(6) << v.mean << std::setw(14) << std::setprecision(2) << v.error
+              << "  " << v.unit << "\n";
+  const auto& c = out.cost;
+  std::cout << std::setprecision(4) << "\ncost: " << c.steps << " steps of " << c.grains
+            << " grains, wall " << c.wall_seconds << " s, CPU " << c.cpu_seconds << " s on "
+            << c.threads << " threads, " << c.particle_steps_per_second
+            << " particle-steps/s, " << c.list_builds << " list builds, "
+            << c.servo_evaluations << " servo RHS evaluations\n";
+  for (const auto& w : out.warnings) std::cout << "warning: " << w << "\n";
+}
+
+int run(const RunOptions& o) {
+  const rheometer::Scene scene = rheometer::load_scene(o.scene, o.overrides);
+  // Fail before the run, not after it, if the result cannot be written.
+  const auto parent = std::filesystem::absolute(scene.output.file).parent_path();
+  if (!std::filesystem::is_directory(parent))
+    throw InputError(scene.source + ": output.file = \"" + scene.output.file +
+                     "\" is invalid: allowed a path in an existing directory");
+  std::cout << "# scene as understood (" << scene.source << ")\n" << rheometer::scene_to_toml(scene) << "\n";
+  const rheometer::RunOutcome out =
+      rheometer::run_shear_cell(scene, o.quiet ? std::function<void(const rheometer::RunProgress&)>{}
+                                               : print_progress);
+  print_summary(out);
+  rheometer::write_run_file(scene.output.file, out.record);
+  std::cout << "wrote " << scene.output.file << "\n";
+  return 0;
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app) {
+  auto opt = std::make_shared<RunOptions>();
+  CLI::App* cmd = app.add_subcommand("run", "Run a plane-shear scene (TOML, see docs/scene.md)");
+  cmd->add_option("scene", opt->scene, "scene file")->required();
+  cmd->add_option("--set", opt->overrides, "override a scene key: section.key=value (repeatable)");
+  cmd->add_flag("--quiet", opt->quiet, "no progress lines");
+  cmd->callback([opt]() { throw CLI::RuntimeError(run(*opt)); });
+}
+
+}  // namespace granrheo::apps

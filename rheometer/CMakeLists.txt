@@ -1,0 +1,16 @@
+# Scene files and result files (TOML in, HDF5/XDMF out): no simulation code.
+add_library(granrheo_rheometer_io scene.cpp run_file.cpp)
+add_library(granrheo::rheometer_io ALIAS granrheo_rheometer_io)
+target_include_directories(granrheo_rheometer_io PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(granrheo_rheometer_io PUBLIC granrheo::contact
+                      PRIVATE tomlplusplus::tomlplusplus hdf5::hdf5_cpp hdf5::hdf5)
+
+# The shear cell, its drives and observables.
+add_library(granrheo_rheometer shear_cell.cpp plates.cpp wall_servo.cpp observables.cpp
+            statistics.cpp steady_state.cpp shear_run.cpp)
+add_library(granrheo::rheometer ALIAS granrheo_rheometer)
+target_link_libraries(granrheo_rheometer PUBLIC granrheo::rheometer_io granrheo::contact
+                      PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
+                              SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
+                              SUNDIALS::sunnonlinsolfixedpoint_shared)
+target_compile_definitions(granrheo_rheometer PRIVATE GRANRHEO_VERSION="${GRANRHEO_GIT_VERSION}")

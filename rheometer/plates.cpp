@@ -1,0 +1,76 @@
+#include "rheometer/plates.hpp"
+
+#include <cmath>
+
+#include "contact/restitution.hpp"
+
+namespace granrheo::rheometer {
+
+using core::Vec3;
+
+Plates::Plates(const ShearCell& cell, const contact::Material& material, bool frictional)
+    : cell_(cell),
+      effective_modulus_(material.effective_modulus()),
+      effective_shear_modulus_(material.effective_shear_modulus()),
+      alpha_(contact::damping_factor_from_restitution(material.restitution)),
+      tangential_ratio_(material.tangential_damping_ratio),
+      frictional_(frictional) {}
+
+void Plates::refresh(const core::Particles& p, const core::PairList& list, std::size_t builds) {
+  if (builds == builds_seen_) return;
+  builds_seen_ = builds;
+  bottom_.clear();
+  top_.clear();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Body b = cell_.body_of(p.id[i]);
+    if (b == Body::bottom_plate) bottom_.push_back(static_cast<std::uint32_t>(i));
+    if (b == Body::top_plate) top_.push_back(static_cast<std::uint32_t>(i));
+  }
+  top_pair_i_.clear();
+  top_pair_j_.clear();
+  const auto& owner = list.owner();
+  const auto& nbr = list.neighbour();
+  for (std::size_t k = 0; k < nbr.size(); ++k) {
+    const bool ti = cell_.body_of(p.id[owner[k]]) == Body::top_plate;
+    const bool tj = cell_.body_of(p.id[nbr[k]]) == Body::top_plate;
+    if (ti == tj) continue;  // frozen-frozen pairs are not listed; free-free do not touch the plate
+    top_pair_i_.push_back(ti ? owner[k] : nbr[k]);  // the plate grain first
+    top_pair_j_.push_back(ti ? nbr[k] : owner[k]);
+  }
+}
+
+Vec3 Plates::force(const core::Particles& p, Body plate) const {
+  Vec3 f{};
+  for (std::uint32_t i : plate == Body::top_plate ? top_ : bottom_) f += p.force[i];
+  return f;
+}
+
+void Plates::set_velocity(core::Particles& p, Body plate, const Vec3& v) const {
+  for (std::uint32_t i : plate == Body::top_plate ? top_ : bottom_) p.velocity[i] = v;
+}
+
+LayerResponse Plates::top_response(const core::Particles& p, const core::Box& box, double force_z) const {
+  LayerResponse r;
+  r.force = force_z;
+  for (std::size_t k = 0; k < top_pair_i_.size(); ++k) {
+    const std::uint32_t i = top_pair_i_[k], j = top_pair_j_[k];
+    const Vec3 d = box.minimum_image(p.position[i] - p.position[j]);
+    const double dist = norm(d), rsum = p.radius[i] + p.radius[j];
+    if (dist >= rsum) continue;
+    const double delta = rsum - dist;
+    const double r_eff = p.radius[i] * p.radius[j] / rsum;
+    const double a = std::sqrt(r_eff * delta);
+    const double nz2 = d.z * d.z / (dist * dist);
+    const double kn = 2.0 * effective_modulus_ * a;  // dF_ne/d delta
+    const double eta_n = alpha_ * std::sqrt(p.mass[j] * 4.0 / 3.0 * effective_modulus_ * a);
+    r.stiffness += kn * nz2;
+    r.damping += eta_n * nz2;
+    if (frictional_) {
+      r.stiffness += 8.0 * effective_shear_modulus_ * a * (1.0 - nz2);
+      r.damping += tangential_ratio_ * eta_n * (1.0 - nz2);
+    }
+  }
+  return r;
+}
+
+}  // namespace granrheo::rheometer

@@ -1,0 +1,115 @@
+#pragma once
+// A shear-cell scene: everything a run needs, read from a TOML file (docs/scene.md is the
+// reference of every key). Lengths of the cell are in grain diameters (keys ending in _d);
+// everything else is SI.
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "contact/material.hpp"
+
+namespace granrheo::rheometer {
+
+enum class DriveMode { pressure, volume };
+/// How the top plate's horizontal speed is chosen.
+enum class RateControl { top_velocity, inertial_number, shear_rate };
+/// How the top plate's vertical ODE is integrated (pressure mode).
+enum class ServoIntegrator { bdf, adams, explicit_verlet };
+
+struct GrainSpec {
+  double diameter = 1e-3;      ///< [m] mean diameter d
+  double polydispersity = 0.0; ///< [-] diameters uniform in d (1 +- polydispersity), in [0, 0.5]
+  double density = 2500.0;     ///< [kg/m^3] rho_p
+};
+
+/// Friction law by name (SPEC §2). The critical force F* may be given in newtons or reduced
+/// by P d^2 (pressure mode) or E d^2; exactly one of the three.
+struct FrictionSceneSpec {
+  std::string law = "coulomb";  ///< none | coulomb | tanh | step
+  double mu = 0.5;              ///< [-] coulomb
+  double mu1 = 0.2;             ///< [-] tanh/step, Fn << F*
+  double mu2 = 0.7;             ///< [-] tanh/step, Fn >> F*
+  double critical_force = 0.0;      ///< [N] F*, resolved from whichever key the scene used
+  double critical_force_pd2 = 0.0;  ///< [-] F*/(P d^2) as given (0 if not given)
+  double critical_force_ed2 = 0.0;  ///< [-] F*/(E d^2) as given (0 if not given)
+  double transition_width_ratio = 0.1;  ///< [-] S*/F* (tanh)
+};
+
+struct CellSpec {
+  double lx_d = 10.0;               ///< [d] flow direction, periodic
+  double ly_d = 10.0;               ///< [d] vorticity direction, periodic
+  double height_d = 10.0;           ///< [d] gap between the plates' inner planes at insertion
+  double plate_thickness_d = 1.5;   ///< [d] slab of the packing frozen into each plate
+  double packing_fraction = 0.56;   ///< [-] volume fraction of the initial random packing (pressure mode)
+};
+
+struct DriveSpec {
+  DriveMode mode = DriveMode::pressure;
+  double pressure = 1000.0;        ///< [Pa] imposed normal stress (pressure mode)
+  double volume_fraction = 0.55;   ///< [-] global phi of the layer (volume mode)
+  RateControl rate = RateControl::inertial_number;
+  double rate_value = 0.1;         ///< [m/s], [-] or [1/s] by `rate`
+};
+
+struct ServoSpec {
+  ServoIntegrator integrator = ServoIntegrator::bdf;
+  double mass_ratio = 1.0;          ///< [-] plate mass M_w / total mass of its grains
+  double damping_ratio = 0.0;       ///< [-] plate damping c / (2 sqrt(k_layer M_w)) at the start
+  bool layer_stiffness = true;      ///< linearise F_z(z) with the contacts' stiffness (and use it as Jacobian)
+  double relative_tolerance = 1e-6; ///< [-] CVODE rtol on the plate's displacement and velocity within a step
+};
+
+struct TimeSpec {
+  double dt_fraction = 0.1;  ///< [-] dt = fraction * Rayleigh time (used when time_step = 0)
+  double time_step = 0.0;    ///< [s] explicit dt, 0: from dt_fraction
+  double skin_d = 0.1;       ///< [d] Verlet skin
+};
+
+struct RunSpec {
+  double strain = 45.0;                ///< [-] total shear strain V_top t / h
+  double transient_strain = -1.0;      ///< [-] strain dropped before averaging; < 0: detected (MSER)
+  double target_relative_error = 0.0;  ///< [-] stop once mu and phi reach it (0: off)
+  double sample_strain = 0.01;         ///< [-] strain between samples of the time series
+  double central_exclusion_d = 3.0;    ///< [d] excluded next to each plate for bulk observables
+  double profile_bin_d = 0.5;          ///< [d] bin width of the profiles v_x(z), phi(z)
+  double progress_seconds = 2.0;       ///< [s] wall time between progress lines (0: none)
+};
+
+struct OutputSpec {
+  std::string file = "run.h5";     ///< HDF5 result; an XDMF file of the same stem goes beside it
+  double snapshot_strain = 0.0;    ///< [-] strain between snapshots (0: none)
+  bool snapshot_contacts = false;  ///< snapshots also store every contact with its forces
+};
+
+struct Scene {
+  std::string source;        ///< file name the scene came from (for messages)
+  std::string preset;        ///< quick | paper | "" (none)
+  std::uint64_t seed = 1;
+  int threads = 0;           ///< OpenMP threads, 0: all cores
+  GrainSpec grains;
+  contact::Material material;  ///< density is grains.density
+  FrictionSceneSpec friction;
+  CellSpec cell;
+  DriveSpec drive;
+  ServoSpec servo;
+  TimeSpec time;
+  RunSpec run;
+  OutputSpec output;
+};
+
+/// Reads a scene file and applies `overrides` ("section.key=value", value in TOML syntax,
+/// a bare word taken as a string). Throws InputError naming the file, the key, the value and
+/// what is allowed for: a missing or unreadable file, a TOML syntax error, an unknown key
+/// (with the closest known key as suggestion), a wrong type, a value out of range,
+/// contradictory settings (e.g. two rate keys, a volume fraction in pressure mode).
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
+
+/// The same from TOML text; `source` names it in messages.
+Scene parse_scene(std::string_view text, std::string_view source,
+                  const std::vector<std::string>& overrides = {});
+
+/// The scene as complete TOML (every key, presets expanded), parseable by parse_scene.
+std::string scene_to_toml(const Scene& scene);
+
+}  // namespace granrheo::rheometer

@@ -1,0 +1,66 @@
+#include "rheometer/shear_cell.hpp"
+
+#include <numbers>
+
+#include "core/errors.hpp"
+#include "core/packing.hpp"
+
+namespace granrheo::rheometer {
+
+ShearCell build_shear_cell(core::Particles& p, const Scene& scene) {
+  require(p.size() == 0, "shear cell particles", p.size(), "an empty set");
+  const double d = scene.grains.diameter;
+  const CellSpec& c = scene.cell;
+  ShearCell cell;
+  cell.diameter = d;
+  cell.plate_thickness = c.plate_thickness_d * d;
+  const double lx = c.lx_d * d, ly = c.ly_d * d, h = c.height_d * d;
+  const double slab = h + 2.0 * cell.plate_thickness;
+  cell.area = lx * ly;
+  cell.bottom_plane = cell.plate_thickness;
+  cell.top_plane = cell.plate_thickness + h;
+
+  const double phi = scene.drive.mode == DriveMode::volume ? scene.drive.volume_fraction
+                                                           : c.packing_fraction;
+  // Mean grain volume of diameters uniform in d (1 +- w): pi d^3 (1 + w^2) / 6.
+  const double w = scene.grains.polydispersity;
+  const double mean_volume = std::numbers::pi / 6.0 * d * d * d * (1.0 + w * w);
+  core::Particles packed;
+  const core::Box packing_box({0.0, 0.0, 0.0}, {lx, ly, slab}, {true, true, false});
+  core::PackingOptions opt;
+  opt.count = static_cast<std::size_t>(std::llround(phi * lx * ly * slab / mean_volume));
+  opt.diameter = d;
+  opt.polydispersity = w;
+  opt.density = scene.grains.density;
+  opt.seed = scene.seed;
+  core::add_random_packing(packed, packing_box, opt);
+
+  // Ids by body: bottom plate, top plate, free layer.
+  auto body = [&](std::size_t i) {
+    const double z = packed.position[i].z;
+    return z < cell.bottom_plane ? Body::bottom_plate
+                                 : (z > cell.top_plane ? Body::top_plate : Body::free);
+  };
+  for (Body wanted : {Body::bottom_plate, Body::top_plate, Body::free})
+    for (std::size_t i = 0; i < packed.size(); ++i) {
+      if (body(i) != wanted) continue;
+      const std::size_t k = p.add(packed.position[i], packed.radius[i], scene.grains.density);
+      const double volume = 4.0 / 3.0 * std::numbers::pi * std::pow(packed.radius[i], 3);
+      if (wanted == Body::free) {
+        ++cell.free_count;
+        cell.free_solid_volume += volume;
+      } else {
+        (wanted == Body::bottom_plate ? cell.bottom_count : cell.top_count) += 1;
+        (wanted == Body::bottom_plate ? cell.bottom_mass : cell.top_mass) += p.mass[k];
+        p.freeze(k);
+      }
+    }
+  require(cell.bottom_count > 0 && cell.top_count > 0, "cell.plate_thickness_d", c.plate_thickness_d,
+          "thick enough to hold grains");
+  // Room above the top plate for dilation (a layer may expand by half its height).
+  const double top = slab + 0.5 * h + d;
+  cell.box = core::Box({0.0, 0.0, -d}, {lx, ly, top}, {true, true, false});
+  return cell;
+}
+
+}  // namespace granrheo::rheometer

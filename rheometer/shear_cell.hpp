@@ -1,0 +1,47 @@
+#pragma once
+// The plane-shear cell of Fig. 1(b) of the seed paper (SPEC §3): periodic in x (flow) and y
+// (vorticity), a layer of free grains between two rough plates. Each plate is a slab of a
+// random dense packing whose grains are frozen into one rigid body: the bottom plate is
+// fixed, the top plate moves at V_top in x (and, under imposed pressure, freely in z).
+#include <cstdint>
+
+#include "core/box.hpp"
+#include "core/particles.hpp"
+#include "rheometer/scene.hpp"
+
+namespace granrheo::rheometer {
+
+enum class Body : std::uint8_t { free = 0, bottom_plate = 1, top_plate = 2 };
+
+/// Where everything is. Grain ids are assigned by body: [0, bottom_count) bottom plate,
+/// [bottom_count, bottom_count + top_count) top plate, the rest free, so the body of a grain
+/// survives any re-sorting of the arrays.
+struct ShearCell {
+  core::Box box;                ///< periodic x, y; z open, with room above the top plate
+  double diameter = 0.0;        ///< [m] d
+  double area = 0.0;            ///< [m^2] Lx Ly
+  double bottom_plane = 0.0;    ///< [m] inner plane of the bottom plate (grain centres below it belong to it)
+  double top_plane = 0.0;       ///< [m] inner plane of the top plate at the start
+  double plate_thickness = 0.0; ///< [m]
+  std::uint32_t bottom_count = 0, top_count = 0, free_count = 0;
+  double bottom_mass = 0.0, top_mass = 0.0;  ///< [kg] sums of the plates' grain masses
+  double free_solid_volume = 0.0;            ///< [m^3] sum of the free grains' volumes
+
+  Body body_of(std::uint32_t id) const {
+    if (id < bottom_count) return Body::bottom_plate;
+    if (id < bottom_count + top_count) return Body::top_plate;
+    return Body::free;
+  }
+  /// [m] gap between the inner planes when the top plate's inner plane is at z_top.
+  double gap(double z_top) const { return z_top - bottom_plane; }
+  /// [-] global volume fraction N Vp / (Lx Ly h) of the free grains (SPEC §4).
+  double global_volume_fraction(double z_top) const { return free_solid_volume / (area * gap(z_top)); }
+};
+
+/// Fills `p` (which must be empty) with the cell of `scene`: a random packing of the whole
+/// slab (plates + layer) at the scene's volume fraction (cell.packing_fraction under imposed
+/// pressure, drive.volume_fraction under imposed volume), cut into plates and layer. All
+/// grains start at rest.
+ShearCell build_shear_cell(core::Particles& p, const Scene& scene);
+
+}  // namespace granrheo::rheometer

@@ -1,0 +1,498 @@
+#include "rheometer/shear_run.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <memory>
+#include <sstream>
+
+#include "contact/model_choice.hpp"
+#include "core/errors.hpp"
+#include "core/soft_sphere_engine.hpp"
+#include "rheometer/observables.hpp"
+#include "rheometer/plates.hpp"
+#include "rheometer/shear_cell.hpp"
+#include "rheometer/statistics.hpp"
+#include "rheometer/steady_state.hpp"
+#include "rheometer/wall_servo.hpp"
+
+#ifndef GRANRHEO_VERSION
+#define GRANRHEO_VERSION "unknown"
+#endif
+
+namespace granrheo::rheometer {
+
+using core::Vec3;
+
+const SteadyValue& RunOutcome::result(const std::string& name) const {
+  return find_value(record.results, name);
+}
+
+namespace {
+
+contact::FrictionSpec friction_spec(const Scene& s) {
+  contact::FrictionSpec f;
+  f.law = s.friction.law;
+  f.mu = s.friction.mu;
+  f.mu1 = s.friction.mu1;
+  f.mu2 = s.friction.mu2;
+  f.critical_force = s.friction.critical_force;
+  f.transition_width = s.friction.transition_width_ratio * s.friction.critical_force;
+  return f;
+}
+
+double time_step(const Scene& s) {
+  contact::Material m = s.material;
+  m.density = s.grains.density;
+  const double r_min = 0.5 * s.grains.diameter * (1.0 - s.grains.polydispersity);
+  return s.time.time_step > 0.0 ? s.time.time_step : m.time_step(r_min, s.time.dt_fraction);
+}
+
+double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
+// The run of one scene with one contact model (the variant is visited once, outside).
+template <class Model>
+class ShearRun {
+ public:
+  ShearRun(const Scene& scene, ShearCell cell, core::Particles particles, const Model& model,
+           const std::function<void(const RunProgress&)>& progress)
+      : scene_(scene),
+        cell_(std::move(cell)),
+        p_(std::move(particles)),
+        dt_(time_step(scene)),
+        engine_(p_, cell_.box, model, engine_options()),
+        plates_(cell_, material(), Model::has_friction),
+        progress_(progress) {
+    top_plane_ = cell_.top_plane;
+    start_wall_ = std::chrono::steady_clock::now();
+    start_cpu_ = cpu_seconds();
+  }
+
+  RunOutcome run() {
+    prepare();
+    shear();
+    return finish();
+  }
+
+  /// Compression (imposed pressure) and the linear velocity profile: the state at strain 0.
+  ShearStart prepare() {
+    if (scene_.drive.mode == DriveMode::pressure) {
+      make_servo();
+      compress();
+    }
+    start_shear();
+    return {p_, cell_, top_velocity_, top_plane_, dt_};
+  }
+
+ private:
+  contact::Material material() const {
+    contact::Material m = scene_.material;
+    m.density = scene_.grains.density;
+    return m;
+  }
+  core::EngineOptions engine_options() const {
+    core::EngineOptions o;
+    o.time_step = dt_;
+    o.skin = scene_.time.skin_d * scene_.grains.diameter;
+    return o;
+  }
+  double pressure() const { return scene_.drive.pressure; }
+  double gap() const { return cell_.gap(top_plane_); }
+
+  void make_servo() {
+    const ServoSpec& s = scene_.servo;
+    const double mass = s.mass_ratio * cell_.top_mass;
+    // Damping as a fraction of the critical damping of the plate on a layer of stiffness
+    // ~ k_contact * (plate contacts): estimated from a Hertz contact at an overlap where one
+    // grain carries P d^2.
+    double c = 0.0;
+    if (s.damping_ratio > 0.0) {
+      const double d = cell_.diameter, estar = material().effective_modulus();
+      const double fn = pressure() * d * d;
+      const double delta = std::cbrt(std::pow(3.0 * fn / (4.0 * estar * std::sqrt(0.25 * d)), 2.0));
+      const double k = 2.0 * estar * std::sqrt(0.25 * d * delta) * cell_.area / (d * d);
+      c = 2.0 * s.damping_ratio * std::sqrt(k * mass);
+    }
+    // Absolute tolerance floor rtol * d: 1e-9 m at the default rtol, 1e-4 of a typical overlap.
+    servo_ = std::make_unique<WallServo>(s.integrator, mass, pressure() * cell_.area, c, top_plane_,
+                                         0.0, s.relative_tolerance, cell_.diameter,
+                                         s.layer_stiffness);
+  }
+
+  // One DEM step with the plates moved as rigid bodies; accumulates their forces.
+  void step() {
+    plates_.refresh(p_, engine_.neighbor_list().pairs(), engine_.list_builds());
+    double vz = 0.0;
+    if (servo_) {
+      const Vec3 f = plates_.force(p_, Body::top_plate);
+      const LayerResponse layer = scene_.servo.layer_stiffness
+                                      ? plates_.top_response(p_, engine_.box(), f.z)
+                                      : LayerResponse{f.z, 0.0, 0.0};
+      const double z0 = servo_->position();
+      servo_->advance(dt_, layer);
+      vz = (servo_->position() - z0) / dt_;
+      top_plane_ = servo_->position();
+    }
+    plates_.set_velocity(p_, Body::top_plate, {top_velocity_, 0.0, vz});
+    engine_.step();
+    ++steps_;
+    plates_.refresh(p_, engine_.neighbor_list().pairs(), engine_.list_builds());
+    top_force_ += plates_.force(p_, Body::top_plate);
+    bottom_force_ += plates_.force(p_, Body::bottom_plate);
+    ++force_samples_;
+    plate_vz_ = vz;
+  }
+
+  Vec3 take_mean_force(Vec3& sum) {
+    const Vec3 m = (1.0 / std::max<std::size_t>(force_samples_, 1)) * sum;
+    sum = {};
+    return m;
+  }
+
+  // Imposed pressure: the plate settles on the layer at rest before shearing starts.
+  void compress() {
+    const std::size_t window = 500, max_steps = 200000;
+    const double d = cell_.diameter;
+    const double quiet = 1e-4 * pressure() * d * d * d;  // [J] per grain
+    for (std::size_t s = 0; s < max_steps; s += window) {
+      top_force_ = bottom_force_ = {};
+      force_samples_ = 0;
+      for (std::size_t k = 0; k < window; ++k) step();
+      const double p_top = take_mean_force(top_force_).z / cell_.area;
+      bottom_force_ = {};
+      force_samples_ = 0;
+      const double ke = free_kinetic_energy() / cell_.free_count;
+      report("compression", 0.0, 0.0, p_top, 0.0, global_phi(), 0.0);
+      if (std::abs(p_top - pressure()) < 0.02 * pressure() && ke < quiet) {
+        compression_steps_ = s + window;
+        return;
+      }
+    }
+    compression_steps_ = max_steps;
+    warnings_.push_back("compression did not settle within " + std::to_string(max_steps) +
+                        " steps; shearing started anyway");
+  }
+
+  double free_kinetic_energy() const {
+    double e = 0.0;
+    for (std::size_t i = 0; i < p_.size(); ++i)
+      if (!p_.frozen[i]) e += 0.5 * p_.mass[i] * norm2(p_.velocity[i]);
+    return e;
+  }
+  double global_phi() const { return cell_.global_volume_fraction(top_plane_); }
+
+  double target_shear_rate() const {
+    const DriveSpec& dr = scene_.drive;
+    switch (dr.rate) {
+      case RateControl::inertial_number:
+        return dr.rate_value * std::sqrt(pressure() / scene_.grains.density) / cell_.diameter;
+      case RateControl::shear_rate: return dr.rate_value;
+      case RateControl::top_velocity: return dr.rate_value / gap();
+    }
+    return 0.0;
+  }
+
+  void start_shear() {
+    top_velocity_ = target_shear_rate() * gap();
+    // Linear initial profile: a layer started from rest needs ~15 strain units to settle.
+    for (std::size_t i = 0; i < p_.size(); ++i)
+      if (!p_.frozen[i]) p_.velocity[i].x = top_velocity_ * (p_.position[i].z - cell_.bottom_plane) / gap();
+    plates_.set_velocity(p_, Body::top_plate, {top_velocity_, 0.0, 0.0});
+    shear_start_wall_ = wall_seconds();
+    shear_start_steps_ = steps_;
+  }
+
+  void shear() {
+    const double rate = top_velocity_ / gap();
+    const RunSpec& run = scene_.run;
+    const std::size_t every = std::max<std::size_t>(
+        1, static_cast<std::size_t>(std::llround(run.sample_strain / (rate * dt_))));
+    const int bins = std::max(4, static_cast<int>(std::lround(gap() / (run.profile_bin_d * cell_.diameter))));
+    double strain = 0.0, next_snapshot = 0.0, next_check = 0.0;
+    top_force_ = bottom_force_ = {};
+    force_samples_ = 0;
+    stop_reason_ = "strain reached";
+    while (strain < run.strain) {
+      for (std::size_t k = 0; k < every; ++k) {
+        if (k + 1 == every) engine_.record_contacts_at_next_evaluation();
+        step();
+        strain += top_velocity_ * dt_ / gap();
+        time_ += dt_;
+      }
+      sample(strain, bins);
+      check_bounds();
+      if (scene_.output.snapshot_strain > 0.0 && strain >= next_snapshot) {
+        snapshot(strain);
+        next_snapshot += scene_.output.snapshot_strain;
+      }
+      if (run.target_relative_error > 0.0 && strain >= next_check) {
+        next_check = strain + 1.0;
+        if (target_error_reached()) {
+          stop_reason_ = "target error reached";
+          break;
+        }
+      }
+      report_shear(strain);
+    }
+  }
+
+  void sample(double strain, int bins) {
+    const Vec3 ft = take_mean_force(top_force_);
+    const Vec3 fb = take_mean_force(bottom_force_);
+    force_samples_ = 0;
+    const LayerSlab slab{cell_.bottom_plane, top_plane_, scene_.run.central_exclusion_d * cell_.diameter};
+    const BulkSample b = measure_bulk(p_, cell_, slab, engine_.recorded_contacts(), bins);
+    SampleSeries& s = series_;
+    const double area = cell_.area;
+    s.time.push_back(time_);
+    s.strain.push_back(strain);
+    s.gap.push_back(gap());
+    s.top_velocity.push_back(top_velocity_);
+    s.tau_top.push_back(-ft.x / area);  // the layer drags the plate back
+    s.p_top.push_back(ft.z / area);
+    s.tau_bottom.push_back(fb.x / area);
+    s.p_bottom.push_back(-fb.z / area);
+    s.tau_bulk.push_back(-b.stress[xz]);  // compression-positive sigma: tau = -sigma_xz
+    s.p_bulk.push_back(b.stress[zz]);
+    s.sigma_xx.push_back(b.stress[xx]);
+    s.sigma_yy.push_back(b.stress[yy]);
+    s.kinetic_pressure.push_back(b.kinetic_stress[zz]);
+    s.volume_fraction.push_back(b.volume_fraction);
+    s.volume_fraction_global.push_back(global_phi());
+    s.shear_rate.push_back(b.shear_rate);
+    s.contacts_per_grain.push_back(b.contacts_per_grain);
+    s.kinetic_energy.push_back(p_.kinetic_energy());
+    s.plate_velocity_z.push_back(plate_vz_);
+    s.max_overlap.push_back(engine_.stats().max_overlap_fraction);
+    s.velocity_profile.push_back(b.velocity_x);
+    s.volume_fraction_profile.push_back(b.volume_fraction_bins);
+  }
+
+  // A free grain beyond a plate has leaked through it; a top plate beyond the box has left.
+  void check_bounds() const {
+    const double margin = cell_.plate_thickness + cell_.diameter;
+    for (std::size_t i = 0; i < p_.size(); ++i) {
+      if (p_.frozen[i]) continue;
+      const double z = p_.position[i].z;
+      if (z < cell_.bottom_plane - margin || z > top_plane_ + margin) {
+        std::ostringstream msg;
+        msg << "grain " << p_.id[i] << " escaped through a plate (z = " << z / cell_.diameter
+            << " d, plates' inner planes at " << cell_.bottom_plane / cell_.diameter << " d and "
+            << top_plane_ / cell_.diameter << " d); use thicker plates (cell.plate_thickness_d)";
+        throw SimulationError(msg.str());
+      }
+    }
+    if (top_plane_ + cell_.plate_thickness + cell_.diameter > cell_.box.hi().z) {
+      std::ostringstream msg;
+      msg << "the top plate rose to a gap of " << gap() / cell_.diameter
+          << " d, beyond the room left for dilation (" << (cell_.box.hi().z - cell_.plate_thickness - cell_.diameter - cell_.bottom_plane) / cell_.diameter
+          << " d): the layer lost its confinement (pressure too low for the shear rate?)";
+      throw SimulationError(msg.str());
+    }
+  }
+
+  void snapshot(double strain) {
+    Snapshot snap;
+    snap.time = time_;
+    snap.strain = strain;
+    const std::size_t n = p_.size();
+    snap.position.resize(n);
+    snap.velocity.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      snap.position[i] = {p_.position[i].x, p_.position[i].y, p_.position[i].z};
+      snap.velocity[i] = {p_.velocity[i].x, p_.velocity[i].y, p_.velocity[i].z};
+      snap.radius.push_back(p_.radius[i]);
+      snap.id.push_back(p_.id[i]);
+      snap.body.push_back(static_cast<std::uint8_t>(cell_.body_of(p_.id[i])));
+    }
+    if (scene_.output.snapshot_contacts) {
+      snap.has_contacts = true;
+      for (const auto& list : engine_.recorded_contacts())
+        for (const core::ContactForce& c : list) snap.contacts.push_back(contact_row(c));
+    }
+    snapshots_.push_back(std::move(snap));
+  }
+
+  ContactRow contact_row(const core::ContactForce& c) const {
+    ContactRow r;
+    r.i = p_.id[c.i];
+    r.j = p_.id[c.j];
+    const double dist = norm(c.branch);
+    const Vec3 n = (1.0 / dist) * c.branch;
+    const double fn = dot(c.force, n);
+    const Vec3 ft = c.force - fn * n;
+    r.normal_force = fn;
+    r.tangential_force = norm(ft);
+    if constexpr (Model::has_friction) {
+      r.friction_coefficient = engine_.model().tangential.law.mu(std::abs(fn));
+      r.sliding = r.tangential_force >= (1.0 - 1e-9) * r.friction_coefficient * std::abs(fn) &&
+                  r.tangential_force > 0.0;
+    }
+    r.branch = {c.branch.x, c.branch.y, c.branch.z};
+    r.force = {c.force.x, c.force.y, c.force.z};
+    return r;
+  }
+
+  SteadyInputs steady_inputs() const {
+    return {cell_.diameter, scene_.grains.density, scene_.run.central_exclusion_d * cell_.diameter};
+  }
+
+  bool target_error_reached() const {
+    const std::size_t first = steady_start(series_, scene_.run.transient_strain);
+    if (series_.size() < first + 64) return false;
+    const SteadyState st = analyse_steady_state(series_, first, steady_inputs());
+    const SteadyValue& mu = find_value(st.values, "mu");
+    const SteadyValue& phi = find_value(st.values, "volume_fraction");
+    const double target = scene_.run.target_relative_error;
+    return mu.error <= target * std::abs(mu.mean) && phi.error <= target * phi.mean;
+  }
+
+  void report(const char* stage, double strain, double eta, double p, double mu, double phi,
+              double inertial) {
+    if (!progress_ || scene_.run.progress_seconds <= 0.0) return;
+    const double wall = wall_seconds();
+    if (wall < next_progress_) return;
+    next_progress_ = wall + scene_.run.progress_seconds;
+    progress_({stage, strain, scene_.run.strain, wall, eta, p, mu, phi, inertial});
+  }
+
+  void report_shear(double strain) {
+    if (!progress_ || scene_.run.progress_seconds <= 0.0 || wall_seconds() < next_progress_) return;
+    const std::size_t n = series_.size(), first = n - std::max<std::size_t>(1, n / 5);
+    double tau = 0.0, p = 0.0, phi = 0.0, rate = 0.0;
+    for (std::size_t k = first; k < n; ++k) {
+      tau += series_.tau_top[k], p += series_.p_top[k];
+      phi += series_.volume_fraction[k], rate += series_.shear_rate[k];
+    }
+    const double m = static_cast<double>(n - first);
+    const double inertial = (rate / m) * cell_.diameter / std::sqrt(std::max(p / m, 1e-300) / scene_.grains.density);
+    const double elapsed = wall_seconds() - shear_start_wall_;
+    const double eta = strain > 0.0 ? elapsed * (scene_.run.strain - strain) / strain : 0.0;
+    report("shear", strain, eta, p / m, tau / p, phi / m, inertial);
+  }
+
+  double wall_seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_wall_).count();
+  }
+
+  RunOutcome finish() {
+    RunOutcome out;
+    const std::size_t first = steady_start(series_, scene_.run.transient_strain);
+    if (series_.size() < first + 16) {
+      std::ostringstream msg;
+      msg << "only " << series_.size() - std::min(first, series_.size())
+          << " steady samples after the transient; raise run.strain or lower run.sample_strain";
+      throw InputError(scene_.source + ": run.strain = " + std::to_string(scene_.run.strain) + ": " + msg.str());
+    }
+    const SteadyState st = analyse_steady_state(series_, first, steady_inputs());
+    RunRecord& r = out.record;
+    r.results = st.values;
+    r.profile = st.profile;
+    r.series = series_.table();
+    r.snapshots = std::move(snapshots_);
+    r.scene_toml = scene_to_toml(scene_);
+    r.code_version = GRANRHEO_VERSION;
+    r.seed = scene_.seed;
+    r.box_lo = {cell_.box.lo().x, cell_.box.lo().y, cell_.box.lo().z};
+    r.box_hi = {cell_.box.hi().x, cell_.box.hi().y, cell_.box.hi().z};
+    r.text_attributes["friction_law"] = scene_.friction.law;
+    r.text_attributes["drive_mode"] = scene_.drive.mode == DriveMode::pressure ? "pressure" : "volume";
+    r.text_attributes["stop_reason"] = stop_reason_;
+    auto& a = r.numeric_attributes;
+    a["time_step"] = dt_;
+    a["lx"] = cell_.box.length(0);
+    a["ly"] = cell_.box.length(1);
+    a["top_velocity"] = top_velocity_;
+    a["grains_free"] = cell_.free_count;
+    a["grains_bottom_plate"] = cell_.bottom_count;
+    a["grains_top_plate"] = cell_.top_count;
+    a["diameter"] = cell_.diameter;
+    a["density"] = scene_.grains.density;
+    a["compression_steps"] = static_cast<double>(compression_steps_);
+
+    RunCost& c = out.cost;
+    c.wall_seconds = wall_seconds();
+    c.cpu_seconds = cpu_seconds() - start_cpu_;
+    c.steps = steps_;
+    c.grains = p_.size();
+    c.particle_steps_per_second = static_cast<double>(steps_) * p_.size() / c.wall_seconds;
+    c.list_builds = engine_.list_builds();
+    c.servo_evaluations = servo_ ? servo_->rhs_evaluations() : 0;
+    c.threads = omp_get_max_threads();
+    c.shear_steps = steps_ - shear_start_steps_;
+    c.shear_wall_seconds = c.wall_seconds - shear_start_wall_;
+    a["wall_seconds"] = c.wall_seconds;
+    a["cpu_seconds"] = c.cpu_seconds;
+    a["steps"] = static_cast<double>(c.steps);
+    a["particle_steps_per_second"] = c.particle_steps_per_second;
+
+    // Momentum balance: in steady state the two plates carry the same shear stress.
+    const SteadyValue& imbalance = find_value(st.values, "shear_stress_imbalance");
+    const SteadyValue& tau = find_value(st.values, "shear_stress");
+    if (std::abs(imbalance.mean) > 3.0 * imbalance.error + 0.02 * std::abs(tau.mean))
+      warnings_.push_back("the plates' shear stresses differ by " +
+                          std::to_string(imbalance.mean / tau.mean * 100.0) +
+                          "% (more than 3 standard errors): the run may not be steady");
+    out.stop_reason = stop_reason_;
+    out.warnings = warnings_;
+    return out;
+  }
+
+  const Scene& scene_;
+  ShearCell cell_;
+  core::Particles p_;
+  double dt_;
+  core::SoftSphereEngine<Model> engine_;
+  Plates plates_;
+  std::function<void(const RunProgress&)> progress_;
+  std::unique_ptr<WallServo> servo_;
+  double top_plane_ = 0.0, top_velocity_ = 0.0, plate_vz_ = 0.0, time_ = 0.0;
+  Vec3 top_force_{}, bottom_force_{};
+  std::size_t force_samples_ = 0, steps_ = 0, compression_steps_ = 0, shear_start_steps_ = 0;
+  SampleSeries series_;
+  std::vector<Snapshot> snapshots_;
+  std::vector<std::string> warnings_;
+  std::string stop_reason_;
+  std::chrono::steady_clock::time_point start_wall_;
+  double start_cpu_ = 0.0, next_progress_ = 0.0, shear_start_wall_ = 0.0;
+};
+
+}  // namespace
+
+namespace {
+
+// Builds the cell and calls f(run) on the ShearRun of the scene's contact model.
+template <class F>
+auto with_shear_run(const Scene& scene, const std::function<void(const RunProgress&)>& progress, F&& f) {
+  if (scene.threads > 0) omp_set_num_threads(scene.threads);
+  core::Particles particles;
+  ShearCell cell = build_shear_cell(particles, scene);
+  contact::Material m = scene.material;
+  m.density = scene.grains.density;
+  const contact::AnyContactModel model = contact::make_contact_model(m, friction_spec(scene), time_step(scene));
+  return std::visit(
+      [&](const auto& mdl) {
+        using M = std::decay_t<decltype(mdl)>;
+        ShearRun<M> run(scene, std::move(cell), std::move(particles), mdl, progress);
+        return f(run);
+      },
+      model);
+}
+
+}  // namespace
+
+RunOutcome run_shear_cell(const Scene& scene, const std::function<void(const RunProgress&)>& progress) {
+  return with_shear_run(scene, progress, [](auto& run) { return run.run(); });
+}
+
+void prepare_shear_cell(const Scene& scene, const std::function<void(const ShearStart&)>& use) {
+  with_shear_run(scene, {}, [&](auto& run) {
+    use(run.prepare());
+    return 0;
+  });
+}
+
+}  // namespace granrheo::rheometer

@@ -1,0 +1,70 @@
+#pragma once
+// One run of the plane-shear rheometer (SPEC §3, §4): build the cell, compress it to the
+// imposed pressure (or take the imposed gap), shear it from a linear velocity profile,
+// sample the observables, detect the steady state and average with error bars.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/particles.hpp"
+#include "rheometer/run_file.hpp"
+#include "rheometer/scene.hpp"
+#include "rheometer/shear_cell.hpp"
+
+namespace granrheo::rheometer {
+
+/// What a progress line shows.
+struct RunProgress {
+  std::string stage;             ///< "compression" or "shear"
+  double strain = 0.0;           ///< [-] reached
+  double target_strain = 0.0;    ///< [-]
+  double wall_seconds = 0.0;
+  double eta_seconds = 0.0;      ///< estimated wall time left
+  double pressure = 0.0;         ///< [Pa] top plate, running
+  double mu = 0.0;               ///< running tau/P over the last fifth of the samples
+  double volume_fraction = 0.0;  ///< running central phi
+  double inertial_number = 0.0;  ///< running I
+};
+
+struct RunCost {
+  double wall_seconds = 0.0;
+  double cpu_seconds = 0.0;           ///< process CPU time (all threads)
+  std::size_t steps = 0;              ///< DEM steps, compression included
+  std::size_t grains = 0;             ///< all grains, plates included
+  double particle_steps_per_second = 0.0;  ///< grains * steps / wall seconds
+  std::size_t list_builds = 0;
+  long servo_evaluations = 0;         ///< right-hand sides of the plate ODE
+  int threads = 1;
+  std::size_t shear_steps = 0;        ///< steps of the shear stage alone
+  double shear_wall_seconds = 0.0;    ///< wall time of the shear stage alone
+};
+
+struct RunOutcome {
+  RunRecord record;                   ///< everything that goes into the HDF5 file
+  RunCost cost;
+  std::string stop_reason;            ///< "strain reached", "target error reached"
+  std::vector<std::string> warnings;  ///< e.g. plates' shear stresses disagree (not steady)
+  /// The steady value called `name` (throws std::out_of_range if absent).
+  const SteadyValue& result(const std::string& name) const;
+};
+
+/// Runs the scene. `progress` is called every scene.run.progress_seconds of wall time.
+/// Throws InputError for an impossible scene and SimulationError when a numerical limit is
+/// exceeded (overlap, unstable servo, grain escaping through a plate).
+RunOutcome run_shear_cell(const Scene& scene,
+                          const std::function<void(const RunProgress&)>& progress = {});
+
+/// The state at strain 0: after compression (imposed pressure), with the linear profile.
+struct ShearStart {
+  const core::Particles& particles;
+  const ShearCell& cell;
+  double top_velocity;  ///< [m/s] V_top
+  double top_plane;     ///< [m] inner plane of the top plate
+  double time_step;     ///< [s]
+};
+
+/// Builds and compresses the cell of `scene` and hands the state at strain 0 to `use`
+/// (e.g. to export it for LAMMPS); nothing is sheared.
+void prepare_shear_cell(const Scene& scene, const std::function<void(const ShearStart&)>& use);
+
+}  // namespace granrheo::rheometer

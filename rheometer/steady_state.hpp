@@ -1,0 +1,50 @@
+#pragma once
+// From the sampled time series of a run to steady-state results with error bars (SPEC §4):
+// transient detection, means over strain with block-averaged errors, ratios (mu, I, the
+// Bagnold-rescaled stresses) with errors by linearisation, the mean profiles and their fit.
+#include <string>
+#include <vector>
+
+#include "rheometer/run_file.hpp"
+
+namespace granrheo::rheometer {
+
+/// Samples of one run, one entry per sample (equal strain intervals).
+struct SampleSeries {
+  std::vector<double> time, strain, gap, top_velocity;
+  std::vector<double> tau_top, p_top, tau_bottom, p_bottom;  ///< [Pa] plate stresses
+  std::vector<double> tau_bulk, p_bulk, sigma_xx, sigma_yy;  ///< [Pa] central bulk stress
+  std::vector<double> kinetic_pressure;                      ///< [Pa] kinetic part of sigma_zz
+  std::vector<double> volume_fraction, volume_fraction_global, shear_rate, contacts_per_grain;
+  std::vector<double> kinetic_energy, plate_velocity_z, max_overlap;
+  std::vector<std::vector<double>> velocity_profile, volume_fraction_profile;  ///< per sample, per bin
+
+  std::size_t size() const { return strain.size(); }
+  /// The scalar columns as a TimeSeries for the run file.
+  TimeSeries table() const;
+};
+
+struct SteadyInputs {
+  double diameter = 0.0;         ///< [m] d
+  double density = 0.0;          ///< [kg/m^3] rho_p
+  double exclusion = 0.0;        ///< [m] central region margin next to each plate
+};
+
+struct SteadyState {
+  std::size_t first = 0;          ///< first steady sample
+  std::vector<SteadyValue> values;
+  Profile profile;
+  double profile_r2 = 0.0;        ///< linearity of the mean v_x(z) over the central region
+};
+
+/// First steady sample: the sample where strain >= transient_strain when that is >= 0;
+/// otherwise the largest MSER-5 truncation of mu, phi and the shear rate.
+std::size_t steady_start(const SampleSeries& s, double transient_strain);
+
+/// Steady-state values of samples [first, end).
+SteadyState analyse_steady_state(const SampleSeries& s, std::size_t first, const SteadyInputs& in);
+
+/// The value called `name` in `values` (throws std::out_of_range if absent).
+const SteadyValue& find_value(const std::vector<SteadyValue>& values, const std::string& name);
+
+}  // namespace granrheo::rheometer
