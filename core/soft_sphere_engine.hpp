@@ -62,7 +62,9 @@ class SoftSphereEngine {
     require(opt.time_step > 0.0, "time step dt", opt.time_step, "> 0 s");
     require(opt.skin > 0.0, "neighbour skin", opt.skin, "> 0 m");
     require(opt.max_overlap_fraction > 0.0, "max_overlap_fraction", opt.max_overlap_fraction, "> 0");
+    for (double r : p_.radius) max_radius_ = std::max(max_radius_, r);
     list_.rebuild(p_, box_, opt_.resort_every_builds > 0);
+    builds_seen_ = list_.builds();
     compute_forces();
   }
 
@@ -106,6 +108,14 @@ class SoftSphereEngine {
   void record_contacts_at_next_evaluation() { record_next_ = true; }
   /// Contacts of the last recording evaluation, one list per thread (empty if none).
   const std::vector<std::vector<ContactForce>>& recorded_contacts() const { return recorded_; }
+  /// Declares the mean flow v_x = rate (z - origin_z) [1/s, m]: the rebuild test then measures
+  /// displacements relative to it, so a sheared packing rebuilds when grains move relative to
+  /// their neighbours, not when the flow carries them (any rate keeps the list exact; the
+  /// closer to the real flow, the rarer the rebuilds).
+  void set_affine_flow(double rate, double origin_z) {
+    affine_rate_ = rate;
+    affine_origin_z_ = origin_z;
+  }
   /// Forces a list rebuild (optionally with re-sort) and a fresh force evaluation.
   void rebuild(bool resort) {
     list_.rebuild(p_, box_, resort);
@@ -162,15 +172,27 @@ class SoftSphereEngine {
     }
   }
 
+  // The list stays valid while no unlisted pair can touch. With the displacements since the
+  // build split into the affine shear field u = gdot tau (z_ref - z0) e_x and residuals rho,
+  // a pair's separation shrinks by at most 2 max|rho| + gdot tau |z_ij|, and an unlisted
+  // pair had r_ij >= 2 R_max + skin at the build: rebuild when that eats the skin. Without
+  // an affine field this is the usual test max displacement > skin/2.
   bool needs_rebuild() const {
-    const double limit = 0.25 * opt_.skin * opt_.skin;  // (skin/2)^2
-    return max_displacement2_ > limit;
+    const double tau = static_cast<double>(steps_since_build_) * opt_.time_step;
+    const double shear = std::abs(affine_rate_) * tau;
+    const double margin = opt_.skin * (1.0 - shear) - shear * 2.0 * max_radius_;
+    return margin <= 0.0 || 4.0 * max_displacement2_ > margin * margin;
   }
 
   void kick_and_drift() {
     const double h = 0.5 * opt_.time_step, dt = opt_.time_step;
     const std::size_t n = p_.size();
     const auto& ref = list_.reference_position();
+    if (list_.builds() != builds_seen_) builds_seen_ = list_.builds(), steps_since_build_ = 0;
+    ++steps_since_build_;
+    // Affine displacement of a grain since the build: shift_per_z (z_ref - z0) along x.
+    const double shift_per_z = affine_rate_ * static_cast<double>(steps_since_build_) * dt;
+    const double z0 = affine_origin_z_;
     double disp2 = 0.0;
     std::size_t fast = n;  // first grain that moved too far in one step
 #pragma omp parallel for schedule(static) reduction(max : disp2) reduction(min : fast)
@@ -181,7 +203,9 @@ class SoftSphereEngine {
       const double limit = opt_.max_step_fraction * p_.radius[i];
       if (!(norm2(v) * dt * dt < limit * limit)) fast = std::min(fast, i);  // also NaN
       p_.position[i] += dt * v;
-      disp2 = std::max(disp2, norm2(p_.position[i] - ref[i]));
+      Vec3 rho = p_.position[i] - ref[i];
+      rho.x -= shift_per_z * (ref[i].z - z0);
+      disp2 = std::max(disp2, norm2(rho));
     }
     max_displacement2_ = disp2;
     if (fast < n) report_fast_grain(fast);
@@ -477,7 +501,10 @@ class SoftSphereEngine {
   std::vector<OverlapRecord> worst_;
   bool record_next_ = false;
   std::vector<std::vector<ContactForce>> recorded_;
-  double max_displacement2_ = 0.0;
+  double max_displacement2_ = 0.0;  // [m^2] largest residual displacement since the build
+  double affine_rate_ = 0.0, affine_origin_z_ = 0.0;  // affine shear field of the rebuild test
+  double max_radius_ = 0.0;
+  std::size_t builds_seen_ = 0, steps_since_build_ = 0;
   std::size_t steps_ = 0;
   StepStats stats_;
 };

@@ -41,7 +41,25 @@ ShearCell build_shear_cell(core::Particles& p, const Scene& scene) {
     return z < cell.bottom_plane ? Body::bottom_plate
                                  : (z > cell.top_plane ? Body::top_plate : Body::free);
   };
-  for (Body wanted : {Body::bottom_plate, Body::top_plate, Body::free})
+  // Behind each plate (on its outer face) a square lattice of touching grains, frozen into
+  // the plate: a random slab 1-1.5 d thick has holes a grain can squeeze through, the
+  // lattice's holes are 0.41 d wide. The layer does not reach it, so the roughness it feels
+  // is the random packing's.
+  auto freeze_into = [&](std::size_t k, Body b) {
+    (b == Body::bottom_plate ? cell.bottom_count : cell.top_count) += 1;
+    (b == Body::bottom_plate ? cell.bottom_mass : cell.top_mass) += p.mass[k];
+    p.freeze(k);
+  };
+  const int nx = std::max(1, static_cast<int>(std::floor(lx / d)));
+  const int ny = std::max(1, static_cast<int>(std::floor(ly / d)));
+  auto add_backing = [&](double z, Body b) {
+    for (int a = 0; a < nx; ++a)
+      for (int q = 0; q < ny; ++q)
+        freeze_into(p.add({(a + 0.5) * lx / nx, (q + 0.5) * ly / ny, z}, 0.5 * d, scene.grains.density), b);
+  };
+  for (Body wanted : {Body::bottom_plate, Body::top_plate, Body::free}) {
+    if (wanted == Body::bottom_plate) add_backing(0.5 * d, wanted);
+    if (wanted == Body::top_plate) add_backing(slab - 0.5 * d, wanted);
     for (std::size_t i = 0; i < packed.size(); ++i) {
       if (body(i) != wanted) continue;
       const std::size_t k = p.add(packed.position[i], packed.radius[i], scene.grains.density);
@@ -50,11 +68,10 @@ ShearCell build_shear_cell(core::Particles& p, const Scene& scene) {
         ++cell.free_count;
         cell.free_solid_volume += volume;
       } else {
-        (wanted == Body::bottom_plate ? cell.bottom_count : cell.top_count) += 1;
-        (wanted == Body::bottom_plate ? cell.bottom_mass : cell.top_mass) += p.mass[k];
-        p.freeze(k);
+        freeze_into(k, wanted);
       }
     }
+  }
   require(cell.bottom_count > 0 && cell.top_count > 0, "cell.plate_thickness_d", c.plate_thickness_d,
           "thick enough to hold grains");
   // Room above the top plate for dilation (a layer may expand by half its height).

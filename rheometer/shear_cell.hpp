@@ -24,7 +24,7 @@ struct ShearCell {
   double top_plane = 0.0;       ///< [m] inner plane of the top plate at the start
   double plate_thickness = 0.0; ///< [m]
   std::uint32_t bottom_count = 0, top_count = 0, free_count = 0;
-  double bottom_mass = 0.0, top_mass = 0.0;  ///< [kg] sums of the plates' grain masses
+  double bottom_mass = 0.0, top_mass = 0.0;  ///< [kg] sums of the plates' grain masses (lattice included)
   double free_solid_volume = 0.0;            ///< [m^3] sum of the free grains' volumes
 
   Body body_of(std::uint32_t id) const {

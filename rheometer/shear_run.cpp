@@ -201,6 +201,7 @@ class ShearRun {
     for (std::size_t i = 0; i < p_.size(); ++i)
       if (!p_.frozen[i]) p_.velocity[i].x = top_velocity_ * (p_.position[i].z - cell_.bottom_plane) / gap();
     plates_.set_velocity(p_, Body::top_plate, {top_velocity_, 0.0, 0.0});
+    engine_.set_affine_flow(top_velocity_ / gap(), cell_.bottom_plane);
     shear_start_wall_ = wall_seconds();
     shear_start_steps_ = steps_;
   }
@@ -341,8 +342,11 @@ class ShearRun {
   }
 
   bool target_error_reached() const {
+    // Block averaging needs blocks longer than the correlation time (~0.1-1 strain): at least
+    // 256 steady samples (16 blocks of 16) and 2 strain units before an error is trusted.
     const std::size_t first = steady_start(series_, scene_.run.transient_strain);
-    if (series_.size() < first + 64) return false;
+    if (series_.size() < first + 256) return false;
+    if (series_.strain.back() - (first > 0 ? series_.strain[first - 1] : 0.0) < 2.0) return false;
     const SteadyState st = analyse_steady_state(series_, first, steady_inputs());
     const SteadyValue& mu = find_value(st.values, "mu");
     const SteadyValue& phi = find_value(st.values, "volume_fraction");

@@ -60,6 +60,8 @@ void print_summary(const rheometer::RunOutcome& out) {
             << c.threads << " threads, " << c.particle_steps_per_second
             << " particle-steps/s, " << c.list_builds << " list builds, "
             << c.servo_evaluations << " servo RHS evaluations\n";
+  std::cout << "shear stage: shear_steps=" << c.shear_steps << " shear_particle_steps_per_s="
+            << static_cast<double>(c.shear_steps) * c.grains / c.shear_wall_seconds << "\n";
   for (const auto& w : out.warnings) std::cout << "warning: " << w << "\n";
 }
 

@@ -284,3 +284,35 @@ TEST_CASE("Hard cases stay finite or stop with a clear diagnostic", "[core][engi
                       Catch::Contains("time step dt = 0"));
   }
 }
+
+TEST_CASE("The affine rebuild test never misses a contact of a sheared packing", "[core][engine][list]") {
+  // Grains carried by a strong shear v_x = gdot (z - z0) plus fluctuations, in a box open
+  // along z: with the affine flow declared, every overlapping pair found by brute force must
+  // be in the list at every step, and the list is rebuilt less often than without it.
+  auto count_builds = [](bool affine) {
+    auto b = granrheo::testing::make_dense_box(400, 0.55, 0.3, 0.0, 5, {true, true, false});
+    const double gdot = 400.0, z0 = 0.5 * b.box.length(2);  // [1/s]: ~ 1 m/s across the box
+    for (std::size_t i = 0; i < b.particles.size(); ++i)
+      b.particles.velocity[i].x += gdot * (b.particles.position[i].z - z0);
+    const auto model = granrheo::contact::make_frictionless_model(granrheo::contact::Material{});
+    granrheo::core::SoftSphereEngine engine(b.particles, b.box, model, {.time_step = b.dt, .skin = 1e-4});
+    if (affine) engine.set_affine_flow(gdot, z0);
+    const auto& p = engine.particles();
+    std::size_t mismatches = 0;
+    for (int s = 0; s < 400; ++s) {
+      engine.step();
+      std::size_t touching = 0;
+      for (std::size_t i = 0; i < p.size(); ++i)
+        for (std::size_t j = i + 1; j < p.size(); ++j) {
+          const auto d = b.box.minimum_image_any(p.position[i] - p.position[j]);
+          touching += norm(d) < p.radius[i] + p.radius[j];
+        }
+      mismatches += touching != engine.stats().contacts;
+    }
+    CHECK(mismatches == 0);
+    return engine.list_builds();
+  };
+  const std::size_t with = count_builds(true), without = count_builds(false);
+  INFO("list builds: " << with << " with the affine test, " << without << " without");
+  CHECK(with < without);
+}

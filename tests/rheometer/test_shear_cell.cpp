@@ -148,3 +148,14 @@ TEST_CASE("a light plate: explicit servo blows up, BDF stays stable", "[rheomete
   CHECK(r.result("pressure").mean == Approx(1000.0).epsilon(0.02));
   CHECK(std::isfinite(r.result("mu").mean));
 }
+
+TEST_CASE("a run stops at the target relative error", "[rheometer][integration]") {
+  Scene s = quick_scene("[friction]\nlaw = \"coulomb\"\nmu = 0.5\n[drive]\nmode = \"pressure\"\n"
+                        "pressure = 1000.0\ninertial_number = 0.1\n"
+                        "[run]\nstrain = 40.0\ntarget_relative_error = 0.02\nprogress_seconds = 0.0\n");
+  const RunOutcome r = run_shear_cell(s);
+  CHECK(r.stop_reason == "target error reached");
+  CHECK(r.result("steady_strain").mean + r.result("transient_strain").mean < 40.0);
+  CHECK(r.result("mu").error <= 0.02 * r.result("mu").mean);
+  CHECK(r.result("volume_fraction").error <= 0.02 * r.result("volume_fraction").mean);
+}
