@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/common/lammps_data.hpp"
 #include "apps/common/memory.hpp"
 #include "apps/common/output_file.hpp"
 #include "contact/model_choice.hpp"
@@ -38,29 +39,6 @@ struct BenchOptions {
   std::uint64_t seed = 1;
   std::string lammps_data;          // write the initial state as a LAMMPS data file
 };
-
-void write_lammps_data(const std::string& path, const core::Particles& p, const core::Box& box,
-                       double density) {
-  write_atomically(path, [&](std::ostream& out) {
-    out << std::setprecision(17);
-    out << "granrheo bench initial state (atom_style sphere)\n\n"
-        << p.size() << " atoms\n1 atom types\n\n";
-    const char* axis[3] = {"x", "y", "z"};
-    for (int k = 0; k < 3; ++k)
-      out << box.lo()[k] << ' ' << box.hi()[k] << ' ' << axis[k] << "lo " << axis[k] << "hi\n";
-    out << "\nAtoms # sphere\n\n";
-    for (std::size_t i = 0; i < p.size(); ++i)
-      out << i + 1 << " 1 " << 2.0 * p.radius[i] << ' ' << density << ' ' << p.position[i].x
-          << ' ' << p.position[i].y << ' ' << p.position[i].z << "\n";
-    out << "\nVelocities\n\n";
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      const auto& v = p.velocity[i];
-      const auto& w = p.angular_velocity[i];
-      out << i + 1 << ' ' << v.x << ' ' << v.y << ' ' << v.z << ' ' << w.x << ' ' << w.y << ' '
-          << w.z << "\n";
-    }
-  });
-}
 
 double translational_energy(const core::Particles& p) {
   double e = 0.0;
@@ -94,7 +72,9 @@ int run_bench(const BenchOptions& o) {
   for (auto& v : initial.velocity) v -= mean;
   const double t_pack =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (!o.lammps_data.empty()) write_lammps_data(o.lammps_data, initial, box, o.material.density);
+  if (!o.lammps_data.empty())
+    write_lammps_data(o.lammps_data, "granrheo bench initial state", initial, box, o.material.density, 1,
+                      [](std::size_t) { return 1; });
 
   std::cout << "granrheo bench: " << o.grains << " grains, phi = " << o.volume_fraction
             << ", box " << side / d << " d periodic, friction " << contact::friction_law_name(model)

@@ -17,8 +17,8 @@ while (($#)); do
     *) echo "compare_lammps.sh: unknown option '$1' (allowed --repeat --grains --steps --threads)" >&2; exit 2 ;;
   esac
 done
-[[ -x "$bin" ]] || { echo "compare_lammps.sh: $bin missing: run 'bash setup.sh --with-lammps' first" >&2; exit 1; }
-command -v lmp >/dev/null || { echo "compare_lammps.sh: lmp missing: run 'bash setup.sh --with-lammps'" >&2; exit 1; }
+source "$here/bench_lib.sh"
+require_tools "$bin"
 
 # LAMMPS 29 Sep 2021 maps its damping input through Marshall's polynomial; 0.07036 gives the
 # true head-on restitution e = 0.2 (apps/bench/lammps/calibrate_restitution.sh measures it).
@@ -26,8 +26,6 @@ einput=0.07036
 work="$(mktemp -d)"; trap 'rm -rf "$work"' EXIT
 data="$work/bench.data"
 
-field() { sed -n "s/.*$1=\([^ ]*\).*/\1/p" | head -1; }
-median() { sort -g | awk '{a[NR]=$1} END {print (NR%2 ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2)}'; }
 
 g_rates=() l_rates=() ratios=()
 for ((r = 1; r <= repeat; ++r)); do

@@ -19,15 +19,13 @@ while (($#)); do
     *) echo "compare_lammps_shear.sh: unknown option '$1' (allowed --scene --strain --repeat --threads)" >&2; exit 2 ;;
   esac
 done
-[[ -x "$bin" ]] || { echo "compare_lammps_shear.sh: $bin missing: run 'bash setup.sh --with-lammps' first" >&2; exit 1; }
-command -v lmp >/dev/null || { echo "compare_lammps_shear.sh: lmp missing: run 'bash setup.sh --with-lammps'" >&2; exit 1; }
+source "$here/bench_lib.sh"
+require_tools "$bin"
 read -r -a mpirun <<< "${MPIRUN:-mpirun --allow-run-as-root}"
 work="$(mktemp -d)"; trap 'rm -rf "$work"' EXIT
 scene="$(cd "$(dirname "$scene")" && pwd)/$(basename "$scene")"
 sets=(--set "run.strain=$strain" --set "output.file=$work/run.h5" --set "threads=$threads")
 
-field() { sed -n "s/.*$1=\([^ ]*\).*/\1/p" | head -1; }
-median() { sort -g | awk '{a[NR]=$1} END {print (NR%2 ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2)}'; }
 
 "$bin" export-lammps "$scene" "${sets[@]}" --dir "$work" > "$work/export.log"
 g_rates=() l_rates=() ratios=()

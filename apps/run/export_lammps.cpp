@@ -6,6 +6,7 @@
 #include <iostream>
 #include <memory>
 
+#include "apps/common/lammps_data.hpp"
 #include "apps/common/output_file.hpp"
 #include "contact/restitution.hpp"
 #include "core/errors.hpp"
@@ -30,27 +31,10 @@ int atom_type(Body b) { return b == Body::free ? 1 : (b == Body::bottom_plate ? 
 
 void write_data(const std::string& path, const rheometer::ShearStart& s, const rheometer::Scene& scene) {
   const core::Particles& p = s.particles;
-  const core::Box& box = s.cell.box;
-  write_atomically(path, [&](std::ostream& out) {
-    out << std::setprecision(17) << "granrheo shear cell at strain 0 (" << scene.source
-        << ", seed " << scene.seed << ")\n\n"
-        << p.size() << " atoms\n3 atom types\n\n";
-    const char* axis[3] = {"x", "y", "z"};
-    for (int k = 0; k < 3; ++k)
-      out << box.lo()[k] << ' ' << box.hi()[k] << ' ' << axis[k] << "lo " << axis[k] << "hi\n";
-    out << "\nAtoms # sphere\n\n";
-    for (std::size_t i = 0; i < p.size(); ++i)
-      out << p.id[i] + 1 << ' ' << atom_type(s.cell.body_of(p.id[i])) << ' ' << 2.0 * p.radius[i]
-          << ' ' << scene.grains.density << ' ' << p.position[i].x << ' ' << p.position[i].y << ' '
-          << p.position[i].z << "\n";
-    out << "\nVelocities\n\n";
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      const auto& v = p.velocity[i];
-      const auto& w = p.angular_velocity[i];
-      out << p.id[i] + 1 << ' ' << v.x << ' ' << v.y << ' ' << v.z << ' ' << w.x << ' ' << w.y
-          << ' ' << w.z << "\n";
-    }
-  });
+  write_lammps_data(path,
+                    "granrheo shear cell at strain 0 (" + scene.source + ", seed " + std::to_string(scene.seed) + ")",
+                    p, s.cell.box, scene.grains.density, 3,
+                    [&](std::size_t i) { return atom_type(s.cell.body_of(p.id[i])); });
 }
 
 void write_input(const std::string& path, const rheometer::ShearStart& s, const rheometer::Scene& scene) {

@@ -94,27 +94,56 @@ TEST_CASE("stresses balance and the profile is linear", "[rheometer][integration
   }
 }
 
-TEST_CASE("volume-imposed flow follows Bagnold scaling in the rigid limit", "[rheometer][integration]") {
-  // Global phi = 0.55 (central phi ~ 0.575), mu_p = 0.5: P/(rho d^2 gamma-dot^2) ~ 70, so
-  // P ~ 20 and 70 Pa at 10 and 20 1/s. Eq. (9) puts the elastic correction to the rigid
-  // P ~ gamma-dot^2 at 3% and 10% there (gamma-hat = 0.01, 0.02): the ratio stays within
-  // 10% of 4. At 45 and 88 1/s (P/E ~ 4e-5, 1e-4) it falls to 2.9 (docs/rheometer.md).
-  std::map<double, RunOutcome> runs;
-  for (double rate : {10.0, 20.0}) {
-    Scene s = quick_scene("[friction]\nlaw = \"coulomb\"\nmu = 0.5\n[drive]\nmode = \"volume\"\n"
-                          "volume_fraction = 0.55\nshear_rate = " + std::to_string(rate) +
-                          "\n[run]\nstrain = 15.0\nprogress_seconds = 0.0\n");
-    runs.emplace(rate, run_shear_cell(s));
-  }
-  const double p1 = runs.at(10.0).result("pressure").mean, p2 = runs.at(20.0).result("pressure").mean;
-  const double g1 = runs.at(10.0).result("shear_rate").mean, g2 = runs.at(20.0).result("shear_rate").mean;
-  INFO("P = " << p1 << ", " << p2 << " Pa at shear rates " << g1 << ", " << g2 << " 1/s");
-  CHECK(p2 / 1e7 <= 2e-5);
-  // Doubling the imposed rate multiplies P by 4 (10%); with the measured rates, the rescaled
-  // pressure P/(rho d^2 gamma-dot^2) is the same.
-  CHECK(p2 / p1 == Approx(4.0).epsilon(0.10));
-  CHECK(runs.at(20.0).result("pressure_rescaled").mean ==
-        Approx(runs.at(10.0).result("pressure_rescaled").mean).epsilon(0.10));
+namespace {
+
+// Imposed volume: global phi = 0.55 (central phi ~ 0.566), mu_p = 0.5, at imposed shear rate
+// [1/s] for `strain` units after a fixed transient of 2.
+RunOutcome volume_run(double rate, double strain) {
+  Scene s = quick_scene("[friction]\nlaw = \"coulomb\"\nmu = 0.5\n[drive]\nmode = \"volume\"\n"
+                        "volume_fraction = 0.55\nshear_rate = " + std::to_string(rate) +
+                        "\n[run]\nstrain = " + std::to_string(strain) +
+                        "\ntransient_strain = 2.0\nprogress_seconds = 0.0\n");
+  return run_shear_cell(s);
+}
+
+struct BagnoldRatio {
+  double ratio, error;  // P(2 gdot) / P(gdot) and its standard error
+};
+BagnoldRatio bagnold_ratio(const RunOutcome& low, const RunOutcome& high) {
+  const SteadyValue& p1 = low.result("pressure");
+  const SteadyValue& p2 = high.result("pressure");
+  const double r = p2.mean / p1.mean;
+  return {r, r * std::hypot(p1.error / p1.mean, p2.error / p2.mean)};
+}
+
+}  // namespace
+
+// P/(rho d^2 gamma-dot^2) ~ 80 here, so P ~ 25 and 100 Pa at 10 and 20 1/s (P/E <= 1e-5).
+// Eq. (9) puts the elastic correction to P ~ gamma-dot^2 at 2% and 5% there; at 45 and 88 1/s
+// (P/E ~ 4e-5, 1e-4) the ratio falls to 2.9 (docs/rheometer.md). Volume-imposed pressure
+// fluctuates by ~25% from one strain unit to the next in this cell, so 4 within 10% needs
+// ~100 strain units per rate: that is the slow test; the default run checks the same ratio
+// within its measured error.
+TEST_CASE("volume-imposed pressure grows as the shear rate squared", "[rheometer][integration]") {
+  const RunOutcome low = volume_run(10.0, 15.0), high = volume_run(20.0, 15.0);
+  const BagnoldRatio b = bagnold_ratio(low, high);
+  INFO("P = " << low.result("pressure").mean << ", " << high.result("pressure").mean
+              << " Pa, ratio " << b.ratio << " +- " << b.error);
+  CHECK(high.result("pressure").mean / 1e7 <= 2e-5);
+  CHECK(std::abs(b.ratio - 4.0) <= 3.0 * b.error + 0.05 * 4.0);  // 5%: the elastic correction
+}
+
+TEST_CASE("Bagnold scaling within 10%, bent by softness at high rates", "[rheometer][slow]") {
+  const RunOutcome low = volume_run(10.0, 100.0), high = volume_run(20.0, 100.0);
+  const BagnoldRatio b = bagnold_ratio(low, high);
+  INFO("P = " << low.result("pressure").mean << ", " << high.result("pressure").mean
+              << " Pa, ratio " << b.ratio << " +- " << b.error);
+  CHECK(high.result("pressure").mean / 1e7 <= 2e-5);
+  CHECK(b.ratio == Approx(4.0).epsilon(0.10));
+  // Elastic regime (seed paper Fig. 3a): at 320 1/s (P/E ~ 5e-4) the rescaled pressure has
+  // fallen well below its rigid plateau.
+  const RunOutcome fast = volume_run(320.0, 10.0);
+  CHECK(fast.result("pressure_rescaled").mean < 0.5 * high.result("pressure_rescaled").mean);
 }
 
 TEST_CASE("volume-imposed above jamming stays bounded", "[rheometer][integration][hard]") {
