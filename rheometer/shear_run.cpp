@@ -73,8 +73,30 @@ class ShearRun {
 
   RunOutcome run() {
     prepare();
-    shear();
+    try {
+      shear();
+    } catch (const SimulationError& e) {
+      throw SimulationError(std::string(e.what()) + context());
+    }
     return finish();
+  }
+
+  // Where the run was when a numerical limit stopped it (appended to the engine's message).
+  std::string context() const {
+    std::ostringstream msg;
+    msg << "; the shear cell was at strain " << (series_.size() ? series_.strain.back() : 0.0);
+    if (series_.size())
+      msg << " with P_top = " << series_.p_top.back() << " Pa (P/E = "
+          << series_.p_top.back() / scene_.material.youngs_modulus << ")";
+    if (scene_.drive.mode == DriveMode::volume) {
+      msg << "; imposed volume at global phi = " << global_phi();
+      if (scene_.friction.law == "coulomb")  // paper's fit (Fig. 4 caption, SPEC §6)
+        msg << " (the rigid grains jam at phi_c = " << 0.584 + 0.055 * std::exp(-3.868 * scene_.friction.mu)
+            << " for mu_p = " << scene_.friction.mu << "; the central phi is higher than the global)";
+      msg << ": above jamming the pressure is elastic, set by E; lower drive.volume_fraction or "
+             "the shear rate, or use stiffer grains";
+    }
+    return msg.str();
   }
 
   /// Compression (imposed pressure) and the linear velocity profile: the state at strain 0.

@@ -159,8 +159,10 @@ TEST_CASE("volume-imposed above jamming stays bounded", "[rheometer][integration
     CHECK(p > 0.0);
     CHECK(p < 1e7 * 0.05);  // overlaps stay below the engine's limit of 0.1 d: P << E
   } catch (const granrheo::SimulationError& e) {
-    // Allowed outcome: a clear stop naming the contact.
-    CHECK(std::string(e.what()).find("grains") != std::string::npos);
+    // Allowed outcome: a clear stop naming the contact and saying why.
+    const std::string what = e.what();
+    CHECK(what.find("grains") != std::string::npos);
+    CHECK(what.find("above jamming") != std::string::npos);
   }
 }
 
