@@ -43,6 +43,7 @@ add_subdirectory(core)
 add_subdirectory(contact)
 add_subdirectory(meanfield)
 add_subdirectory(rheometer)
+add_subdirectory(network)
 add_subdirectory(apps)
 
 enable_testing()

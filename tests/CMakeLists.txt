@@ -28,3 +28,7 @@ granrheo_test_binary(test_rheometer main.cpp rheometer/test_building_blocks.cpp
 target_link_libraries(test_rheometer PRIVATE granrheo::rheometer granrheo::meanfield)
 add_test(NAME cli_scene_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_scene_bad_input.sh $<TARGET_FILE:granrheo>)
 add_test(NAME cli_run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_run.sh $<TARGET_FILE:granrheo>)
+
+granrheo_test_binary(test_network main.cpp network/test_contact_graph.cpp network/test_structure.cpp
+                     network/test_force_statistics.cpp)
+target_link_libraries(test_network PRIVATE granrheo::network granrheo::meanfield)
