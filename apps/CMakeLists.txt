@@ -1,5 +1,9 @@
 add_executable(granrheo granrheo/main.cpp bench/bench_command.cpp meanfield/meanfield_command.cpp
                meanfield/data_files.cpp
-               run/run_command.cpp run/export_lammps.cpp)
+               run/run_command.cpp run/export_lammps.cpp
+               network/network_command.cpp network/run_snapshots.cpp network/friction_comparison.cpp
+               network/network_file.cpp)
 target_include_directories(granrheo PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(granrheo PRIVATE granrheo::contact granrheo::meanfield granrheo::rheometer CLI11::CLI11)
+target_link_libraries(granrheo PRIVATE granrheo::contact granrheo::meanfield granrheo::rheometer granrheo::network CLI11::CLI11
+                      hdf5::hdf5_cpp hdf5::hdf5)
+target_compile_definitions(granrheo PRIVATE GRANRHEO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

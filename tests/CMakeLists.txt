@@ -30,5 +30,6 @@ add_test(NAME cli_scene_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/t
 add_test(NAME cli_run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_run.sh $<TARGET_FILE:granrheo>)
 
 granrheo_test_binary(test_network main.cpp network/test_contact_graph.cpp network/test_structure.cpp
-                     network/test_force_statistics.cpp)
-target_link_libraries(test_network PRIVATE granrheo::network granrheo::meanfield)
+                     network/test_force_statistics.cpp network/test_no_graph_work.cpp)
+target_link_libraries(test_network PRIVATE granrheo::network granrheo::rheometer granrheo::meanfield)
+add_test(NAME cli_network COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_network.sh $<TARGET_FILE:granrheo>)

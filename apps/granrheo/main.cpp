@@ -4,6 +4,7 @@
 
 #include "apps/bench/bench_command.hpp"
 #include "apps/meanfield/meanfield_command.hpp"
+#include "apps/network/network_command.hpp"
 #include "apps/run/export_lammps.hpp"
 #include "apps/run/run_command.hpp"
 #include "core/errors.hpp"
@@ -15,6 +16,7 @@ int main(int argc, char** argv) {
   granrheo::apps::add_meanfield_command(app);
   granrheo::apps::add_run_command(app);
   granrheo::apps::add_export_lammps_command(app);
+  granrheo::apps::add_network_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,136 @@
+#include "apps/network/network_command.hpp"
+
+#include <cstdlib>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+
+#include "apps/network/network_file.hpp"
+#include "core/errors.hpp"
+
+#ifndef GRANRHEO_SOURCE_DIR
+#define GRANRHEO_SOURCE_DIR "."
+#endif
+
+namespace granrheo::apps {
+
+namespace {
+
+struct NetworkCommandOptions {
+  std::vector<std::string> runs;
+  std::string snapshot = "all";
+  std::string output = "network";
+  std::string law;  // trial law: tanh | step
+  TrialLaw trial;
+  /// Rattler: a free grain with fewer contacts, removed iteratively. 2, not d + 1 = 4: in a
+  /// flowing frictional packing Z ~ 3-4, and the threshold 4 removes nearly every grain.
+  int rattler_threshold = 2;
+  bool no_plot = false;
+};
+
+void print_run(const NetworkRunResult& r) {
+  const auto& s = r.summary;
+  std::cout << "\n# " << r.run.path << ": " << s.snapshots << " snapshots, " << s.contacts
+            << " contacts; I = " << r.run.inertial_number << " +- " << r.run.inertial_number_error
+            << ", P = " << r.run.pressure << " Pa\n";
+  std::cout << std::left << std::setw(32) << "quantity" << std::right << std::setw(14) << "mean"
+            << std::setw(12) << "error" << "  unit\n";
+  for (const auto& v : named_values(s)) {
+    if (!v.value.measured()) continue;
+    std::cout << std::left << std::setw(32) << v.name << std::right << std::setw(14)
+              << std::setprecision(6) << v.value.mean << std::setw(12) << std::setprecision(2)
+              << v.value.error << "  " << v.unit << "\n";
+  }
+  std::cout << std::setprecision(4) << "  <Fn>/(P d^2) = " << s.mean_normal_force_ratio.mean
+            << " +- " << s.mean_normal_force_ratio.error << " against Eq. (8), 1.2 + 23 I^2 = "
+            << 1.2 + 23.0 * r.run.inertial_number * r.run.inertial_number << "\n";
+  const auto& f = r.friction;
+  std::cout << std::setprecision(4) << "  effective friction, law " << f.law << ":\n"
+            << "    mu~_p over the stored contacts (empirical)      " << f.empirical << "\n";
+  if (f.force_dependent)
+    std::cout << "    mu~_p of the law over the measured forces        " << f.measured_forces << "\n"
+              << "    mean field, F*/(P d^2) = " << f.force_ratio << ", F0 of Eq. (8) at the run's I:\n"
+              << "      exponential P(F) (Eq. 7): mu~_p = " << f.exponential << ", mu = " << f.mu_exponential
+              << ", phi = " << f.phi_exponential << "\n"
+              << "      measured P(F) shape:      mu~_p = " << f.measured_shape << ", mu = "
+              << f.mu_measured_shape << ", phi = " << f.phi_measured_shape << "\n"
+              << "      the run measured:                          mu = " << f.mu_run << ", phi = " << f.phi_run << "\n";
+}
+
+// PNG through matplotlib (Debian python3-matplotlib, python3-h5py); skipped with a note if absent.
+void plot(const std::string& h5, const std::string& png) {
+  const std::string script = std::string(GRANRHEO_SOURCE_DIR) + "/apps/scripts/plot_force_network.py";
+  for (const char* python : {"/usr/bin/python3", "python3"}) {
+    const std::string probe = std::string(python) + " -c 'import h5py, matplotlib' > /dev/null 2>&1";
+    if (std::system(probe.c_str()) != 0) continue;
+    const std::string cmd = std::string(python) + " '" + script + "' '" + h5 + "' '" + png + ".tmp.png'";
+    if (std::system(cmd.c_str()) == 0) {
+      std::filesystem::rename(png + ".tmp.png", png);
+      std::cout << "wrote " << png << "\n";
+      return;
+    }
+    std::filesystem::remove(png + ".tmp.png");
+    break;
+  }
+  std::cout << "no PNG: python3 with h5py and matplotlib not found or the plot failed "
+               "(apt-get install python3-h5py python3-matplotlib)\n";
+}
+
+int run_network(NetworkCommandOptions o) {
+  std::optional<TrialLaw> trial;
+  if (!o.law.empty()) {
+    if (o.law != "tanh" && o.law != "step")
+      throw InputError("--law = " + o.law + " is invalid: allowed tanh, step");
+    o.trial.law = o.law;
+    trial = o.trial;
+  }
+  std::vector<NetworkRunResult> results;
+  for (const auto& path : o.runs) {
+    NetworkRunResult r{load_run_snapshots(path, o.snapshot), {}, {}};
+    network::NetworkOptions opt;
+    opt.pressure = r.run.pressure;
+    opt.diameter = r.run.diameter;
+    opt.rattler_threshold = o.rattler_threshold;
+    const auto& f = r.run.scene.friction;
+    if (trial) {  // the stored mu_p is the run's: only the force threshold applies
+      opt.critical_force = trial->critical_force_pd2 * r.run.pressure * r.run.diameter * r.run.diameter;
+    } else if (f.law == "tanh" || f.law == "step") {
+      opt.critical_force = f.critical_force;
+      opt.mu_low = f.mu1, opt.mu_high = f.mu2;
+    }
+    r.summary = network::analyse_snapshots(r.run.chosen, opt, r.run.indices);
+    r.friction = compare_effective_friction(r.run, pooled_normal_forces(r.run), trial);
+    results.push_back(std::move(r));
+  }
+  for (const auto& r : results) print_run(r);
+  write_network_h5(o.output + ".h5", results);
+  write_network_csv(o.output + ".csv", results);
+  std::cout << "\nwrote " << o.output << ".h5 and " << o.output << ".csv\n";
+  if (!o.no_plot) plot(o.output + ".h5", o.output + ".png");
+  return 0;
+}
+
+}  // namespace
+
+void add_network_command(CLI::App& app) {
+  auto opt = std::make_shared<NetworkCommandOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "network", "Contact-network analysis of runs' contact snapshots (docs/network.md)");
+  cmd->add_option("runs", opt->runs, "run files (HDF5) with contact snapshots")->required();
+  cmd->add_option("--snapshot", opt->snapshot, "all (after the transient) or an index");
+  cmd->add_option("--output", opt->output, "output stem: STEM.h5, STEM.csv, STEM.png");
+  cmd->add_option("--law", opt->law, "force-dependent law to evaluate on the measured forces: tanh | step");
+  cmd->add_option("--mu1", opt->trial.mu1, "[-] mu_1 of --law");
+  cmd->add_option("--mu2", opt->trial.mu2, "[-] mu_2 of --law");
+  cmd->add_option("--critical-force-pd2", opt->trial.critical_force_pd2, "[-] F*/(P d^2) of --law")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--transition-width-ratio", opt->trial.transition_width_ratio, "[-] S*/F* of --law (tanh)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--rattler-threshold", opt->rattler_threshold, "a free grain with fewer contacts is a rattler")
+      ->check(CLI::Range(1, 12));
+  cmd->add_flag("--no-plot", opt->no_plot, "do not write the PNG");
+  cmd->callback([opt]() { throw CLI::RuntimeError(run_network(*opt)); });
+}
+
+}  // namespace granrheo::apps
