@@ -7,11 +7,7 @@ set -u
 bin=$(realpath "$1")
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-passed=0 failed=0
-check() {  # check NAME CONDITION...
-  local name="$1"; shift
-  if "$@"; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAILED: $name"; fi
-}
+source "$(dirname "${BASH_SOURCE[0]}")/cli_lib.sh"
 scene() {  # scene FILE SNAPSHOT_CONTACTS
   cat > "$tmp/$1.toml" <<TOML
 preset = "quick"
@@ -63,5 +59,4 @@ expect "allowed all or an index in 0.." "$tmp/with.h5" --snapshot 99
 expect "allowed all or an index in 0.." "$tmp/with.h5" --snapshot -1
 expect "--law = linear is invalid: allowed tanh, step" "$tmp/with.h5" --law linear
 
-echo "$passed passed, $failed failed"
-[[ $failed -eq 0 ]]
+finish

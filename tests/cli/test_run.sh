@@ -9,11 +9,7 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 root=$(cd "$here/../.." && pwd)
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-passed=0 failed=0
-check() {  # check NAME CONDITION...
-  local name="$1"; shift
-  if "$@"; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAILED: $name"; fi
-}
+source "$(dirname "${BASH_SOURCE[0]}")/cli_lib.sh"
 
 cat > "$tmp/short.toml" <<TOML
 preset = "quick"
@@ -65,5 +61,4 @@ check "export-lammps refuses a non-Coulombian law (exit $rc: $err)" test $rc -eq
 err=$("$bin" export-lammps "$root/apps/scenes/quick_tanh.toml" --dir "$tmp/lammps" 2>&1 >/dev/null); rc=$?
 check "export-lammps names the law (exit $rc: $err)" grep -q 'friction.law' <<< "$err"
 
-echo "$passed passed, $failed failed"
-[[ $failed -eq 0 ]]
+finish

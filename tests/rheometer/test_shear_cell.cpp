@@ -107,13 +107,20 @@ RunOutcome volume_run(double rate, double strain) {
 }
 
 struct BagnoldRatio {
-  double ratio, error;  // P(2 gdot) / P(gdot) and its standard error
+  double ratio, error;        // P(2 gdot) / P(gdot) and its standard error
+  double rescaled_pressure;   // P/(rho d^2 gdot^2) at 20 1/s
 };
-BagnoldRatio bagnold_ratio(const RunOutcome& low, const RunOutcome& high) {
+// Runs 10 and 20 1/s for `strain` units each; checks P/E <= 2e-5 on the way.
+BagnoldRatio bagnold_ratio(double strain) {
+  const RunOutcome low = volume_run(10.0, strain), high = volume_run(20.0, strain);
   const SteadyValue& p1 = low.result("pressure");
   const SteadyValue& p2 = high.result("pressure");
   const double r = p2.mean / p1.mean;
-  return {r, r * std::hypot(p1.error / p1.mean, p2.error / p2.mean)};
+  const BagnoldRatio b{r, r * std::hypot(p1.error / p1.mean, p2.error / p2.mean),
+                       high.result("pressure_rescaled").mean};
+  INFO("P = " << p1.mean << ", " << p2.mean << " Pa, ratio " << b.ratio << " +- " << b.error);
+  CHECK(p2.mean / 1e7 <= 2e-5);
+  return b;
 }
 
 }  // namespace
@@ -125,25 +132,19 @@ BagnoldRatio bagnold_ratio(const RunOutcome& low, const RunOutcome& high) {
 // ~100 strain units per rate: that is the slow test; the default run checks the same ratio
 // within its measured error.
 TEST_CASE("volume-imposed pressure grows as the shear rate squared", "[rheometer][integration]") {
-  const RunOutcome low = volume_run(10.0, 15.0), high = volume_run(20.0, 15.0);
-  const BagnoldRatio b = bagnold_ratio(low, high);
-  INFO("P = " << low.result("pressure").mean << ", " << high.result("pressure").mean
-              << " Pa, ratio " << b.ratio << " +- " << b.error);
-  CHECK(high.result("pressure").mean / 1e7 <= 2e-5);
+  const BagnoldRatio b = bagnold_ratio(15.0);
+  INFO("P(20/s) / P(10/s) = " << b.ratio << " +- " << b.error);
   CHECK(std::abs(b.ratio - 4.0) <= 3.0 * b.error + 0.05 * 4.0);  // 5%: the elastic correction
 }
 
 TEST_CASE("Bagnold scaling within 10%, bent by softness at high rates", "[rheometer][slow]") {
-  const RunOutcome low = volume_run(10.0, 100.0), high = volume_run(20.0, 100.0);
-  const BagnoldRatio b = bagnold_ratio(low, high);
-  INFO("P = " << low.result("pressure").mean << ", " << high.result("pressure").mean
-              << " Pa, ratio " << b.ratio << " +- " << b.error);
-  CHECK(high.result("pressure").mean / 1e7 <= 2e-5);
+  const BagnoldRatio b = bagnold_ratio(100.0);
+  INFO("P(20/s) / P(10/s) = " << b.ratio << " +- " << b.error);
   CHECK(b.ratio == Approx(4.0).epsilon(0.10));
   // Elastic regime (seed paper Fig. 3a): at 320 1/s (P/E ~ 5e-4) the rescaled pressure has
   // fallen well below its rigid plateau.
   const RunOutcome fast = volume_run(320.0, 10.0);
-  CHECK(fast.result("pressure_rescaled").mean < 0.5 * high.result("pressure_rescaled").mean);
+  CHECK(fast.result("pressure_rescaled").mean < 0.5 * b.rescaled_pressure);
 }
 
 TEST_CASE("volume-imposed above jamming stays bounded", "[rheometer][integration][hard]") {
