@@ -191,3 +191,13 @@ TEST_CASE("a run stops at the target relative error", "[rheometer][integration]"
   CHECK(r.result("mu").error <= 0.02 * r.result("mu").mean);
   CHECK(r.result("volume_fraction").error <= 0.02 * r.result("volume_fraction").mean);
 }
+
+TEST_CASE("the Adams servo holds the pressure of a default plate", "[rheometer][integration]") {
+  // Default plate mass: the servo is not stiff, and CVODE's non-stiff method suffices.
+  const Scene s = quick_scene("[friction]\nlaw = \"coulomb\"\nmu = 0.5\n[drive]\nmode = \"pressure\"\n"
+                              "pressure = 1000.0\ninertial_number = 0.1\n[drive.servo]\nintegrator = \"adams\"\n"
+                              "[run]\nstrain = 3.0\ntransient_strain = 1.0\nprogress_seconds = 0.0\n");
+  const RunOutcome r = run_shear_cell(s);
+  CHECK(r.result("pressure").mean == Approx(1000.0).epsilon(0.02));
+  CHECK(r.cost.servo_evaluations > 0);
+}
