@@ -193,6 +193,7 @@ NetworkSummary analyse_snapshots(const std::vector<const rheometer::Snapshot*>& 
     r.logarithmic_histogram = logarithmic_force_histogram(pooled, options.logarithmic_bins);
   const double pooled_mean = sum / static_cast<double>(pooled.size());
   r.pooled_tail = fit_exponential_tail(pooled, options.tail_start_ratio * pooled_mean);
+  r.pooled_normal_forces = std::move(pooled);
   if (r.pooled_tail.decay_force > 0.0) {
     r.rescaled_linear_histogram = rescaled(r.linear_histogram, r.pooled_tail.decay_force);
     if (any_positive)

@@ -88,6 +88,7 @@ struct NetworkSummary {
   // Pooled over the sampled contacts of all snapshots.
   ForceHistogram linear_histogram;         ///< P(Fn) [1/N] on linear bins [N]
   ForceHistogram logarithmic_histogram;    ///< P(Fn) [1/N] on log bins [N] (Fn > 0)
+  std::vector<double> pooled_normal_forces;  ///< [N] Fn of the sampled contacts, all snapshots
   ExponentialTail pooled_tail;             ///< tail fit of the pooled forces, F > pooled <Fn>
   ForceHistogram rescaled_linear_histogram;       ///< F0 P(F) against F/F0 (pooled F0) [-]
   ForceHistogram rescaled_logarithmic_histogram;  ///< the same on log bins [-]

@@ -12,6 +12,7 @@
 #include "contact/model_choice.hpp"
 #include "core/errors.hpp"
 #include "core/soft_sphere_engine.hpp"
+#include "meanfield/coulombian_rheology.hpp"
 #include "rheometer/observables.hpp"
 #include "rheometer/plates.hpp"
 #include "rheometer/shear_cell.hpp"
@@ -44,9 +45,15 @@ contact::FrictionSpec friction_spec(const Scene& s) {
   return f;
 }
 
-double time_step(const Scene& s) {
+// The scene's material with the grains' density (the scene keeps density under [grains]).
+contact::Material scene_material(const Scene& s) {
   contact::Material m = s.material;
   m.density = s.grains.density;
+  return m;
+}
+
+double time_step(const Scene& s) {
+  const contact::Material m = scene_material(s);
   const double r_min = 0.5 * s.grains.diameter * (1.0 - s.grains.polydispersity);
   return s.time.time_step > 0.0 ? s.time.time_step : m.time_step(r_min, s.time.dt_fraction);
 }
@@ -64,9 +71,11 @@ class ShearRun {
         p_(std::move(particles)),
         dt_(time_step(scene)),
         engine_(p_, cell_.box, model, engine_options()),
-        plates_(cell_, material(), Model::has_friction),
+        plates_(cell_, scene_material(scene), Model::has_friction),
         progress_(progress) {
     top_plane_ = cell_.top_plane;
+    plates_.refresh(p_, engine_.neighbor_list().pairs(), engine_.list_builds());
+    top_force_now_ = plates_.force(p_, Body::top_plate);
     start_wall_ = std::chrono::steady_clock::now();
     start_cpu_ = cpu_seconds();
   }
@@ -91,7 +100,8 @@ class ShearRun {
     if (scene_.drive.mode == DriveMode::volume) {
       msg << "; imposed volume at global phi = " << global_phi();
       if (scene_.friction.law == "coulomb")  // paper's fit (Fig. 4 caption, SPEC §6)
-        msg << " (the rigid grains jam at phi_c = " << 0.584 + 0.055 * std::exp(-3.868 * scene_.friction.mu)
+        msg << " (the rigid grains jam at phi_c = "
+            << meanfield::CoulombianRheology::paper().at(scene_.friction.mu).phi_c
             << " for mu_p = " << scene_.friction.mu << "; the central phi is higher than the global)";
       msg << ": above jamming the pressure is elastic, set by E; lower drive.volume_fraction or "
              "the shear rate, or use stiffer grains";
@@ -110,11 +120,6 @@ class ShearRun {
   }
 
  private:
-  contact::Material material() const {
-    contact::Material m = scene_.material;
-    m.density = scene_.grains.density;
-    return m;
-  }
   core::EngineOptions engine_options() const {
     core::EngineOptions o;
     o.time_step = dt_;
@@ -132,7 +137,7 @@ class ShearRun {
     // grain carries P d^2.
     double c = 0.0;
     if (s.damping_ratio > 0.0) {
-      const double d = cell_.diameter, estar = material().effective_modulus();
+      const double d = cell_.diameter, estar = scene_material(scene_).effective_modulus();
       const double fn = pressure() * d * d;
       const double delta = std::cbrt(std::pow(3.0 * fn / (4.0 * estar * std::sqrt(0.25 * d)), 2.0));
       const double k = 2.0 * estar * std::sqrt(0.25 * d * delta) * cell_.area / (d * d);
@@ -146,13 +151,12 @@ class ShearRun {
 
   // One DEM step with the plates moved as rigid bodies; accumulates their forces.
   void step() {
-    plates_.refresh(p_, engine_.neighbor_list().pairs(), engine_.list_builds());
     double vz = 0.0;
     if (servo_) {
-      const Vec3 f = plates_.force(p_, Body::top_plate);
+      const double fz = top_force_now_.z;
       const LayerResponse layer = scene_.servo.layer_stiffness
-                                      ? plates_.top_response(p_, engine_.box(), f.z)
-                                      : LayerResponse{f.z, 0.0, 0.0};
+                                      ? plates_.top_response(p_, engine_.box(), fz)
+                                      : LayerResponse{fz, 0.0, 0.0};
       const double z0 = servo_->position();
       servo_->advance(dt_, layer);
       vz = (servo_->position() - z0) / dt_;
@@ -162,7 +166,8 @@ class ShearRun {
     engine_.step();
     ++steps_;
     plates_.refresh(p_, engine_.neighbor_list().pairs(), engine_.list_builds());
-    top_force_ += plates_.force(p_, Body::top_plate);
+    top_force_now_ = plates_.force(p_, Body::top_plate);
+    top_force_ += top_force_now_;
     bottom_force_ += plates_.force(p_, Body::bottom_plate);
     ++force_samples_;
     plate_vz_ = vz;
@@ -186,7 +191,7 @@ class ShearRun {
       const double p_top = take_mean_force(top_force_).z / cell_.area;
       bottom_force_ = {};
       force_samples_ = 0;
-      const double ke = free_kinetic_energy() / cell_.free_count;
+      const double ke = p_.kinetic_energy() / cell_.free_count;
       report("compression", 0.0, 0.0, p_top, 0.0, global_phi(), 0.0);
       if (std::abs(p_top - pressure()) < 0.02 * pressure() && ke < quiet) {
         compression_steps_ = s + window;
@@ -198,12 +203,6 @@ class ShearRun {
                         " steps; shearing started anyway");
   }
 
-  double free_kinetic_energy() const {
-    double e = 0.0;
-    for (std::size_t i = 0; i < p_.size(); ++i)
-      if (!p_.frozen[i]) e += 0.5 * p_.mass[i] * norm2(p_.velocity[i]);
-    return e;
-  }
   double global_phi() const { return cell_.global_volume_fraction(top_plane_); }
 
   double target_shear_rate() const {
@@ -476,7 +475,8 @@ class ShearRun {
   std::function<void(const RunProgress&)> progress_;
   std::unique_ptr<WallServo> servo_;
   double top_plane_ = 0.0, top_velocity_ = 0.0, plate_vz_ = 0.0, time_ = 0.0;
-  Vec3 top_force_{}, bottom_force_{};
+  Vec3 top_force_{}, bottom_force_{};  // [N] sums since the last sample
+  Vec3 top_force_now_{};                // [N] the grains' force on the top plate, last evaluation
   std::size_t force_samples_ = 0, steps_ = 0, compression_steps_ = 0, shear_start_steps_ = 0;
   SampleSeries series_;
   std::vector<Snapshot> snapshots_;
@@ -496,9 +496,8 @@ auto with_shear_run(const Scene& scene, const std::function<void(const RunProgre
   if (scene.threads > 0) omp_set_num_threads(scene.threads);
   core::Particles particles;
   ShearCell cell = build_shear_cell(particles, scene);
-  contact::Material m = scene.material;
-  m.density = scene.grains.density;
-  const contact::AnyContactModel model = contact::make_contact_model(m, friction_spec(scene), time_step(scene));
+  const contact::AnyContactModel model =
+      contact::make_contact_model(scene_material(scene), friction_spec(scene), time_step(scene));
   return std::visit(
       [&](const auto& mdl) {
         using M = std::decay_t<decltype(mdl)>;

@@ -32,15 +32,11 @@ void fill(FrictionComparison& c, const Law& law, const RunSnapshots& run, const 
 }  // namespace
 
 FrictionComparison compare_effective_friction(const RunSnapshots& run, const std::vector<double>& forces,
-                                              const std::optional<TrialLaw>& trial) {
+                                              double empirical, const std::optional<TrialLaw>& trial) {
   FrictionComparison c;
   c.mu_run = rheometer::find_value(run.record.results, "mu").mean;
   c.phi_run = rheometer::find_value(run.record.results, "volume_fraction").mean;
-  std::size_t n = 0;
-  for (const auto* s : run.chosen)
-    for (const auto& k : s->contacts)
-      if (k.normal_force > 0.0) c.empirical += k.friction_coefficient, ++n;
-  if (n > 0) c.empirical /= static_cast<double>(n);
+  c.empirical = empirical;
   if (forces.empty()) throw InputError(run.path + ": no contact with a positive normal force in the chosen snapshots");
 
   const double pd2 = run.pressure * run.diameter * run.diameter;

@@ -32,7 +32,9 @@ struct FrictionComparison {
   double mu_run = 0.0, phi_run = 0.0;                        ///< measured by the run
 };
 
+/// `forces` [N]: the sampled normal forces of the run's snapshots; `empirical`: <mu_p> over
+/// the same contacts as stored by the run (network::NetworkSummary::effective_friction).
 FrictionComparison compare_effective_friction(const RunSnapshots& run, const std::vector<double>& forces,
-                                              const std::optional<TrialLaw>& trial);
+                                              double empirical, const std::optional<TrialLaw>& trial);
 
 }  // namespace granrheo::apps

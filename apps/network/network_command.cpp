@@ -100,7 +100,8 @@ int run_network(NetworkCommandOptions o) {
       opt.mu_low = f.mu1, opt.mu_high = f.mu2;
     }
     r.summary = network::analyse_snapshots(r.run.chosen, opt, r.run.indices);
-    r.friction = compare_effective_friction(r.run, pooled_normal_forces(r.run), trial);
+    r.friction = compare_effective_friction(r.run, r.summary.pooled_normal_forces,
+                                            r.summary.effective_friction.mean, trial);
     results.push_back(std::move(r));
   }
   for (const auto& r : results) print_run(r);

@@ -1,10 +1,8 @@
 #include "apps/network/run_snapshots.hpp"
 
 #include <charconv>
-#include <unordered_map>
 
 #include "core/errors.hpp"
-#include "rheometer/shear_cell.hpp"
 #include "rheometer/steady_state.hpp"
 
 namespace granrheo::apps {
@@ -47,17 +45,6 @@ RunSnapshots load_run_snapshots(const std::string& path, const std::string& whic
   r.chosen.push_back(&all[k]);
   r.indices.push_back(k);
   return r;
-}
-
-std::vector<double> pooled_normal_forces(const RunSnapshots& run) {
-  std::vector<double> forces;
-  for (const auto* s : run.chosen) {
-    std::unordered_map<std::uint32_t, std::uint8_t> body;
-    for (std::size_t i = 0; i < s->id.size(); ++i) body[s->id[i]] = s->body[i];
-    for (const auto& c : s->contacts)
-      if (c.normal_force > 0.0 && (body[c.i] == 0 || body[c.j] == 0)) forces.push_back(c.normal_force);
-  }
-  return forces;
 }
 
 }  // namespace granrheo::apps

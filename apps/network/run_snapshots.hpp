@@ -26,7 +26,4 @@ struct RunSnapshots {
 /// without contact snapshots, or an index out of range, naming the file and what is allowed.
 RunSnapshots load_run_snapshots(const std::string& path, const std::string& which);
 
-/// Normal forces Fn > 0 [N] of the chosen snapshots' contacts that touch a free grain.
-std::vector<double> pooled_normal_forces(const RunSnapshots& run);
-
 }  // namespace granrheo::apps
