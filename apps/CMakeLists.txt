@@ -2,8 +2,17 @@ add_executable(granrheo granrheo/main.cpp bench/bench_command.cpp meanfield/mean
                meanfield/data_files.cpp
                run/run_command.cpp run/export_lammps.cpp
                network/network_command.cpp network/run_snapshots.cpp network/friction_comparison.cpp
-               network/network_file.cpp)
+               network/network_file.cpp
+               sweep/sweep_spec.cpp sweep/sweep_runner.cpp sweep/sweep_index.cpp sweep/sweep_estimate.cpp
+               sweep/sweep_command.cpp sweep/work_queue.cpp common/python.cpp)
 target_include_directories(granrheo PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(granrheo PRIVATE granrheo::contact granrheo::meanfield granrheo::rheometer granrheo::network CLI11::CLI11
+target_link_libraries(granrheo PRIVATE tomlplusplus::tomlplusplus granrheo::contact granrheo::meanfield granrheo::rheometer granrheo::network CLI11::CLI11
                       hdf5::hdf5_cpp hdf5::hdf5)
 target_compile_definitions(granrheo PRIVATE GRANRHEO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Sweeps across MPI ranks (mpirun -np N granrheo sweep ...): OpenMPI from Debian.
+find_package(MPI COMPONENTS CXX)
+if(MPI_CXX_FOUND)
+  target_link_libraries(granrheo PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(granrheo PRIVATE GRANRHEO_HAVE_MPI)
+endif()

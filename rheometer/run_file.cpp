@@ -323,6 +323,7 @@ void write_snapshot(const H5::Group& snapshots, const std::string& name, const S
   write_double_attribute(g, "strain", s.strain);
   write_rows3(g, "position", s.position, "m");
   write_rows3(g, "velocity", s.velocity, "m/s");
+  if (!s.angular_velocity.empty()) write_rows3(g, "angular_velocity", s.angular_velocity, "rad/s");
   write_column(g, "radius", s.radius, "m");
   write_column(g, "id", s.id);
   write_column(g, "body", s.body);
@@ -408,6 +409,10 @@ void write_hdf5(const std::string& file_name, const RunRecord& r) {
       H5::Group snapshots = create_ordered_group(file, "snapshots");
       for (std::size_t k = 0; k < r.snapshots.size(); ++k)
         write_snapshot(snapshots, snapshot_name(k), r.snapshots[k]);
+    }
+    if (r.has_final_state) {
+      write_snapshot(file, "final_state", r.final_state);
+      write_double_attribute(file.openGroup("final_state"), "top_plane", r.final_top_plane);
     }
   }
   file.close();
@@ -498,9 +503,10 @@ std::string h5_message(const H5::Exception& e) {
 
 // ---- reading ------------------------------------------------------------------------------
 
-Snapshot read_snapshot(const H5::Group& snapshots, const std::string& name) {
-  const std::string where = "/snapshots/" + name;
-  const H5::Group g = open_group(snapshots, name, "/snapshots/");
+Snapshot read_snapshot(const H5::Group& snapshots, const std::string& name,
+                       const std::string& parent = "/snapshots/") {
+  const std::string where = parent + name;
+  const H5::Group g = open_group(snapshots, name, parent);
   Snapshot s;
   s.time = read_number_attribute<double>(g, "time", where, H5::PredType::NATIVE_DOUBLE);
   s.strain = read_number_attribute<double>(g, "strain", where, H5::PredType::NATIVE_DOUBLE);
@@ -509,8 +515,10 @@ Snapshot read_snapshot(const H5::Group& snapshots, const std::string& name) {
   s.radius = read_dataset<double>(g, "radius", where);
   s.id = read_dataset<std::uint32_t>(g, "id", where);
   s.body = read_dataset<std::uint8_t>(g, "body", where);
+  if (g.nameExists("angular_velocity")) s.angular_velocity = read_rows3(g, "angular_velocity", where);
   const std::size_t n = s.position.size();
-  if (s.velocity.size() != n || s.radius.size() != n || s.id.size() != n || s.body.size() != n)
+  if (s.velocity.size() != n || s.radius.size() != n || s.id.size() != n || s.body.size() != n ||
+      (!s.angular_velocity.empty() && s.angular_velocity.size() != n))
     throw Malformed(where + " has datasets of different lengths");
   s.has_contacts = g.nameExists("contacts");
   if (!s.has_contacts) return s;
@@ -615,6 +623,12 @@ RunRecord read_layout(const H5::H5File& file) {
       (void)k;
       r.snapshots.push_back(read_snapshot(snapshots, name));
     }
+  }
+  if (file.nameExists("final_state")) {
+    r.final_state = read_snapshot(file, "final_state", "/");
+    r.final_top_plane = read_number_attribute<double>(file.openGroup("final_state"), "top_plane",
+                                                      "/final_state", H5::PredType::NATIVE_DOUBLE);
+    r.has_final_state = true;
   }
   return r;
 }

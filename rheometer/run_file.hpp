@@ -50,6 +50,7 @@ struct Snapshot {
   double strain = 0.0;  ///< [-]
   std::vector<std::array<double, 3>> position;  ///< [m] wrapped into the box
   std::vector<std::array<double, 3>> velocity;  ///< [m/s]
+  std::vector<std::array<double, 3>> angular_velocity;  ///< [rad/s]; stored in the final state only
   std::vector<double> radius;                   ///< [m]
   std::vector<std::uint32_t> id;
   std::vector<std::uint8_t> body;               ///< 0 free, 1 bottom plate, 2 top plate
@@ -67,6 +68,11 @@ struct RunRecord {
   Profile profile;
   std::vector<SteadyValue> results;
   std::vector<Snapshot> snapshots;
+  /// The state at the end of the run (angular velocities included), from which another run
+  /// of the same cell may start (scene key run.start_from); absent in files of older versions.
+  bool has_final_state = false;
+  Snapshot final_state;
+  double final_top_plane = 0.0;  ///< [m] inner plane of the top plate at the end
   std::array<double, 3> box_lo{}, box_hi{};  ///< [m] simulation box (for the XDMF geometry)
 };
 
@@ -79,6 +85,8 @@ struct RunRecord {
 ///   /snapshots/<k>/{position (N x 3), velocity, radius, id, body}, attributes time, strain;
 ///      with contacts: /snapshots/<k>/contacts/{i, j, normal_force, tangential_force, sliding,
 ///      friction_coefficient, branch (M x 3), force (M x 3)}
+///   /final_state/{position, velocity, angular_velocity, radius, id, body}, attributes time,
+///      strain, top_plane
 /// Throws InputError when the file cannot be written (naming the path).
 void write_run_file(const std::string& path, const RunRecord& record);
 

@@ -194,7 +194,7 @@ const std::vector<TableSchema>& schema() {
       {"time", {"dt_fraction", "time_step", "skin_d"}, {}},
       {"run",
        {"strain", "transient_strain", "target_relative_error", "sample_strain", "central_exclusion_d",
-        "profile_bin_d", "progress_seconds"},
+        "profile_bin_d", "progress_seconds", "start_from"},
        {}},
       {"output", {"file", "snapshot_strain", "snapshot_contacts"}, {}},
   };
@@ -243,7 +243,8 @@ class Context {
         const std::string& o = it->key;
         const bool touches = o == k || (o.size() < k.size() && k.starts_with(o) && k[o.size()] == '.') ||
                              (k.size() < o.size() && o.starts_with(k) && o[k.size()] == '.');
-        if (touches) return source_ + " (--set " + it->text + ")";
+        if (touches)
+          return source_ + (it->text.starts_with('~') ? " (--unset " + it->text.substr(1) : " (--set " + it->text) + ")";
       }
     }
     return source_;
@@ -446,7 +447,41 @@ void check_unknown_keys(const toml::table& root, const Context& ctx) {
 // ----------------------------------------------------------------------------------------
 // Overrides
 
+/// Splits a dotted key into its parts; `malformed` reports an empty part.
+template <class Fail>
+std::vector<std::string> key_parts(const std::string& key, const Fail& malformed) {
+  std::vector<std::string> parts;
+  for (std::size_t start = 0;;) {
+    const auto dot = key.find('.', start);
+    parts.push_back(trim(std::string_view(key).substr(start, dot == std::string::npos ? dot : dot - start)));
+    if (parts.back().empty()) malformed("empty part in the key " + quote(key));
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  return parts;
+}
+
+/// "~section.key" removes a key (or a whole table) from the scene, as if the file did not
+/// have it; removing what is not there is harmless.
+void apply_removal(toml::table& root, const std::string& text, Context& ctx) {
+  const std::string key = trim(std::string_view(text).substr(1));
+  const auto malformed = [&](const std::string& why) {
+    ctx.fail_here("--unset " + quote(key) + " is malformed (" + why + "): expected section.key, e.g. friction.mu");
+  };
+  if (key.empty() || key.find('=') != std::string::npos) malformed("expected a key alone");
+  const std::vector<std::string> parts = key_parts(key, malformed);
+  ctx.add_override(join(parts, "."), "~" + key);
+  toml::table* t = &root;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    toml::node* n = t->get(parts[i]);
+    if (!n || !n->is_table()) return;
+    t = n->as_table();
+  }
+  t->erase(parts.back());
+}
+
 void apply_override(toml::table& root, const std::string& text, Context& ctx) {
+  if (!text.empty() && text[0] == '~') return apply_removal(root, text, ctx);
   const auto eq = text.find('=');
   const auto malformed = [&](const std::string& why) {
     ctx.fail_here("--set " + quote(text) + " is malformed (" + why +
@@ -457,14 +492,7 @@ void apply_override(toml::table& root, const std::string& text, Context& ctx) {
   const std::string value = trim(std::string_view(text).substr(eq + 1));
   if (key.empty()) malformed("no key before '='");
 
-  std::vector<std::string> parts;
-  for (std::size_t start = 0;;) {
-    const auto dot = key.find('.', start);
-    parts.push_back(trim(std::string_view(key).substr(start, dot == std::string::npos ? dot : dot - start)));
-    if (parts.back().empty()) malformed("empty part in the key " + quote(key));
-    if (dot == std::string::npos) break;
-    start = dot + 1;
-  }
+  const std::vector<std::string> parts = key_parts(key, malformed);
   std::string joined = join(parts, ".");
   ctx.add_override(joined, text);
 
@@ -728,6 +756,7 @@ void read_run(const Reader& r, Scene& s) {
   }
   u.profile_bin_d = r.number("profile_bin_d", u.profile_bin_d, Range::gt(0));
   u.progress_seconds = r.number("progress_seconds", u.progress_seconds, Range::ge(0));
+  if (auto from = r.string("start_from")) u.start_from = *from;
 }
 
 void read_output(const Reader& r, Scene& s) {
@@ -875,6 +904,7 @@ std::string scene_to_toml(const Scene& s) {
   o << "central_exclusion_d = " << num(s.run.central_exclusion_d) << "\n";
   o << "profile_bin_d = " << num(s.run.profile_bin_d) << "\n";
   o << "progress_seconds = " << num(s.run.progress_seconds) << "  # [s]\n";
+  if (!s.run.start_from.empty()) o << "start_from = " << quote(s.run.start_from) << "\n";
 
   o << "\n[output]\n";
   o << "file = " << quote(s.output.file) << "\n";

@@ -74,6 +74,9 @@ struct RunSpec {
   double central_exclusion_d = 3.0;    ///< [d] excluded next to each plate for bulk observables
   double profile_bin_d = 0.5;          ///< [d] bin width of the profiles v_x(z), phi(z)
   double progress_seconds = 2.0;       ///< [s] wall time between progress lines (0: none)
+  /// Result file of an earlier run of the same cell (same grains, seed and gap) whose final
+  /// state this run starts from, velocities rescaled to its shear rate; "" : a fresh start.
+  std::string start_from;
 };
 
 struct OutputSpec {
@@ -98,8 +101,10 @@ struct Scene {
   OutputSpec output;
 };
 
-/// Reads a scene file and applies `overrides` ("section.key=value", value in TOML syntax,
-/// a bare word taken as a string). Throws InputError naming the file, the key, the value and
+/// Reads a scene file and applies `overrides` in order: "section.key=value" (value in TOML
+/// syntax, a bare word taken as a string; an inline table replaces the whole table, e.g.
+/// "friction={law=\"tanh\", critical_force_pd2=0.1}") or "~section.key" (removes the key or
+/// table, as if the file did not have it; the CLI spells it --unset section.key). Throws InputError naming the file, the key, the value and
 /// what is allowed for: a missing or unreadable file, a TOML syntax error, an unknown key
 /// (with the closest known key as suggestion), a wrong type, a value out of range,
 /// contradictory settings (e.g. two rate keys, a volume fraction in pressure mode).

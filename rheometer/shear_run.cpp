@@ -7,6 +7,7 @@
 #include <cmath>
 #include <ctime>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "contact/model_choice.hpp"
@@ -15,6 +16,7 @@
 #include "meanfield/coulombian_rheology.hpp"
 #include "rheometer/observables.hpp"
 #include "rheometer/plates.hpp"
+#include "rheometer/restart.hpp"
 #include "rheometer/shear_cell.hpp"
 #include "rheometer/statistics.hpp"
 #include "rheometer/steady_state.hpp"
@@ -32,9 +34,7 @@ const SteadyValue& RunOutcome::result(const std::string& name) const {
   return find_value(record.results, name);
 }
 
-namespace {
-
-contact::FrictionSpec friction_spec(const Scene& s) {
+contact::FrictionSpec scene_friction(const Scene& s) {
   contact::FrictionSpec f;
   f.law = s.friction.law;
   f.mu = s.friction.mu;
@@ -45,18 +45,19 @@ contact::FrictionSpec friction_spec(const Scene& s) {
   return f;
 }
 
-// The scene's material with the grains' density (the scene keeps density under [grains]).
 contact::Material scene_material(const Scene& s) {
   contact::Material m = s.material;
   m.density = s.grains.density;
   return m;
 }
 
-double time_step(const Scene& s) {
+double scene_time_step(const Scene& s) {
   const contact::Material m = scene_material(s);
   const double r_min = 0.5 * s.grains.diameter * (1.0 - s.grains.polydispersity);
   return s.time.time_step > 0.0 ? s.time.time_step : m.time_step(r_min, s.time.dt_fraction);
 }
+
+namespace {
 
 double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
@@ -65,14 +66,16 @@ template <class Model>
 class ShearRun {
  public:
   ShearRun(const Scene& scene, ShearCell cell, core::Particles particles, const Model& model,
-           const std::function<void(const RunProgress&)>& progress)
+           const std::function<void(const RunProgress&)>& progress,
+           std::optional<RestartState> restart = std::nullopt)
       : scene_(scene),
         cell_(std::move(cell)),
         p_(std::move(particles)),
-        dt_(time_step(scene)),
+        dt_(scene_time_step(scene)),
         engine_(p_, cell_.box, model, engine_options()),
         plates_(cell_, scene_material(scene), Model::has_friction),
-        progress_(progress) {
+        progress_(progress),
+        restart_(restart) {
     top_plane_ = cell_.top_plane;
     plates_.refresh(p_, engine_.neighbor_list().pairs(), engine_.list_builds());
     top_force_now_ = plates_.force(p_, Body::top_plate);
@@ -113,7 +116,7 @@ class ShearRun {
   ShearStart prepare() {
     if (scene_.drive.mode == DriveMode::pressure) {
       make_servo();
-      compress();
+      if (!restart_) compress();  // a restart's plate already carries the load
     }
     start_shear();
     return {p_, cell_, top_velocity_, top_plane_, dt_};
@@ -218,9 +221,19 @@ class ShearRun {
 
   void start_shear() {
     top_velocity_ = target_shear_rate() * gap();
-    // Linear initial profile: a layer started from rest needs ~15 strain units to settle.
-    for (std::size_t i = 0; i < p_.size(); ++i)
-      if (!p_.frozen[i]) p_.velocity[i].x = top_velocity_ * (p_.position[i].z - cell_.bottom_plane) / gap();
+    if (restart_ && restart_->top_velocity > 0.0) {
+      // The earlier run's flow, rescaled to this rate (Bagnold scaling of all velocities).
+      const double k = top_velocity_ / restart_->top_velocity;
+      for (std::size_t i = 0; i < p_.size(); ++i) {
+        if (p_.frozen[i]) continue;
+        p_.velocity[i] = k * p_.velocity[i];
+        p_.angular_velocity[i] = k * p_.angular_velocity[i];
+      }
+    } else {
+      // Linear initial profile: a layer started from rest needs ~15 strain units to settle.
+      for (std::size_t i = 0; i < p_.size(); ++i)
+        if (!p_.frozen[i]) p_.velocity[i].x = top_velocity_ * (p_.position[i].z - cell_.bottom_plane) / gap();
+    }
     plates_.set_velocity(p_, Body::top_plate, {top_velocity_, 0.0, 0.0});
     engine_.set_affine_flow(top_velocity_ / gap(), cell_.bottom_plane);
     shear_start_wall_ = wall_seconds();
@@ -316,20 +329,25 @@ class ShearRun {
     }
   }
 
-  void snapshot(double strain) {
+  Snapshot state_snapshot(double strain, bool with_spin = true) const {
     Snapshot snap;
     snap.time = time_;
     snap.strain = strain;
     const std::size_t n = p_.size();
-    snap.position.resize(n);
-    snap.velocity.resize(n);
+    const auto row = [](const Vec3& v) { return std::array<double, 3>{v.x, v.y, v.z}; };
     for (std::size_t i = 0; i < n; ++i) {
-      snap.position[i] = {p_.position[i].x, p_.position[i].y, p_.position[i].z};
-      snap.velocity[i] = {p_.velocity[i].x, p_.velocity[i].y, p_.velocity[i].z};
+      snap.position.push_back(row(p_.position[i]));
+      snap.velocity.push_back(row(p_.velocity[i]));
+      if (with_spin) snap.angular_velocity.push_back(row(p_.angular_velocity[i]));
       snap.radius.push_back(p_.radius[i]);
       snap.id.push_back(p_.id[i]);
       snap.body.push_back(static_cast<std::uint8_t>(cell_.body_of(p_.id[i])));
     }
+    return snap;
+  }
+
+  void snapshot(double strain) {
+    Snapshot snap = state_snapshot(strain, false);
     if (scene_.output.snapshot_contacts) {
       snap.has_contacts = true;
       for (const auto& list : engine_.recorded_contacts())
@@ -418,6 +436,9 @@ class ShearRun {
     r.profile = st.profile;
     r.series = series_.table();
     r.snapshots = std::move(snapshots_);
+    r.has_final_state = true;
+    r.final_state = state_snapshot(series_.strain.back());
+    r.final_top_plane = top_plane_;
     r.scene_toml = scene_to_toml(scene_);
     r.code_version = GRANRHEO_VERSION;
     r.seed = scene_.seed;
@@ -473,6 +494,7 @@ class ShearRun {
   core::SoftSphereEngine<Model> engine_;
   Plates plates_;
   std::function<void(const RunProgress&)> progress_;
+  std::optional<RestartState> restart_;
   std::unique_ptr<WallServo> servo_;
   double top_plane_ = 0.0, top_velocity_ = 0.0, plate_vz_ = 0.0, time_ = 0.0;
   Vec3 top_force_{}, bottom_force_{};  // [N] sums since the last sample
@@ -496,12 +518,14 @@ auto with_shear_run(const Scene& scene, const std::function<void(const RunProgre
   if (scene.threads > 0) omp_set_num_threads(scene.threads);
   core::Particles particles;
   ShearCell cell = build_shear_cell(particles, scene);
+  std::optional<RestartState> restart;
+  if (!scene.run.start_from.empty()) restart = restore_final_state(particles, cell, scene.run.start_from);
   const contact::AnyContactModel model =
-      contact::make_contact_model(scene_material(scene), friction_spec(scene), time_step(scene));
+      contact::make_contact_model(scene_material(scene), scene_friction(scene), scene_time_step(scene));
   return std::visit(
       [&](const auto& mdl) {
         using M = std::decay_t<decltype(mdl)>;
-        ShearRun<M> run(scene, std::move(cell), std::move(particles), mdl, progress);
+        ShearRun<M> run(scene, std::move(cell), std::move(particles), mdl, progress, restart);
         return f(run);
       },
       model);

@@ -7,6 +7,7 @@
 #include "apps/network/network_command.hpp"
 #include "apps/run/export_lammps.hpp"
 #include "apps/run/run_command.hpp"
+#include "apps/sweep/sweep_command.hpp"
 #include "core/errors.hpp"
 
 int main(int argc, char** argv) {
@@ -17,6 +18,7 @@ int main(int argc, char** argv) {
   granrheo::apps::add_run_command(app);
   granrheo::apps::add_export_lammps_command(app);
   granrheo::apps::add_network_command(app);
+  granrheo::apps::add_sweep_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

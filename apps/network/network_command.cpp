@@ -6,12 +6,9 @@
 #include <iostream>
 #include <memory>
 
+#include "apps/common/python.hpp"
 #include "apps/network/network_file.hpp"
 #include "core/errors.hpp"
-
-#ifndef GRANRHEO_SOURCE_DIR
-#define GRANRHEO_SOURCE_DIR "."
-#endif
 
 namespace granrheo::apps {
 
@@ -60,21 +57,15 @@ void print_run(const NetworkRunResult& r) {
 
 // PNG through matplotlib (Debian python3-matplotlib, python3-h5py); skipped with a note if absent.
 void plot(const std::string& h5, const std::string& png) {
-  const std::string script = std::string(GRANRHEO_SOURCE_DIR) + "/apps/scripts/plot_force_network.py";
-  for (const char* python : {"/usr/bin/python3", "python3"}) {
-    const std::string probe = std::string(python) + " -c 'import h5py, matplotlib' > /dev/null 2>&1";
-    if (std::system(probe.c_str()) != 0) continue;
-    const std::string cmd = std::string(python) + " '" + script + "' '" + h5 + "' '" + png + ".tmp.png'";
-    if (std::system(cmd.c_str()) == 0) {
-      std::filesystem::rename(png + ".tmp.png", png);
-      std::cout << "wrote " << png << "\n";
-      return;
-    }
-    std::filesystem::remove(png + ".tmp.png");
-    break;
+  if (run_python_script("plot_force_network.py", {h5, png + ".tmp.png"}) == 0) {
+    std::filesystem::rename(png + ".tmp.png", png);
+    std::cout << "wrote " << png << "\n";
+    return;
   }
-  std::cout << "no PNG: python3 with h5py and matplotlib not found or the plot failed "
-               "(apt-get install python3-h5py python3-matplotlib)\n";
+  std::error_code ec;
+  std::filesystem::remove(png + ".tmp.png", ec);
+  std::cout << "no PNG: no Python with h5py and matplotlib, or the plot failed (see above; "
+               "apt-get install python3-h5py python3-matplotlib)\n";
 }
 
 int run_network(NetworkCommandOptions o) {

@@ -9,6 +9,7 @@
 #include "apps/common/lammps_data.hpp"
 #include "apps/common/output_file.hpp"
 #include "contact/restitution.hpp"
+#include "apps/common/scene_options.hpp"
 #include "core/errors.hpp"
 #include "rheometer/scene.hpp"
 #include "rheometer/shear_run.hpp"
@@ -22,7 +23,7 @@ using rheometer::DriveMode;
 
 struct ExportOptions {
   std::string scene;
-  std::vector<std::string> overrides;
+  SceneOverrides overrides;
   std::string directory = ".";
 };
 
@@ -104,7 +105,7 @@ void write_input(const std::string& path, const rheometer::ShearStart& s, const 
 }
 
 int export_lammps(const ExportOptions& o) {
-  const rheometer::Scene scene = rheometer::load_scene(o.scene, o.overrides);
+  const rheometer::Scene scene = rheometer::load_scene(o.scene, o.overrides.list());
   if (scene.friction.law != "coulomb" && scene.friction.law != "none")
     throw InputError(scene.source + ": friction.law = \"" + scene.friction.law +
                      "\" is invalid for export-lammps: allowed coulomb, none (LAMMPS has no "
@@ -129,7 +130,7 @@ void add_export_lammps_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "export-lammps", "Write a LAMMPS input (shear.in, shear.data) for a Coulombian scene");
   cmd->add_option("scene", opt->scene, "scene file")->required();
-  cmd->add_option("--set", opt->overrides, "override a scene key: section.key=value (repeatable)");
+  add_scene_overrides(cmd, opt->overrides);
   cmd->add_option("--dir", opt->directory, "directory for shear.in and shear.data");
   cmd->callback([opt]() { throw CLI::RuntimeError(export_lammps(*opt)); });
 }

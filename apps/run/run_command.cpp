@@ -1,12 +1,18 @@
 #include "apps/run/run_command.hpp"
 
+#include <signal.h>
+#include <sys/prctl.h>
+#include <unistd.h>
+
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <memory>
 #include <sstream>
 
+#include "apps/common/scene_options.hpp"
 #include "core/errors.hpp"
 #include "rheometer/run_file.hpp"
 #include "rheometer/scene.hpp"
@@ -18,7 +24,7 @@ namespace {
 
 struct RunOptions {
   std::string scene;
-  std::vector<std::string> overrides;
+  SceneOverrides overrides;
   bool quiet = false;
 };
 
@@ -65,8 +71,18 @@ void print_summary(const rheometer::RunOutcome& out) {
   for (const auto& w : out.warnings) std::cout << "warning: " << w << "\n";
 }
 
+/// A point of a sweep dies with the sweep: when the sweep process that started it ends,
+/// however it ends, the point stops too (no result, so a restarted sweep reruns it).
+void die_with_sweep() {
+  const char* parent = std::getenv("GRANRHEO_PARENT_PID");
+  if (!parent) return;
+  prctl(PR_SET_PDEATHSIG, SIGTERM);
+  if (std::to_string(getppid()) != parent) std::exit(143);  // the sweep ended before this line
+}
+
 int run(const RunOptions& o) {
-  const rheometer::Scene scene = rheometer::load_scene(o.scene, o.overrides);
+  die_with_sweep();
+  const rheometer::Scene scene = rheometer::load_scene(o.scene, o.overrides.list());
   // Fail before the run, not after it, if the result cannot be written.
   const auto parent = std::filesystem::absolute(scene.output.file).parent_path();
   if (!std::filesystem::is_directory(parent))
@@ -88,7 +104,7 @@ void add_run_command(CLI::App& app) {
   auto opt = std::make_shared<RunOptions>();
   CLI::App* cmd = app.add_subcommand("run", "Run a plane-shear scene (TOML, see docs/scene.md)");
   cmd->add_option("scene", opt->scene, "scene file")->required();
-  cmd->add_option("--set", opt->overrides, "override a scene key: section.key=value (repeatable)");
+  add_scene_overrides(cmd, opt->overrides);
   cmd->add_flag("--quiet", opt->quiet, "no progress lines");
   cmd->callback([opt]() { throw CLI::RuntimeError(run(*opt)); });
 }

@@ -88,6 +88,8 @@ def main(argv):
     if len(argv) != 2 or argv[1] in ("-h", "--help"):
         print(__doc__.strip(), file=sys.stderr)
         return 2
+    import granrheo_env  # beside this script
+    granrheo_env.require("h5py")
     try:
         import h5py  # noqa: F401
     except ImportError:

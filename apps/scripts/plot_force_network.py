@@ -6,6 +6,9 @@ Usage: plot_force_network.py NETWORK.h5 OUT.png
 Needs Debian's python3-h5py and python3-matplotlib."""
 import sys
 
+import granrheo_env  # beside this script
+
+granrheo_env.require("h5py", "matplotlib", "numpy")
 try:
     import h5py
     import matplotlib

@@ -110,6 +110,10 @@ RunRecord make_record() {
   r.snapshots = {make_snapshot(5, 0.0, false), make_snapshot(4, 0.125, true)};
   r.box_lo = {0.0, 0.0, -1.5e-3};
   r.box_hi = {1e-2, 1.2e-2, 1.15e-2};
+  r.has_final_state = true;
+  r.final_state = make_snapshot(3, 12.5, false);
+  r.final_state.angular_velocity = {{1.0, -2.0, 3.0}, {0.0, 0.5, -0.25}, {1e3, 0.0, 0.0}};
+  r.final_top_plane = 1.0123e-2;
   return r;
 }
 
@@ -118,6 +122,7 @@ void check_same_snapshot(const Snapshot& a, const Snapshot& b) {
   CHECK(a.strain == b.strain);
   CHECK(a.position == b.position);
   CHECK(a.velocity == b.velocity);
+  CHECK(a.angular_velocity == b.angular_velocity);
   CHECK(a.radius == b.radius);
   CHECK(a.id == b.id);
   CHECK(a.body == b.body);
@@ -162,6 +167,9 @@ void check_same_record(const RunRecord& a, const RunRecord& b) {
   for (std::size_t k = 0; k < a.snapshots.size(); ++k) check_same_snapshot(a.snapshots[k], b.snapshots[k]);
   CHECK(a.box_lo == b.box_lo);
   CHECK(a.box_hi == b.box_hi);
+  CHECK(a.has_final_state == b.has_final_state);
+  if (a.has_final_state && b.has_final_state) check_same_snapshot(a.final_state, b.final_state);
+  CHECK(a.final_top_plane == b.final_top_plane);
 }
 
 /// The first python3 that imports h5py ("" if none).

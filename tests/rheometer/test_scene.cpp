@@ -402,6 +402,34 @@ TEST_CASE("files that cannot be read or parsed are named", "[scene]") {
   CHECK_THAT(error_of("[run]\nstrain = 1\nstrain = 2\n"), StartsWith("scene.toml:3:"));
 }
 
+TEST_CASE("one base scene serves a whole figure: tables replaced, keys removed", "[scene]") {
+  const std::string coulomb = "[friction]\nlaw = \"coulomb\"\nmu = 0.5\n[cell]\npacking_fraction = 0.57\n";
+  // A file's key that contradicts an override is still refused, naming the override ...
+  CHECK_THAT(error_of(coulomb, {"friction.law=tanh", "friction.critical_force_pd2=0.1"}),
+             Contains("friction.mu = 0.5 contradicts friction.law = \"tanh\""));
+  // ... the override replaces the whole table instead ...
+  const Scene t = parse(coulomb, {"friction={law=\"tanh\", critical_force_pd2=0.1}"});
+  CHECK(t.friction.law == "tanh");
+  CHECK(t.friction.critical_force == Approx(0.1 * 1000 * 1e-6));
+  // ... or removes the contradicting key.
+  const Scene r = parse(coulomb, {"~friction.mu", "friction.law=step", "friction.critical_force=0.01"});
+  CHECK(r.friction.law == "step");
+  CHECK(r.friction.critical_force == 0.01);
+  // The drive and the packing, for a volume-imposed figure from a pressure-imposed scene.
+  const Scene v = parse(coulomb, {"drive={mode=\"volume\", volume_fraction=0.576, shear_rate=10}",
+                                  "~cell.packing_fraction"});
+  CHECK(v.drive.mode == DriveMode::volume);
+  CHECK(v.drive.volume_fraction == 0.576);
+  CHECK_THAT(error_of(coulomb, {"drive={mode=\"volume\", volume_fraction=0.576, shear_rate=10}"}),
+             Contains("cell.packing_fraction = 0.57 contradicts drive.mode = \"volume\""));
+  // Removing what is absent is harmless; a removed key that something needs is named.
+  CHECK(error_of("", {"~run.strain", "~grains"}) == "no error");
+  CHECK_THAT(error_of("[drive]\nmode = \"volume\"\nshear_rate = 5\n", {"~drive.shear_rate"}),
+             Contains("drive.mode = \"volume\" needs a shear rate"));
+  CHECK_THAT(error_of("", {"~run.strain=3"}), Contains("--unset \"run.strain=3\" is malformed"));
+  CHECK_THAT(error_of("", {"~"}), Contains("--unset \"\" is malformed"));
+}
+
 TEST_CASE("--set overrides go through the same checks", "[scene]") {
   const std::string text = "[run]\nstrain = 12\n";
   const Scene s = parse(text, {"run.strain=30", "friction.law=tanh", "friction.critical_force_pd2 = 0.5",

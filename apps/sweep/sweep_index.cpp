@@ -1,0 +1,215 @@
+#include "apps/sweep/sweep_index.hpp"
+
+#include <unistd.h>
+
+#include <H5Cpp.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+
+#include "apps/sweep/point_files.hpp"
+#include "core/errors.hpp"
+#include "rheometer/run_file.hpp"
+
+namespace granrheo::apps {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// One column: text or numbers, one entry per point.
+struct Column {
+  std::string name;
+  bool numeric = true;
+  std::vector<double> numbers;
+  std::vector<std::string> texts;
+};
+
+class Table {
+ public:
+  explicit Table(std::size_t rows) : rows_(rows) {}
+  Column& column(const std::string& name, bool numeric) {
+    for (auto& c : columns_)
+      if (c.name == name) return c;
+    columns_.push_back({name, numeric, std::vector<double>(numeric ? rows_ : 0, kNaN),
+                        std::vector<std::string>(numeric ? 0 : rows_)});
+    return columns_.back();
+  }
+  void set(const std::string& name, std::size_t row, double v) { column(name, true).numbers[row] = v; }
+  void set(const std::string& name, std::size_t row, const std::string& v) { column(name, false).texts[row] = v; }
+  const std::vector<Column>& columns() const { return columns_; }
+  std::size_t rows() const { return rows_; }
+
+ private:
+  std::size_t rows_;
+  std::vector<Column> columns_;
+};
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+std::string number_text(double v) {
+  if (std::isnan(v)) return "";
+  char buf[64];
+  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return ec == std::errc{} ? std::string(buf, end) : "";
+}
+
+/// A coordinate's value as a number when it is one (TOML number text), else NaN.
+double numeric_value(const std::string& text) {
+  double v = kNaN;
+  const auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  return ec == std::errc{} && p == text.data() + text.size() ? v : kNaN;
+}
+
+void write_csv(const std::string& path, const Table& t) {
+  const std::string tmp = path + ".tmp" + std::to_string(getpid());
+  {
+    std::ofstream o(tmp, std::ios::trunc);
+    if (!o) throw InputError("index " + path + " cannot be written: check the folder is writable");
+    for (std::size_t c = 0; c < t.columns().size(); ++c) o << (c ? "," : "") << csv_field(t.columns()[c].name);
+    o << "\n";
+    for (std::size_t r = 0; r < t.rows(); ++r) {
+      for (std::size_t c = 0; c < t.columns().size(); ++c) {
+        const Column& col = t.columns()[c];
+        o << (c ? "," : "") << (col.numeric ? number_text(col.numbers[r]) : csv_field(col.texts[r]));
+      }
+      o << "\n";
+    }
+    if (!o.flush()) throw InputError("index " + path + ": write failed (disk full?)");
+  }
+  fs::rename(tmp, path);
+}
+
+void write_h5(const std::string& path, const Table& t, const SweepSpec& spec) {
+  const std::string tmp = path + ".tmp" + std::to_string(getpid());
+  try {
+    H5::Exception::dontPrint();
+    H5::H5File file(tmp, H5F_ACC_TRUNC);
+    const H5::StrType str(H5::PredType::C_S1, H5T_VARIABLE);
+    str.setCset(H5T_CSET_UTF8);
+    const auto attribute = [&](const H5::H5Object& o, const char* name, const std::string& v) {
+      H5::Attribute a = o.createAttribute(name, str, H5::DataSpace(H5S_SCALAR));
+      const char* c = v.c_str();
+      a.write(str, &c);
+    };
+    attribute(file, "format", "granrheo-sweep-index");
+    attribute(file, "sweep", spec.source);
+    attribute(file, "scene", spec.scene);
+    // Columns keep the order of the CSV (creation order tracked).
+    const hid_t gcpl = H5Pcreate(H5P_GROUP_CREATE);
+    H5Pset_link_creation_order(gcpl, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
+    H5::Group points(H5Gcreate2(file.getId(), "points", H5P_DEFAULT, gcpl, H5P_DEFAULT));
+    H5Pclose(gcpl);
+    const hsize_t n = t.rows();
+    const H5::DataSpace space(1, &n);
+    for (const Column& c : t.columns()) {
+      if (c.numeric) {
+        H5::DataSet ds = points.createDataSet(c.name, H5::PredType::IEEE_F64LE, space);
+        if (n) ds.write(c.numbers.data(), H5::PredType::NATIVE_DOUBLE);
+      } else {
+        std::vector<const char*> p;
+        for (const auto& s : c.texts) p.push_back(s.c_str());
+        H5::DataSet ds = points.createDataSet(c.name, str, space);
+        if (n) ds.write(p.data(), str);
+      }
+    }
+    file.close();
+  } catch (const H5::Exception& e) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw InputError("index " + path + " cannot be written: " + e.getDetailMsg());
+  }
+  fs::rename(tmp, path);
+}
+
+}  // namespace
+
+IndexCounts write_sweep_index(const SweepSpec& spec) {
+  const PointFiles files(spec.output);
+  Table t(spec.points.size());
+  IndexCounts counts;
+  std::vector<std::string> messages(spec.points.size());
+  // Fixed columns first, so every index starts the same way.
+  for (const char* c : {"name", "status", "direction", "start_from"}) t.column(c, false);
+  for (std::size_t k = 0; k < spec.points.size(); ++k)
+    for (const auto& [key, value] : spec.points[k].coordinates) {
+      const double v = numeric_value(value);
+      if (!std::isnan(v)) t.set(key, k, v);
+      else t.set(key + " (text)", k, value);
+    }
+  for (std::size_t k = 0; k < spec.points.size(); ++k) {
+    const SweepPoint& p = spec.points[k];
+    t.set("name", k, p.name);
+    t.set("direction", k, p.direction);
+    t.set("start_from", k, p.previous >= 0 ? spec.points[static_cast<std::size_t>(p.previous)].name : "");
+    const PointStatus s = files.status(p.name);
+    if (s == PointStatus::failed) {
+      ++counts.failed;
+      t.set("status", k, "failed");
+      messages[k] = files.failure_message(p.name);
+      continue;
+    }
+    if (s == PointStatus::pending) {
+      ++counts.pending;
+      t.set("status", k, "pending");
+      continue;
+    }
+    rheometer::RunRecord r;
+    try {
+      r = rheometer::read_run_file(files.result(p.name));
+    } catch (const InputError& e) {
+      ++counts.failed;
+      t.set("status", k, "unreadable");
+      messages[k] = e.what();
+      continue;
+    }
+    ++counts.done;
+    t.set("status", k, "done");
+    const auto attr = [&](const char* name) {
+      const auto it = r.numeric_attributes.find(name);
+      return it == r.numeric_attributes.end() ? kNaN : it->second;
+    };
+    for (const auto& v : r.results) {
+      t.set(v.name, k, v.mean);
+      t.set(v.name + "_error", k, v.error);
+    }
+    // <Fn> over the stored contacts (compressive ones) and <Fn>/(P d^2) (Eq. 8).
+    double sum = 0.0;
+    std::size_t contacts = 0;
+    for (const auto& snap : r.snapshots)
+      for (const auto& c : snap.contacts)
+        if (c.normal_force > 0.0) sum += c.normal_force, ++contacts;
+    if (contacts) {
+      const double d = attr("diameter");
+      double pressure = kNaN;
+      for (const auto& v : r.results)
+        if (v.name == "pressure") pressure = v.mean;
+      t.set("mean_normal_force", k, sum / static_cast<double>(contacts));
+      t.set("mean_normal_force_pd2", k, sum / static_cast<double>(contacts) / (pressure * d * d));
+    }
+    const double grains = attr("grains_free") + attr("grains_bottom_plate") + attr("grains_top_plate");
+    t.set("wall_seconds", k, attr("wall_seconds"));
+    t.set("cpu_seconds", k, attr("cpu_seconds"));
+    t.set("steps", k, attr("steps"));
+    t.set("grains", k, grains);
+    t.set("particle_steps", k, grains * attr("steps"));
+    const auto stop = r.text_attributes.find("stop_reason");
+    if (stop != r.text_attributes.end()) messages[k] = stop->second;
+  }
+  for (std::size_t k = 0; k < messages.size(); ++k) t.set("message", k, messages[k]);
+  write_csv((fs::path(spec.output) / "index.csv").string(), t);
+  write_h5((fs::path(spec.output) / "index.h5").string(), t, spec);
+  return counts;
+}
+
+}  // namespace granrheo::apps

@@ -1,0 +1,199 @@
+#!/usr/bin/env bash
+# `granrheo sweep` end to end on a tiny cell (6 d x 6 d x 7 d, 1 strain unit, ~0.3 s a point):
+# the index's shape, resuming, a killed and restarted sweep, shards, MPI ranks against --jobs,
+# chained up/down sweeps, a failing point, whole-table overrides, and bad input.
+# Prints "N passed, N failed".
+set -u
+bin=$(realpath "$1")
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+root=$(cd "$here/../.." && pwd)
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+source "$here/cli_lib.sh"
+cd "$tmp"
+
+tiny='"cell.lx_d=6", "cell.ly_d=6", "cell.height_d=7", "run.central_exclusion_d=2", "run.transient_strain=0.2", "run.progress_seconds=0"'
+cat > grid.toml <<TOML
+scene = "$root/apps/scenes/quick_coulomb.toml"
+output = "grid"
+set = [$tiny, "run.strain=1"]
+[grid]
+"friction.mu" = [0.2, 0.7]
+"drive.inertial_number" = [0.05, 0.2]
+TOML
+
+rows() { tail -n +2 "$1" | grep -c .; }
+column() {  # column FILE NAME: the values of one column of a CSV
+  python3 -c 'import csv,sys; r=list(csv.DictReader(open(sys.argv[1]))); print("\n".join(x[sys.argv[2]] for x in r))' "$1" "$2"
+}
+all_finite() { python3 -c 'import sys,math; v=[float(x) for x in sys.stdin.read().split()]; sys.exit(0 if v and all(math.isfinite(x) for x in v) else 1)'; }
+
+# --- a grid on 2 jobs: the index ---------------------------------------------------------
+out=$("$bin" sweep grid.toml --jobs 2 2>&1); rc=$?
+check "grid sweep exits 0 (got $rc: $out)" test $rc -eq 0
+check "it prints the number of points and the estimate first" grep -q '^sweep grid.toml: 4 points' <<< "$out"
+check "machine-readable estimate" grep -Eq '^estimate: particle_steps=[0-9.e+]+ cpu_hours=' <<< "$out"
+check "one progress line per point with ETA" test "$(grep -c ' done in .*ETA' <<< "$out")" -eq 4
+check "index.csv has 4 rows" test "$(rows grid/index.csv)" -eq 4
+check "index.h5 written" test -s grid/index.h5
+check "the grid axes are columns, in the file's order" grep -q '^name,status,direction,start_from,friction.mu,drive.inertial_number,' grid/index.csv
+check "every point done" test "$(column grid/index.csv status | sort -u)" = done
+check "mu finite with errors" all_finite <<< "$(column grid/index.csv mu; column grid/index.csv mu_error)"
+check "bulk and global phi, I, P, tau, P/(rho d^2 gdot^2), cost" all_finite <<< "$(for c in volume_fraction volume_fraction_global inertial_number pressure shear_stress pressure_rescaled particle_steps cpu_seconds; do column grid/index.csv $c; done)"
+check "names derived from the overrides" test -s grid/points/mu-0.7_inertial_number-0.05.h5
+if /usr/bin/python3 -c 'import h5py' 2>/dev/null; then
+  check "index.h5 holds the same rows" /usr/bin/python3 -c '
+import h5py, sys
+f = h5py.File("grid/index.h5"); p = f["points"]
+assert list(p.keys())[:5] == ["name", "status", "direction", "start_from", "friction.mu"], list(p.keys())[:5]
+assert len(p["mu"]) == 4 and all(s == b"done" for s in p["status"][:])'
+fi
+
+# --- a finished point is never rerun ------------------------------------------------------
+stamp=$(stat -c %Y grid/points/*.h5 | md5sum)
+out=$("$bin" sweep grid.toml 2>&1); rc=$?
+check "rerun exits 0 (got $rc)" test $rc -eq 0
+check "rerun has nothing to run" grep -q '4 done, 0 failed before); 0 to run' <<< "$out"
+check "rerun touched no result" test "$stamp" = "$(stat -c %Y grid/points/*.h5 | md5sum)"
+
+# --- killed and restarted: only the unfinished points run ---------------------------------
+sed -e 's/"run.strain=1"/"run.strain=4"/' -e 's/output = "grid"/output = "killed"/' grid.toml > killed.toml
+"$bin" sweep killed.toml --jobs 1 > killed1.log 2>&1 &
+pid=$!
+for _ in $(seq 300); do ls killed/points/*.h5 > /dev/null 2>&1 && break; sleep 0.1; done
+kill -TERM "$pid"; wait "$pid"; rc=$?
+first=$(ls killed/points/*.h5 2>/dev/null | wc -l)
+check "interrupted sweep exits 143 (got $rc)" test $rc -eq 143
+check "interrupted with 1 to 3 points done (got $first)" test "$first" -ge 1 -a "$first" -le 3
+check "no temporary or failure left" test -z "$(find killed -name '*.tmp*' -o -name '*.failed')"
+check "no point left running" test -z "$(pgrep -f 'killed/points' || true)"
+out=$("$bin" sweep killed.toml --jobs 2 2>&1); rc=$?
+check "restart exits 0 (got $rc)" test $rc -eq 0
+check "restart runs only the $((4 - first)) unfinished points" test "$(grep -c ' done in ' <<< "$out")" -eq $((4 - first))
+check "after restart all 4 done" test "$(column killed/index.csv status | grep -c done)" -eq 4
+# SIGKILL: the running point dies with the sweep and leaves nothing that looks complete.
+rm -rf killed
+"$bin" sweep killed.toml --jobs 1 > /dev/null 2>&1 &
+pid=$!
+sleep 1.5; kill -KILL "$pid"; wait "$pid" 2>/dev/null; sleep 0.5
+check "SIGKILLed sweep leaves no point running" test -z "$(pgrep -f 'killed/points' || true)"
+check "SIGKILLed sweep leaves no temporary" test -z "$(find killed -name '*.tmp*')"
+
+# --- shards cover every point exactly once ------------------------------------------------
+sed 's/output = "grid"/output = "sharded"/' grid.toml > sharded.toml
+total=0
+for k in 1 2 3; do
+  n=$("$bin" sweep sharded.toml --shard $k/3 2>&1 | grep -c ' done in ')
+  total=$((total + n))
+done
+check "3 shards ran 4 points in all (got $total)" test $total -eq 4
+check "after all shards the index has every point once" test "$(column sharded/index.csv status | grep -c done)" -eq 4
+check "shard results equal the unsharded ones" diff <(column grid/index.csv mu) <(column sharded/index.csv mu)
+
+# --- MPI ranks give the same index as --jobs 2 --------------------------------------------
+if command -v mpirun > /dev/null; then
+  export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+  out=$(mpirun --oversubscribe -np 2 "$bin" sweep grid.toml --out mpi 2>&1); rc=$?
+  check "2-rank mpirun sweep exits 0 (got $rc: $(tail -3 <<< "$out"))" test $rc -eq 0
+  check "both ranks ran points" test "$(grep -c 'rank [01]: ' <<< "$out" | head -1)" -eq 4 -a \
+        "$(grep -o 'rank [01]:' <<< "$out" | sort -u | wc -l)" -eq 2
+  strip() { python3 -c 'import csv,sys
+r=list(csv.DictReader(open(sys.argv[1])))
+for x in r:
+  print(",".join(v for k, v in x.items() if k not in ("wall_seconds", "cpu_seconds")))' "$1"; }
+  check "MPI index equals the --jobs 2 index (but for timings)" diff <(strip grid/index.csv) <(strip mpi/index.csv)
+fi
+
+# --- chained up- and down-sweep, and whole tables replaced by grid values ------------------
+cat > chain.toml <<TOML
+scene = "$root/apps/scenes/volume_bagnold.toml"
+output = "chain"
+set = [$tiny, "run.strain=1"]
+[grid]
+"drive.shear_rate" = [20.0, 5.0, 10.0]
+[chain]
+key = "drive.shear_rate"
+direction = "both"
+set = ["run.strain=0.5"]
+TOML
+out=$("$bin" sweep chain.toml --jobs 2 2>&1); rc=$?
+check "chained sweep exits 0 (got $rc: $(tail -3 <<< "$out"))" test $rc -eq 0
+check "6 points: up 5, 10, 20 then down 20, 10, 5" test "$(column chain/index.csv name | tr '\n' ' ')" = \
+  "shear_rate-5.0_up shear_rate-10.0_up shear_rate-20.0_up shear_rate-20.0_down shear_rate-10.0_down shear_rate-5.0_down "
+check "each starts from its neighbour" test "$(column chain/index.csv start_from | tr '\n' ' ')" = \
+  " shear_rate-5.0_up shear_rate-10.0_up shear_rate-20.0_up shear_rate-20.0_down shear_rate-10.0_down "
+check "a chained point read its neighbour's state" grep -q 'start_from = ".*shear_rate-5.0_up.h5"' chain/points/shear_rate-10.0_up.log
+check "chained points use the chain's strain" grep -q '^strain = 0.5' chain/points/shear_rate-10.0_up.log
+check "only the first point compressed from rest" grep -q '^strain = 1.0' chain/points/shear_rate-5.0_up.log
+
+cat > tables.toml <<TOML
+scene = "$root/apps/scenes/quick_coulomb.toml"
+output = "tables"
+set = [$tiny, "run.strain=1"]
+[grid]
+friction = [{law = "coulomb", mu = 0.2}, {law = "tanh", critical_force_pd2 = 0.1}]
+[[points]]
+name = "broken"
+set = ["run.start_from=\"$tmp/no-such-run.h5\""]
+TOML
+out=$("$bin" sweep tables.toml --jobs 2 2>&1); rc=$?
+check "a failed point gives exit 4 (got $rc)" test $rc -eq 4
+check "the failed point is reported" grep -q 'broken FAILED' <<< "$out"
+check "the others finished" test "$(column tables/index.csv status | tr '\n' ' ')" = "done done failed "
+check "the failure's message is in the index" grep -q 'broken,failed.*no such file' tables/index.csv
+check "a table value replaced the Coulomb scene's friction" grep -q '^law = "tanh"' tables/points/friction-critical_force_pd2-0.1-law-tanh.log
+out=$("$bin" sweep tables.toml 2>&1); rc=$?
+check "a failed point is not rerun by default" grep -q '0 to run' <<< "$out"
+
+# --- bad input: a clear error, exit 2, nothing written -------------------------------------
+bad() {  # bad NAME EXPECTED TOML
+  printf '%s\n' "$3" > bad.toml
+  rm -rf badout
+  err=$("$bin" sweep bad.toml 2>&1); rc=$?
+  check "$1: exit 2 (got $rc: $err)" test $rc -eq 2
+  check "$1: message names it ($err)" grep -q -- "$2" <<< "$err"
+  check "$1: nothing written" test ! -e badout
+}
+base="scene = \"$root/apps/scenes/quick_coulomb.toml\"
+output = \"badout\""
+bad "unknown key" 'grids is not a known sweep key: allowed at the top level scene, output, set, unset, grid, points, chain' \
+  "$base
+[grids]
+\"friction.mu\" = [0.1]"
+bad "empty grid axis" 'grid."friction.mu" = \[\] is empty' "$base
+[grid]
+\"friction.mu\" = []"
+bad "no points" 'the sweep has no points' "$base"
+bad "bad key in point 3" 'point 3 of 3 (mus-0.3): .*friction.mus is not a known key (did you mean friction.mu?)' \
+  "$base
+[[points]]
+set = [\"friction.mu=0.1\"]
+[[points]]
+set = [\"friction.mu=0.2\"]
+[[points]]
+set = [\"friction.mus=0.3\"]"
+bad "invalid value in a grid point" 'point 2 of 2 (mu--1.0): .*friction.mu = -1 is out of range' "$base
+[grid]
+\"friction.mu\" = [0.5, -1.0]"
+bad "chain along a missing axis" 'chain.key = "drive.shear_rate" is not a grid axis: allowed "friction.mu"' "$base
+[grid]
+\"friction.mu\" = [0.5]
+[chain]
+key = \"drive.shear_rate\""
+bad "missing scene" 'cannot read the file' "scene = \"$tmp/none.toml\"
+output = \"badout\"
+[grid]
+\"friction.mu\" = [0.5]"
+touch afile
+printf '%s\n' "scene = \"$root/apps/scenes/quick_coulomb.toml\"" 'output = "afile/sub"' '[grid]' '"friction.mu" = [0.5]' > bad.toml
+err=$("$bin" sweep bad.toml 2>&1); rc=$?
+check "unwritable output folder: exit 2 (got $rc)" test $rc -eq 2
+check "unwritable output folder: named ($err)" grep -q 'output folder "afile/sub" cannot be written' <<< "$err"
+err=$("$bin" sweep grid.toml --shard 4/3 2>&1); rc=$?
+check "bad shard: exit 2 ($err)" test $rc -eq 2
+check "bad shard: named" grep -q -- '--shard 4/3 is invalid: allowed K/N' <<< "$err"
+out=$("$bin" sweep grid.toml --out estimate-only --estimate 2>&1); rc=$?
+check "--estimate exits 0 and writes nothing" test $rc -eq 0 -a ! -e estimate-only
+check "--estimate prints the estimate" grep -q '^estimate: particle_steps=' <<< "$out"
+
+finish
