@@ -4,7 +4,9 @@ add_executable(granrheo granrheo/main.cpp bench/bench_command.cpp meanfield/mean
                network/network_command.cpp network/run_snapshots.cpp network/friction_comparison.cpp
                network/network_file.cpp
                sweep/sweep_spec.cpp sweep/sweep_runner.cpp sweep/sweep_index.cpp sweep/sweep_estimate.cpp
-               sweep/sweep_command.cpp sweep/work_queue.cpp common/python.cpp)
+               sweep/sweep_command.cpp sweep/work_queue.cpp common/python.cpp
+               figures/figure_data.cpp figures/figure_support.cpp figures/figure_command.cpp
+               figures/fig1.cpp figures/fig2.cpp figures/fig3.cpp figures/fig4.cpp figures/fig5.cpp)
 target_include_directories(granrheo PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(granrheo PRIVATE tomlplusplus::tomlplusplus granrheo::contact granrheo::meanfield granrheo::rheometer granrheo::network CLI11::CLI11
                       hdf5::hdf5_cpp hdf5::hdf5)
@@ -16,3 +18,7 @@ if(MPI_CXX_FOUND)
   target_link_libraries(granrheo PRIVATE MPI::MPI_CXX)
   target_compile_definitions(granrheo PRIVATE GRANRHEO_HAVE_MPI)
 endif()
+
+# Figures describe panels and series with designated initializers that leave the other
+# members at their defaults; -Wextra would flag every omitted member.
+target_compile_options(granrheo PRIVATE -Wno-missing-field-initializers)

@@ -29,6 +29,7 @@ target_link_libraries(test_rheometer PRIVATE granrheo::rheometer granrheo::meanf
 add_test(NAME cli_scene_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_scene_bad_input.sh $<TARGET_FILE:granrheo>)
 add_test(NAME cli_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_sweep.sh $<TARGET_FILE:granrheo>)
 add_test(NAME cli_python COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_python.sh $<TARGET_FILE:granrheo>)
+add_test(NAME cli_figures COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_figures.sh $<TARGET_FILE:granrheo>)
 add_test(NAME cli_run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_run.sh $<TARGET_FILE:granrheo>)
 
 granrheo_test_binary(test_network main.cpp network/test_contact_graph.cpp network/test_structure.cpp

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "apps/bench/bench_command.hpp"
+#include "apps/figures/figure_command.hpp"
 #include "apps/meanfield/meanfield_command.hpp"
 #include "apps/network/network_command.hpp"
 #include "apps/run/export_lammps.hpp"
@@ -19,6 +20,7 @@ int main(int argc, char** argv) {
   granrheo::apps::add_export_lammps_command(app);
   granrheo::apps::add_network_command(app);
   granrheo::apps::add_sweep_command(app);
+  granrheo::apps::add_figure_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

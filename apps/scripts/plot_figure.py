@@ -38,10 +38,19 @@ def ordered(group):
     return [group[k] for k in sorted(group.keys(), key=int)]
 
 
+def resolve_color(color):
+    """A matplotlib colour, or "MAP:t" for the colour map MAP at t in [0, 1]."""
+    if color and ":" in color:
+        name, t = color.split(":", 1)
+        if name in plt.colormaps():
+            return plt.get_cmap(name)(min(max(float(t), 0.0), 1.0))
+    return color or None
+
+
 def draw_series(ax, s, colorbars, fig):
     kind = text(s.attrs, "kind", "points")
     label = text(s.attrs, "label") or None
-    color = text(s.attrs, "color") or None
+    color = resolve_color(text(s.attrs, "color"))
     x, y = array(s, "x"), array(s, "y")
     if x is None or y is None:
         return
@@ -49,7 +58,7 @@ def draw_series(ax, s, colorbars, fig):
         size = array(s, "size")
         patches = [Circle((xi, yi), di / 2) for xi, yi, di in zip(x, y, size)]
         ax.add_collection(PatchCollection(patches, facecolor=color, edgecolor="k", linewidths=0.2,
-                                          alpha=0.9, label=label))
+                                          alpha=0.9))
         ax.autoscale_view()
         if label:
             ax.plot([], [], "o", color=color, label=label)
@@ -95,7 +104,8 @@ def main(argv):
         for p in panels:
             if float(p.attrs["inset"]) > 0:
                 host = axes[int(p.attrs["host"])]
-                ax = host.inset_axes([0.55, 0.55, 0.42, 0.4])
+                ax = host.inset_axes([0.6, 0.1, 0.37, 0.35])
+                ax.tick_params(labelsize=6)
             else:
                 ax = fig.add_subplot(grid[int(p.attrs["row"]), int(p.attrs["col"])])
             axes.append(ax)

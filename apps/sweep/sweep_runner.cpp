@@ -169,15 +169,15 @@ class SweepRun {
       done += s == PointStatus::done;
       failed += s == PointStatus::failed;
     }
-    const double rate = measure_throughput(scenes_.front());
-    const double cpu_hours = remaining_ / rate / 3600.0;
+    const double rate = to_run_ > 0 ? measure_throughput(scenes_.front()) : 0.0;
+    const double cpu_hours = rate > 0.0 ? remaining_ / rate / 3600.0 : 0.0;
     const double parallel = std::min<double>(jobs_ * threads_ * queue_.size(), std::max(1, to_run_) * threads_);
     out_ << std::setprecision(3) << "sweep " << spec_.source << ": " << spec_.points.size() << " points in "
          << spec_.units.size() << " units (" << done << " done, " << failed << " failed before)";
     if (opt_.shard > 0) out_ << "; shard " << opt_.shard << "/" << opt_.shards << " holds " << shard_points_;
     out_ << "; " << to_run_ << " to run\n"
          << "estimate: particle_steps=" << remaining_ << " cpu_hours=" << cpu_hours << " at " << rate
-         << " particle-steps/s per core (measured now); about " << clock_text(cpu_hours * 3600.0 / parallel)
+         << " particle-steps/s per core (measured now" << (to_run_ ? "" : ": nothing to run") << "); about " << clock_text(cpu_hours * 3600.0 / parallel)
          << " wall with " << jobs_ << " point(s) at once x " << threads_ << " thread(s)"
          << (queue_.size() > 1 ? " on each of " + std::to_string(queue_.size()) + " ranks" : "") << "\n"
          << "output: " << spec_.output << "\n"

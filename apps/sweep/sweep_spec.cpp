@@ -15,6 +15,7 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <tuple>
 #include <toml++/toml.h>
 
 #include "core/errors.hpp"
@@ -155,8 +156,10 @@ void name_points(std::vector<SweepPoint>& points) {
     std::string name;
     for (const auto& [key, value] : p.coordinates) {
       const auto dot = key.rfind('.');
-      name += (name.empty() ? "" : "_") + key.substr(dot == std::string::npos ? 0 : dot + 1) + "-" +
-              name_fragment(value);
+      if (!name.empty()) name += '_';
+      name.append(key, dot == std::string::npos ? 0 : dot + 1);
+      name += '-';
+      name += name_fragment(value);
     }
     if (name.empty()) name = "base";
     if (!p.direction.empty()) name += "_" + p.direction;
@@ -164,59 +167,39 @@ void name_points(std::vector<SweepPoint>& points) {
   }
   for (const auto& p : points) ++count[p.name];
   for (auto& p : points) {
-    if (count[p.name] > 1 || p.name.size() > 100) {
+    if (count[p.name] > 1 || p.name.size() > 160) {
       std::string all;
       for (const auto& o : p.overrides) all += o + "\n";
-      p.name = p.name.substr(0, 90) + "-" + hash_text(all + p.direction);
+      p.name = p.name.substr(0, 150) + "-" + hash_text(all + p.direction);
     }
   }
 }
 
-}  // namespace
-
-SweepSpec parse_sweep(std::string_view text, std::string_view source, const std::string& base_dir,
-                      const std::string& output) {
-  SweepSpec spec;
-  spec.source = std::string(source);
-  const SweepReader r(spec.source);
-  toml::table root;
-  try {
-    root = toml::parse(text, source);
-  } catch (const toml::parse_error& e) {
-    const auto& b = e.source().begin;
-    throw InputError(spec.source + ":" + std::to_string(b.line) + ":" + std::to_string(b.column) +
-                     ": TOML syntax error: " + std::string(e.description()));
-  }
-  r.check_keys(root, "", {"scene", "output", "set", "unset", "grid", "points", "chain"});
-
-  spec.scene = r.string(root, "scene", "");
-  if (spec.scene.empty()) r.fail("scene is missing: give the base scene file, e.g. scene = \"quick.toml\"");
-  if (fs::path(spec.scene).is_relative() && !base_dir.empty()) spec.scene = (fs::path(base_dir) / spec.scene).string();
-  spec.output = output.empty() ? r.string(root, "output", "") : output;
-  if (spec.output.empty()) r.fail("output is missing: give the output folder (output = \"DIR\" or --out DIR)");
-
-  for (const auto& k : r.strings(root, "unset", "")) spec.base_overrides.push_back("~" + k);
-  for (const auto& s : r.strings(root, "set", "")) spec.base_overrides.push_back(s);
-
+/// One grid of points (its [grid] and [chain] in `table`, `at` naming the table in messages),
+/// with `extra` overrides before the grid's; `group` names the sub-sweep ("" at the top).
+void add_grid(SweepSpec& spec, const SweepReader& r, const toml::table& table, const std::string& at,
+              const std::vector<std::string>& extra, const std::string& group) {
+  std::vector<std::string> axes, chained;
+  std::string chain_key;
   // The grid.
   std::vector<std::vector<std::string>> values;  // per axis, TOML text of each value
   std::vector<std::vector<double>> numeric;      // per axis, the value as a number (NaN if not)
-  if (const toml::node* g = root.get("grid")) {
+  if (const toml::node* g = table.get("grid")) {
     const auto* t = g->as_table();
-    if (!t) r.fail("grid has the wrong type: expected a table of key = [values]");
+    if (!t) r.fail(at + "grid has the wrong type: expected a table of key = [values]");
     // In the order written (a TOML table iterates in key order).
-    std::vector<std::pair<std::uint32_t, std::string>> written;
-    for (const auto& [k, v] : *t) written.emplace_back(k.source().begin.line, std::string(k.str()));
-    std::stable_sort(written.begin(), written.end());
-    for (const auto& [line, key] : written) {
-      (void)line;
+    std::vector<std::tuple<std::uint32_t, std::uint32_t, std::string>> written;
+    for (const auto& [k, v] : *t) written.emplace_back(k.source().begin.line, k.source().begin.column, std::string(k.str()));
+    std::sort(written.begin(), written.end());
+    for (const auto& [line, column, key] : written) {
+      (void)line, (void)column;
       const toml::node& v = *t->get(key);
       const auto* a = v.as_array();
-      if (!a) r.fail("grid.\"" + key + "\" = " + toml_text(v) + " has the wrong type: expected an array of values");
-      if (a->empty()) r.fail("grid.\"" + key + "\" = [] is empty: allowed an array of at least one value");
+      if (!a) r.fail(at + "grid.\"" + key + "\" = " + toml_text(v) + " has the wrong type: expected an array of values");
+      if (a->empty()) r.fail(at + "grid.\"" + key + "\" = [] is empty: allowed an array of at least one value");
       if (key.empty() || key[0] == '~' || key.find('=') != std::string::npos)
-        r.fail("grid key \"" + key + "\" is not allowed: allowed a scene key such as drive.inertial_number");
-      spec.axes.push_back(key);
+        r.fail(at + "grid key \"" + key + "\" is not allowed: allowed a scene key such as drive.inertial_number");
+      axes.push_back(key);
       values.emplace_back();
       numeric.emplace_back();
       for (const auto& e : *a) {
@@ -224,34 +207,37 @@ SweepSpec parse_sweep(std::string_view text, std::string_view source, const std:
         numeric.back().push_back(e.is_number() ? e.value<double>().value_or(0.0) : std::nan(""));
       }
     }
-    if (spec.axes.empty()) r.fail("grid is empty: give at least one key = [values]");
+    if (axes.empty()) r.fail(at + "grid is empty: give at least one key = [values]");
   }
 
   // Chaining along one axis of the grid.
   std::string direction;
-  if (const toml::node* c = root.get("chain")) {
+  if (const toml::node* c = table.get("chain")) {
     const auto* t = c->as_table();
-    if (!t) r.fail("chain has the wrong type: expected a table (key, direction, set)");
-    r.check_keys(*t, "chain", {"key", "direction", "set"});
-    spec.chain_key = r.string(*t, "key", "chain");
-    if (spec.chain_key.empty()) r.fail("chain.key is missing: give the grid axis to chain along");
-    if (std::find(spec.axes.begin(), spec.axes.end(), spec.chain_key) == spec.axes.end()) {
+    if (!t) r.fail(at + "chain has the wrong type: expected a table (key, direction, set)");
+    r.check_keys(*t, at + "chain", {"key", "direction", "set"});
+    chain_key = r.string(*t, "key", at + "chain");
+    if (chain_key.empty()) r.fail(at + "chain.key is missing: give the grid axis to chain along");
+    if (std::find(axes.begin(), axes.end(), chain_key) == axes.end()) {
       std::string list;
-      for (const auto& a : spec.axes) list += (list.empty() ? "" : ", ") + toml_quoted(a);
-      r.fail("chain.key = " + toml_quoted(spec.chain_key) + " is not a grid axis: allowed " +
-             (list.empty() ? "none (the sweep has no [grid])" : list));
+      for (const auto& a : axes) list += (list.empty() ? "" : ", ") + toml_quoted(a);
+      r.fail(at + "chain.key = " + toml_quoted(chain_key) + " is not a grid axis: allowed " +
+             (list.empty() ? "none (no grid here)" : list));
     }
-    direction = r.string(*t, "direction", "chain", {"up", "down", "both"});
+    direction = r.string(*t, "direction", at + "chain", {"up", "down", "both"});
     if (direction.empty()) direction = "up";
-    spec.chained_overrides = r.strings(*t, "set", "chain");
+    chained = r.strings(*t, "set", at + "chain");
   }
 
   const auto make_point = [&](const std::vector<std::size_t>& idx, const std::string& dir) {
     SweepPoint p;
     p.direction = dir;
+    p.overrides = extra;
+    p.chained_overrides = chained;
+    if (!group.empty()) p.coordinates.emplace_back("sweep", toml_quoted(group));
     for (std::size_t a = 0; a < idx.size(); ++a) {
-      p.overrides.push_back(spec.axes[a] + "=" + values[a][idx[a]]);
-      p.coordinates.emplace_back(spec.axes[a], values[a][idx[a]]);
+      p.overrides.push_back(axes[a] + "=" + values[a][idx[a]]);
+      p.coordinates.emplace_back(axes[a], values[a][idx[a]]);
     }
     return p;
   };
@@ -259,13 +245,13 @@ SweepSpec parse_sweep(std::string_view text, std::string_view source, const std:
   std::vector<std::size_t> sizes;
   for (const auto& v : values) sizes.push_back(v.size());
   const auto combos = grid_indices(sizes);
-  if (spec.chain_key.empty()) {
+  if (chain_key.empty()) {
     for (const auto& idx : combos) {
       spec.units.push_back({static_cast<int>(spec.points.size())});
       spec.points.push_back(make_point(idx, ""));
     }
   } else {
-    const std::size_t ca = std::find(spec.axes.begin(), spec.axes.end(), spec.chain_key) - spec.axes.begin();
+    const std::size_t ca = std::find(axes.begin(), axes.end(), chain_key) - axes.begin();
     // Order along the chained axis: by value where every value is a number, else as written.
     std::vector<std::size_t> order(sizes[ca]);
     std::iota(order.begin(), order.end(), 0);
@@ -291,6 +277,56 @@ SweepSpec parse_sweep(std::string_view text, std::string_view source, const std:
       if (direction == "up") add_chain(order, "up", -1);
       if (direction == "down") add_chain(down, "down", -1);
       if (direction == "both") add_chain(down, "down", add_chain(order, "up", -1));
+    }
+  }
+
+}
+
+}  // namespace
+
+SweepSpec parse_sweep(std::string_view text, std::string_view source, const std::string& base_dir,
+                      const std::string& output) {
+  SweepSpec spec;
+  spec.source = std::string(source);
+  const SweepReader r(spec.source);
+  toml::table root;
+  try {
+    root = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    const auto& b = e.source().begin;
+    throw InputError(spec.source + ":" + std::to_string(b.line) + ":" + std::to_string(b.column) +
+                     ": TOML syntax error: " + std::string(e.description()));
+  }
+  r.check_keys(root, "", {"scene", "output", "set", "unset", "grid", "chain", "sweeps", "points"});
+
+  spec.scene = r.string(root, "scene", "");
+  if (spec.scene.empty()) r.fail("scene is missing: give the base scene file, e.g. scene = \"quick.toml\"");
+  if (fs::path(spec.scene).is_relative() && !base_dir.empty()) spec.scene = (fs::path(base_dir) / spec.scene).string();
+  spec.output = output.empty() ? r.string(root, "output", "") : output;
+  if (spec.output.empty()) r.fail("output is missing: give the output folder (output = \"DIR\" or --out DIR)");
+
+  for (const auto& k : r.strings(root, "unset", "")) spec.base_overrides.push_back("~" + k);
+  for (const auto& s : r.strings(root, "set", "")) spec.base_overrides.push_back(s);
+
+  add_grid(spec, r, root, "", {}, "");
+  // Sub-sweeps: several grids (each with its own overrides and chain) in one sweep.
+  if (const toml::node* n = root.get("sweeps")) {
+    const auto* a = n->as_array();
+    if (!a || !a->is_array_of_tables())
+      r.fail("sweeps has the wrong type: expected an array of tables ([[sweeps]] with name, set, grid, chain)");
+    std::size_t k = 0;
+    for (const auto& e : *a) {
+      const auto& t = *e.as_table();
+      const std::string where = "sweeps[" + std::to_string(k++) + "]";
+      r.check_keys(t, where, {"name", "set", "unset", "grid", "chain"});
+      const std::string name = r.string(t, "name", where);
+      if (name.empty() || name_fragment(name) != name)
+        r.fail(where + ".name = " + toml_quoted(name) + " is not allowed: allowed a non-empty name of letters, digits, '.', '+', '-', '_'");
+      if (!t.contains("grid")) r.fail(where + " has no grid: give " + where + ".grid = { key = [values] }");
+      std::vector<std::string> extra;
+      for (const auto& u : r.strings(t, "unset", where)) extra.push_back("~" + u);
+      for (const auto& v : r.strings(t, "set", where)) extra.push_back(v);
+      add_grid(spec, r, t, where + ".", extra, name);
     }
   }
 
@@ -324,7 +360,7 @@ SweepSpec parse_sweep(std::string_view text, std::string_view source, const std:
     }
   }
   if (spec.points.empty())
-    r.fail("the sweep has no points: give a [grid] of key = [values] or [[points]] tables");
+    r.fail("the sweep has no points: give a [grid] of key = [values], [[sweeps]] or [[points]] tables");
   name_points(spec.points);
   return spec;
 }
@@ -346,7 +382,7 @@ std::vector<std::string> point_overrides(const SweepSpec& spec, int k, const std
   std::vector<std::string> o = spec.base_overrides;
   o.insert(o.end(), p.overrides.begin(), p.overrides.end());
   if (!start_from.empty()) {
-    o.insert(o.end(), spec.chained_overrides.begin(), spec.chained_overrides.end());
+    o.insert(o.end(), p.chained_overrides.begin(), p.chained_overrides.end());
     o.push_back("run.start_from=" + toml_quoted(start_from));
   }
   o.push_back("output.file=" + toml_quoted(result));

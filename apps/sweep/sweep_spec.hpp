@@ -1,6 +1,6 @@
 #pragma once
-// A sweep: one base scene and the points that vary it (a grid of --set overrides, explicit
-// points, or both), with optional chaining along one axis (each point starts from the final
+// A sweep: one base scene and the points that vary it (a grid of --set overrides, several
+// grids as sub-sweeps, explicit points, or all of these), with optional chaining along one axis (each point starts from the final
 // state of its neighbour, up- or down-sweep). docs/sweep.md is the reference of the file.
 #include <string>
 #include <string_view>
@@ -15,6 +15,7 @@ struct SweepPoint {
   std::vector<std::string> overrides;  ///< the point's own (after the sweep's base overrides)
   /// (key, value as TOML text) of each grid axis and explicit override, for the index.
   std::vector<std::pair<std::string, std::string>> coordinates;
+  std::vector<std::string> chained_overrides;  ///< added when it starts from a neighbour
   std::string direction;               ///< "", "up" or "down" (chained sweeps)
   int previous = -1;                   ///< point whose final state it starts from (-1: fresh)
 };
@@ -23,9 +24,6 @@ struct SweepSpec {
   std::string source;                        ///< the sweep file (for messages)
   std::string scene;                         ///< base scene file (resolved path)
   std::vector<std::string> base_overrides;   ///< removals ("~key") first, then sets
-  std::vector<std::string> chained_overrides;  ///< added to points that start from a neighbour
-  std::vector<std::string> axes;             ///< grid keys, slowest first
-  std::string chain_key;                     ///< grid axis chained along ("" : none)
   std::vector<SweepPoint> points;
   /// Work units: chains of point indices run in order by one worker (a lone point is a chain
   /// of one). Shards and MPI ranks take whole units.

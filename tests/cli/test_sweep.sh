@@ -126,6 +126,31 @@ check "a chained point read its neighbour's state" grep -q 'start_from = ".*shea
 check "chained points use the chain's strain" grep -q '^strain = 0.5' chain/points/shear_rate-10.0_up.log
 check "only the first point compressed from rest" grep -q '^strain = 1.0' chain/points/shear_rate-5.0_up.log
 
+# Sub-sweeps: two grids in one sweep, each with its own overrides (and chain).
+cat > subs.toml <<TOML
+scene = "$root/apps/scenes/quick_coulomb.toml"
+output = "subs"
+set = [$tiny, "run.strain=1"]
+[[sweeps]]
+name = "low"
+set = ["friction.mu=0.2"]
+grid = { "drive.inertial_number" = [0.1, 0.2] }
+chain = { key = "drive.inertial_number", set = ["run.strain=0.5"] }
+[[sweeps]]
+name = "high"
+set = ["friction.mu=0.7"]
+grid = { "drive.pressure" = [500.0] }
+TOML
+out=$("$bin" sweep subs.toml --estimate 2>&1); rc=$?
+check "sub-sweeps: 3 points in 2 units (exit $rc: $out)" grep -q '^sweep subs.toml: 3 points in 2 units' <<< "$out"
+"$bin" sweep subs.toml > /dev/null 2>&1
+check "sub-sweeps: names carry the sweep's name" test "$(column subs/index.csv name | tr '\n' ' ')" = \
+  "sweep-low_inertial_number-0.1 sweep-low_inertial_number-0.2 sweep-high_pressure-500.0 "
+check "sub-sweeps: their own overrides and chain" grep -q '^mu = 0.7' subs/points/sweep-high_pressure-500.0.log
+check "sub-sweeps: the chained point starts from its neighbour" test "$(column subs/index.csv start_from | sed -n 2p)" = sweep-low_inertial_number-0.1
+bad_sub=$(printf '%s\n' "scene = \"$root/apps/scenes/quick_coulomb.toml\"" 'output = "x"' '[[sweeps]]' 'name = "a"' 'set = []' > badsub.toml; "$bin" sweep badsub.toml 2>&1)
+check "a sub-sweep without a grid is named ($bad_sub)" grep -q 'sweeps\[0\] has no grid' <<< "$bad_sub"
+
 cat > tables.toml <<TOML
 scene = "$root/apps/scenes/quick_coulomb.toml"
 output = "tables"
@@ -156,7 +181,7 @@ bad() {  # bad NAME EXPECTED TOML
 }
 base="scene = \"$root/apps/scenes/quick_coulomb.toml\"
 output = \"badout\""
-bad "unknown key" 'grids is not a known sweep key: allowed at the top level scene, output, set, unset, grid, points, chain' \
+bad "unknown key" 'grids is not a known sweep key: allowed at the top level scene, output, set, unset, grid, chain, sweeps, points' \
   "$base
 [grids]
 \"friction.mu\" = [0.1]"

@@ -1,0 +1,381 @@
+// Seed paper Fig. 3: at imposed volume, P/(rho_p d^2 gammadot^2) against the shear rate.
+// (a) at bulk phi = 0.576 for several F*/(E d^2), constant mu_p = 0.2 and 0.7 beside (inset:
+// phi = 0.587); (b) the same against Gamma = gammadot d^2 / sqrt(F*/rho_p), where the family
+// collapses; (c) several phi at F*/(E d^2) = 1e-5 with up- and down-sweeps, beside the rigid
+// (dotted) and soft (solid) mean-field curves with their unstable branches.
+//
+// phi means the bulk (central-region) volume fraction throughout, as in the mean field: a
+// thin cell's global phi lies below its bulk phi, so each preset first calibrates the bulk
+// phi against the imposed global one (stage "calibration") and imposes the global phi that
+// gives each bulk target.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <map>
+#include <sstream>
+
+#include "apps/figures/figures.hpp"
+#include "contact/friction_laws.hpp"
+#include "meanfield/dst_onset.hpp"
+#include "meanfield/rigid_volume_imposed.hpp"
+#include "meanfield/soft_particles.hpp"
+
+namespace granrheo::apps {
+namespace {
+
+struct Fig3Ranges {
+  std::vector<double> calibration_global, calibration_seeds;
+  double family_phi, inset_phi;
+  std::vector<double> family_ratios, inset_ratios, family_rates;
+  std::vector<double> dst_phis, dst_rates;
+  double fresh_strain, chained_strain;
+};
+
+Fig3Ranges fig3_ranges(FigurePreset p) {
+  switch (p) {
+    case FigurePreset::smoke:
+      return {{0.55, 0.565}, {1}, 0.576, 0.587, {1e-5}, {1e-5}, {10.0, 40.0}, {0.576}, {10.0, 40.0}, 1.5, 1.0};
+    case FigurePreset::quick:
+      return {{0.550, 0.560, 0.570}, {1, 2}, 0.576, 0.587, {1e-6, 5e-6, 1e-5, 2.5e-5}, {5e-6, 1e-5},
+              {2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0}, {0.570, 0.578, 0.582, 0.585},
+              {3.0, 4.5, 7.0, 10.0, 15.0, 22.0, 33.0, 50.0, 75.0}, 12.0, 6.0};
+    case FigurePreset::paper:
+      return {{0.555, 0.560, 0.565, 0.570}, {1, 2, 3}, 0.576, 0.587, {5e-7, 1e-6, 2.5e-6, 5e-6, 1e-5, 2.5e-5},
+              {2.5e-6, 5e-6, 1e-5}, {0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 500.0},
+              {0.570, 0.576, 0.580, 0.583, 0.585, 0.587},
+              {2.0, 3.0, 4.5, 7.0, 10.0, 15.0, 22.0, 33.0, 50.0, 75.0, 110.0}, 20.0, 8.0};
+  }
+  return {};
+}
+
+std::string list(const std::vector<double>& v) {
+  std::ostringstream s;
+  s << std::setprecision(6);
+  for (std::size_t k = 0; k < v.size(); ++k) s << (k ? ", " : "") << v[k];
+  return s.str();
+}
+
+std::string volume_base(FigurePreset p) {
+  // The figures' base scene turned volume-imposed (the packing is made at the imposed phi).
+  return base_scene_toml(p) + "# volume-imposed: the drive below replaces the pressure-imposed one\n";
+}
+
+/// bulk phi = a + b global phi, from the calibration runs, with the rms scatter about it.
+struct Calibration {
+  double a = 0.0195, b = 1.0;  ///< default: the quick cell's offset (global 0.562 -> bulk 0.5815)
+  double scatter = 0.0;
+  int points = 0;
+  double global_for(double bulk) const { return (bulk - a) / b; }
+};
+
+Calibration calibrate(const SweepSpec& spec) {
+  Calibration c;
+  const auto runs = finished_points(spec);
+  std::vector<std::pair<double, double>> xy;
+  for (const auto& r : runs) xy.emplace_back(r.value("volume_fraction_global"), r.value("volume_fraction"));
+  c.points = static_cast<int>(xy.size());
+  if (xy.size() < 2) return c;
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (auto [x, y] : xy) sx += x, sy += y, sxx += x * x, sxy += x * y;
+  const double n = static_cast<double>(xy.size());
+  const double den = n * sxx - sx * sx;
+  if (std::abs(den) < 1e-14) {
+    c.a = sy / n - sx / n;
+  } else {
+    c.b = (n * sxy - sx * sy) / den;
+    c.a = (sy - c.b * sx) / n;
+  }
+  double ss = 0;
+  for (auto [x, y] : xy) ss += std::pow(y - c.a - c.b * x, 2);
+  c.scatter = std::sqrt(ss / std::max(1.0, n - 2.0));
+  return c;
+}
+
+meanfield::MeanFieldModel tanh_model() {
+  const contact::TanhFriction law(0.2, 0.7, 1.0, 0.1);
+  return {meanfield::CoulombianRheology::paper(), meanfield::EffectiveFriction(law)};
+}
+
+// Groups of the main sweep, by the "sweep" coordinate of each point.
+std::string group_of(const SweepPoint& p) {
+  for (const auto& [k, v] : p.coordinates)
+    if (k == "sweep") return v.size() >= 2 ? v.substr(1, v.size() - 2) : v;
+  return "";
+}
+
+struct CurvePoint {
+  double rate, rescaled, rescaled_error, bulk_phi, gamma;
+  std::string direction;
+};
+
+}  // namespace
+
+FigurePlan fig3_plan(FigurePreset p, FigureStages& stages) {
+  const Fig3Ranges r = fig3_ranges(p);
+  std::ostringstream cal;
+  cal << "# Bulk (central) phi against the imposed global phi of this cell, constant mu_p, gammadot = 10/s.\n"
+      << "set = [\"drive={mode=\\\"volume\\\", volume_fraction=0.56, shear_rate=10.0}\", \"~cell.packing_fraction\"]\n"
+      << "[grid]\n\"drive.volume_fraction\" = [" << list(r.calibration_global) << "]\n"
+      << "\"friction.mu\" = [0.2, 0.7]\n\"seed\" = [" << list(r.calibration_seeds) << "]\n";
+  const Calibration c = calibrate(stages.run("calibration", {volume_base(p), cal.str()}));
+
+  std::ostringstream s;
+  s << std::setprecision(6);
+  s << "# Fig. 3, volume imposed. Bulk phi targets mapped to global phi by the calibration:\n"
+    << "# bulk = " << c.a << " + " << c.b << " global (" << c.points << " runs, scatter " << c.scatter << ")\n"
+    << "set = [\"drive={mode=\\\"volume\\\", volume_fraction=0.56, shear_rate=10.0}\", \"~cell.packing_fraction\", "
+    << "\"run.strain=" << r.fresh_strain << "\"]\n";
+  const auto family = [&](const std::string& name, double bulk, const std::vector<double>& ratios,
+                          const std::vector<double>& rates, const std::string& direction, bool constants) {
+    // The global phi is an axis (of one value) so that it names the points: a changed
+    // calibration never reuses results made at another phi.
+    s << "\n[[sweeps]]\nname = \"" << name << "\"\n"
+      << "grid = { \"drive.volume_fraction\" = [" << std::setprecision(5) << c.global_for(bulk) << std::setprecision(6)
+      << "], \"friction\" = [";
+    bool first = true;
+    if (constants) {
+      s << "{law = \"coulomb\", mu = 0.2}, {law = \"coulomb\", mu = 0.7}";
+      first = false;
+    }
+    for (double x : ratios)
+      s << (first ? "" : ", ") << "{law = \"tanh\", mu1 = 0.2, mu2 = 0.7, critical_force_ed2 = " << x << "}", first = false;
+    s << "], \"drive.shear_rate\" = [" << list(rates) << "] }\n"
+      << "chain = { key = \"drive.shear_rate\", direction = \"" << direction << "\", set = [\"run.strain="
+      << r.chained_strain << "\"] }\n";
+  };
+  family("family", r.family_phi, r.family_ratios, r.family_rates, "up", true);
+  family("inset", r.inset_phi, r.inset_ratios, r.family_rates, "up", false);
+  for (double phi : r.dst_phis) {
+    std::ostringstream name;
+    name << "dst" << std::setprecision(4) << phi;
+    family(name.str(), phi, {1e-5}, r.dst_rates, "both", false);
+  }
+  return {volume_base(p), s.str()};
+}
+
+FigureData fig3_build(const SweepSpec& spec, FigurePreset preset) {
+  using namespace meanfield;
+  const Fig3Ranges ranges = fig3_ranges(preset);
+  const auto points = finished_points(spec);
+  FigureData f;
+  f.name = "fig3";
+  f.title = "Fig. 3 (" + preset_name(preset) + "): volume-imposed flow curves, phi = bulk (central-region) volume fraction";
+  f.question = "Does P/(rho d^2 gdot^2) collapse against gdot d^2/sqrt(F*/rho), thicken continuously below phi_DST "
+               "and jump (DST) above it, with the elastic regime at high rates?";
+  f.cols = 3;
+  f.width = 16.0;
+  f.height = 5.8;
+  const std::string ylabel = "$P/(\\rho_p d^2 \\dot\\gamma^2)$";
+  const int pa = f.add_panel({.label = "(a)", .row = 0, .col = 0, .xlabel = "$\\dot\\gamma d \\sqrt{\\rho_p/E}$",
+                              .ylabel = ylabel, .xscale = "log", .yscale = "log"});
+  const int pb = f.add_panel({.label = "(b)", .row = 0, .col = 1, .xlabel = "$\\dot\\gamma d^2/\\sqrt{F^*/\\rho_p}$",
+                              .ylabel = ylabel, .xscale = "log", .yscale = "log"});
+  const int pc = f.add_panel({.label = "(c)", .row = 0, .col = 2, .xlabel = "$\\dot\\gamma d^2/\\sqrt{F^*/\\rho_p}$",
+                              .ylabel = ylabel, .xscale = "log", .yscale = "log"});
+  const int pi = f.add_panel({.label = "", .xlabel = "", .ylabel = "", .xscale = "log", .yscale = "log", .inset = true, .host = pa});
+
+  // Curves: (group, friction label) -> points in run order.
+  std::map<std::pair<std::string, std::string>, std::vector<CurvePoint>> curves;
+  std::map<std::pair<std::string, std::string>, double> ratio_of;
+  for (const auto& r : points) {
+    const auto& sc = r.scene;
+    const double d = sc.grains.diameter, rho = sc.grains.density, e = sc.material.youngs_modulus;
+    const double rate = r.value("shear_rate");
+    std::ostringstream label;
+    double ratio = 0.0;
+    if (sc.friction.law == "coulomb") {
+      label << "mu_p=" << sc.friction.mu;
+    } else {
+      ratio = sc.friction.critical_force / (e * d * d);
+      label << "F*/(Ed2)=" << std::setprecision(2) << ratio;
+    }
+    const double gamma = ratio > 0 ? rate * d * d / std::sqrt(sc.friction.critical_force / rho) : 0.0;
+    const auto key = std::make_pair(group_of(*r.point), label.str());
+    ratio_of[key] = ratio;
+    curves[key].push_back({rate, r.value("pressure_rescaled"), r.error("pressure_rescaled"), r.value("volume_fraction"),
+                           gamma, r.point->direction});
+  }
+  const auto mean_phi = [](const std::vector<CurvePoint>& c) {
+    double s = 0;
+    for (const auto& q : c) s += q.bulk_phi;
+    return c.empty() ? 0.0 : s / c.size();
+  };
+  const double xmin = ranges.family_ratios.front(), xmax = ranges.family_ratios.back();
+  const auto purple = [&](double x) {
+    std::ostringstream c;
+    c << "Purples:" << (xmax > xmin ? 0.35 + 0.65 * std::log(x / xmin) / std::log(xmax / xmin) : 0.8);
+    return c.str();
+  };
+  double d = 1e-3, rho = 2500, e = 1e7;
+  if (!points.empty()) d = points.front().scene.grains.diameter, rho = points.front().scene.grains.density,
+                       e = points.front().scene.material.youngs_modulus;
+  const double elastic_x = d * std::sqrt(rho / e);
+
+  for (const auto& [key, c] : curves) {
+    const auto& [group, label] = key;
+    const double ratio = ratio_of[key];
+    const bool constant = ratio == 0.0;
+    std::ostringstream phi_text;
+    phi_text << std::setprecision(3) << ", phi=" << mean_phi(c);
+    if (group == "family" || group == "inset") {
+      const int panel = group == "family" ? pa : pi;
+      Series s{.panel = panel, .label = group == "family" ? label + phi_text.str() : "", .marker = constant ? "s" : "o"};
+      s.color = constant ? (label.find("0.2") != std::string::npos ? "tab:blue" : "tab:red")
+                         : (group == "family" ? purple(ratio) : "Oranges:0.7");
+      for (const auto& q : c) s.x.push_back(q.rate * elastic_x), s.y.push_back(q.rescaled), s.yerr.push_back(q.rescaled_error);
+      f.add(s);
+      if (group == "family" && !constant) {
+        Series b = s;
+        b.panel = pb;
+        b.x.clear();
+        for (const auto& q : c) b.x.push_back(q.gamma);
+        f.add(b);
+      }
+    } else {
+      for (const char* dir : {"up", "down"}) {
+        Series s{.panel = pc, .label = std::string(dir) + "-sweep" + phi_text.str(), .marker = dir[0] == 'u' ? "^" : "v",
+                 .open = dir[0] == 'd'};
+        const double t = std::clamp((mean_phi(c) - 0.565) / 0.025, 0.0, 1.0);
+        std::ostringstream col;
+        col << "viridis:" << t;
+        s.color = col.str();
+        for (const auto& q : c)
+          if (q.direction == dir) s.x.push_back(q.gamma), s.y.push_back(q.rescaled), s.yerr.push_back(q.rescaled_error);
+        if (!s.x.empty()) f.add(s);
+      }
+    }
+  }
+  f.panels[static_cast<std::size_t>(pa)].note = "inset: phi = 0.587 (orange)";
+
+  // Mean-field curves: (b) rigid at the family's phi, soft for each F*/(E d^2); (c) rigid and
+  // soft at each curve's measured bulk phi, F*/(E d^2) = 1e-5.
+  const MeanFieldModel model = tanh_model();
+  FlowCurveOptions opt;
+  opt.shear_rate_min = 1e-3;
+  opt.shear_rate_max = 10.0;
+  opt.points = 160;
+  const auto add_curve = [&](const VolumeImposedModel& m, int panel, const std::string& style, const std::string& color,
+                             const std::string& label) {
+    const FlowCurve fc = trace_flow_curve(m, opt);
+    Series s{.panel = panel, .label = label, .kind = "line", .linestyle = style, .color = color};
+    for (const auto& q : fc.points) s.x.push_back(q.shear_rate), s.y.push_back(q.pressure);
+    if (!s.x.empty()) f.add(s);
+    return fc;
+  };
+  const auto family_it = std::find_if(curves.begin(), curves.end(), [](const auto& kv) { return kv.first.first == "family"; });
+  double family_phi = ranges.family_phi;
+  if (family_it != curves.end()) family_phi = mean_phi(family_it->second);
+  add_curve(RigidVolumeImposed(model, family_phi), pb, ":", "k", "mean field, rigid");
+  for (double x : ranges.family_ratios) add_curve(SoftVolumeImposed(model, family_phi, x), pb, "-", purple(x), "");
+  std::vector<std::string> findings;
+  for (const auto& [key, c] : curves) {
+    if (key.first.rfind("dst", 0) != 0) continue;
+    const double phi = mean_phi(c);
+    const double t = std::clamp((phi - 0.565) / 0.025, 0.0, 1.0);
+    std::ostringstream col;
+    col << "viridis:" << t;
+    try {
+      add_curve(RigidVolumeImposed(model, phi), pc, ":", col.str(), "");
+      const FlowCurve soft = add_curve(SoftVolumeImposed(model, phi, 1e-5), pc, "-", col.str(), "");
+      // Largest jump between neighbouring rates of each sweep direction.
+      for (const char* dir : {"up", "down"}) {
+        std::vector<CurvePoint> q;
+        for (const auto& p : c)
+          if (p.direction == dir) q.push_back(p);
+        std::sort(q.begin(), q.end(), [](auto& a, auto& b) { return a.rate < b.rate; });
+        double best = 1.0, at_low = 0, at_high = 0;
+        for (std::size_t k = 0; k + 1 < q.size(); ++k) {
+          const double ratio = q[k + 1].rescaled / q[k].rescaled;
+          if (ratio > best) best = ratio, at_low = q[k].rate, at_high = q[k + 1].rate;
+        }
+        std::ostringstream line;
+        line << std::setprecision(4) << "phi_bulk=" << phi << " " << dir << "-sweep: largest rise of P/(rho d2 gdot2) between "
+             << "neighbouring rates x" << std::setprecision(3) << best;
+        if (best > 1.0) line << " from " << at_low << " to " << at_high << " 1/s";
+        line << (best >= 3.0 ? "  (DST jump)" : best > 1.0 ? "  (continuous)" : "");
+        findings.push_back(line.str());
+      }
+      std::ostringstream mf;
+      mf << std::setprecision(4) << "  mean field (soft, F*/(Ed2)=1e-5) at phi=" << phi << ": " << soft.branches << " branch(es)"
+         << (soft.folds.empty() ? " (monotone: continuous thickening)" : " (S-shaped: DST)");
+      findings.push_back(mf.str());
+    } catch (const std::exception& ex) {
+      findings.push_back(std::string("mean field at phi=") + std::to_string(phi) + ": " + ex.what());
+    }
+  }
+  // The collapse: spread of log10 P/(rho d^2 gdot^2) across the F*/(E d^2) family at common
+  // abscissae, in (a) and in (b).
+  const auto spread = [&](bool collapsed) {
+    std::vector<std::vector<std::pair<double, double>>> family;
+    for (const auto& [key, c] : curves) {
+      if (key.first != "family" || ratio_of[key] == 0.0) continue;
+      std::vector<std::pair<double, double>> xy;
+      for (const auto& q : c) xy.emplace_back(std::log10(collapsed ? q.gamma : q.rate * elastic_x), std::log10(q.rescaled));
+      std::sort(xy.begin(), xy.end());
+      family.push_back(xy);
+    }
+    if (family.size() < 2) return std::make_pair(0.0, 0);
+    double lo = -1e300, hi = 1e300;
+    for (const auto& c : family) lo = std::max(lo, c.front().first), hi = std::min(hi, c.back().first);
+    const auto at = [](const std::vector<std::pair<double, double>>& c, double x) {
+      for (std::size_t k = 0; k + 1 < c.size(); ++k)
+        if (x >= c[k].first && x <= c[k + 1].first) {
+          const double w = (x - c[k].first) / (c[k + 1].first - c[k].first);
+          return c[k].second + w * (c[k + 1].second - c[k].second);
+        }
+      return c.back().second;
+    };
+    if (!(hi > lo)) return std::make_pair(-1.0, static_cast<int>(family.size()));
+    double sum = 0;
+    const int n = 20;
+    for (int k = 0; k < n; ++k) {
+      const double x = lo + (hi - lo) * k / (n - 1);
+      double m = 0, m2 = 0;
+      for (const auto& c : family) {
+        const double y = at(c, x);
+        m += y, m2 += y * y;
+      }
+      m /= family.size();
+      sum += std::sqrt(std::max(0.0, m2 / family.size() - m * m));
+    }
+    return std::make_pair(sum / n, static_cast<int>(family.size()));
+  };
+  const double sa = spread(false).first;
+  const auto [sb, nb] = spread(true);
+  std::ostringstream line;
+  line << std::setprecision(4) << "collapse of the " << nb << " F*/(E d^2) curves at phi=" << family_phi << ": ";
+  if (nb < 2 || sa < 0 || sb < 0) {
+    line << "fewer than 2 curves with a common range of rates";
+  } else {
+    line << std::setprecision(2) << "std of log10 P/(rho d2 gdot2) over their common range " << sa << " decades against "
+         << "gdot d sqrt(rho/E) (a), " << sb << " against gdot d2/sqrt(F*/rho) (b)";
+  }
+  f.findings.push_back(line.str());
+  try {
+    const DstOnset rigid = dst_onset(model);
+    const DstOnset soft = soft_dst_onset(model, 1e-5);
+    std::ostringstream o;
+    o << std::setprecision(4) << "mean-field DST onset: rigid phi_DST = " << rigid.volume_fraction << " at Gamma_c = "
+      << rigid.state.shear_rate << "; soft (F*/(Ed2)=1e-5) phi_DST = " << soft.volume_fraction
+      << "   (paper: phi_DST = 0.583, Gamma_c = 0.06)";
+    f.findings.push_back(o.str());
+  } catch (const std::exception& ex) {
+    f.findings.push_back(std::string("mean-field DST onset: ") + ex.what());
+  }
+  try {
+    const Calibration c = calibrate(load_sweep((std::filesystem::path(spec.output) / "calibration" / "sweep.toml").string(),
+                                             (std::filesystem::path(spec.output) / "calibration").string()));
+    std::ostringstream o;
+    o << std::setprecision(4) << "calibration (" << c.points << " runs, mu_p = 0.2 and 0.7, seeds): bulk phi = " << c.a
+      << " + " << c.b << " global phi, scatter " << std::setprecision(2) << c.scatter << ": a 0.002 step in bulk phi is "
+      << (c.scatter <= 0.001 ? "resolved" : "NOT resolved (use a larger cell)");
+    f.findings.insert(f.findings.begin(), o.str());
+  } catch (const std::exception& ex) {
+    f.findings.insert(f.findings.begin(), std::string("calibration: ") + ex.what());
+  }
+  f.findings.insert(f.findings.end(), findings.begin(), findings.end());
+  return f;
+}
+
+}  // namespace granrheo::apps

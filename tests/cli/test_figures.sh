@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# The smoke presets of every figure app: each runs its sweep, writes CSV + HDF5 and renders PNG
+# + PDF; the data has the expected shape (points per panel, finite values, the mean-field and
+# fit lines); a second run reuses the finished points; bad names and presets are refused.
+# Prints "N passed, N failed".
+set -u
+bin=$(realpath "$1")
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+root=$(cd "$here/../.." && pwd)
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+source "$here/cli_lib.sh"
+cd "$tmp"
+shape() { python3 "$here/check_figure_csv.py" "$@"; }
+plots=1
+bash "$root/apps/scripts/granrheo-python" --which > /dev/null 2>&1 || plots=0
+
+figure() {  # figure NAME FINDING SHAPE...
+  local name=$1 finding=$2; shift 2
+  out=$("$bin" figure "$name" --preset smoke --out "$name" 2>&1); rc=$?
+  check "$name smoke exits 0 (got $rc: $(tail -5 <<< "$out"))" test $rc -eq 0
+  check "$name prints its expected cost first" grep -q '^estimate: particle_steps=' <<< "$out"
+  check "$name prints its actual cost" grep -q '^cost: ' <<< "$out"
+  check "$name states what it shows ($finding)" grep -q -- "$finding" <<< "$out"
+  check "$name CSV and HDF5 written" test -s "$name/$name.csv" -a -s "$name/$name.h5"
+  check "$name data has the expected shape" shape "$name/$name.csv" "$@"
+  if [[ $plots == 1 ]]; then
+    check "$name PNG and PDF rendered" test -s "$name/$name.png" -a -s "$name/$name.pdf"
+  fi
+}
+figure fig1 'mu_p(F\*) = 0.45' 'lines=300'
+figure fig2 'branch position f' '(a)=16' '(b)=16' 'lines=400'
+figure fig3 'mean-field DST onset' '(a)=6' '(b)=2' '(c)=4' 'lines=100'
+figure fig4 'mu_p=0.4: mu_c' '(a)=9' '(b)=9' '(c)=3' '(d)=3' '(e)=3' '(f)=3' 'lines=100'
+figure fig5 'Eq. (8): rms relative difference' '(a)=10' '(b)=3' '(c)=2' 'lines=100'
+if [[ $plots == 1 ]]; then
+  check "fig1's section of the cell holds plate and flowing grains" bash "$root/apps/scripts/granrheo-python" -c '
+import h5py, sys
+f = h5py.File("fig1/fig1.h5")
+n = [len(s["x"]) for s in f["series"].values() if s.attrs["kind"] == "spheres"]
+sys.exit(0 if len(n) == 2 and min(n) > 10 else 1)'
+fi
+check "fig3 calibrated bulk against global phi first" grep -q 'calibration (4 runs' <<< "$("$bin" figure fig3 --preset smoke --out fig3 --no-plot 2>&1)"
+
+out=$("$bin" figure fig1 --preset smoke --out fig1 --no-plot 2>&1)
+check "a second run reuses the finished points" grep -q '1 done, 0 failed before); 0 to run' <<< "$out"
+err=$("$bin" figure fig9 --preset smoke 2>&1); rc=$?
+check "unknown figure: exit 2 ($err)" test $rc -eq 2
+check "unknown figure: named with the allowed ones" grep -q 'figure fig9 is not a known figure: allowed fig1, fig2, fig3, fig4, fig5' <<< "$err"
+err=$("$bin" figure fig1 --preset fast --out nothing 2>&1); rc=$?
+check "unknown preset: exit 2 and nothing written ($err)" test $rc -eq 2 -a ! -e nothing
+check "unknown preset: named" grep -q -- '--preset fast is not a known preset: allowed smoke, quick, paper' <<< "$err"
+finish
