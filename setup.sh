@@ -1,15 +1,15 @@
 #!/usr/bin/env bash
 # Set-up on Debian 12 (as root): installs the packages granrheo needs when they are missing,
 # then configures and builds in Release under build/. Idempotent; quick when already done.
-#   bash setup.sh                 # libraries, compiler, Python plotting
+#   bash setup.sh                 # libraries, compiler, OpenMPI (sweeps over ranks), Python plotting
 #   bash setup.sh --with-lammps   # also LAMMPS, for the benchmark comparison
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")"
 
 packages=(build-essential cmake git libeigen3-dev libsundials-dev libboost-graph-dev
           libhdf5-dev catch2 libtomlplusplus-dev libcli11-dev python3 python3-h5py
-          python3-matplotlib)
-[[ "${1:-}" == "--with-lammps" ]] && packages+=(lammps openmpi-bin)
+          python3-matplotlib python3-numpy openmpi-bin libopenmpi-dev)
+[[ "${1:-}" == "--with-lammps" ]] && packages+=(lammps)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -20,18 +20,14 @@ struct Fig2Ranges {
 
 Fig2Ranges fig2_ranges(FigurePreset p) {
   switch (p) {
-    case FigurePreset::smoke: return {{0.1, 0.3}, {0.03, 3.0}, {1000.0, 4000.0}};
-    case FigurePreset::quick: return {{0.02, 0.05, 0.1, 0.2, 0.4}, {0.01, 0.1, 0.3, 1.0, 5.0}, {1000.0, 4000.0}};
+    // Pressures not in ratios of powers of 2: at fixed P/E, P and 4P would be the same run
+    // scaled exactly in floating point (bit-identical, measured), not an independent check.
+    case FigurePreset::smoke: return {{0.1, 0.3}, {0.03, 3.0}, {1000.0, 3000.0}};
+    case FigurePreset::quick: return {{0.02, 0.05, 0.1, 0.2, 0.4}, {0.01, 0.1, 0.3, 1.0, 5.0}, {1000.0, 3000.0}};
     case FigurePreset::paper:
-      return {{0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.4}, {0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 5.0}, {500.0, 1000.0, 4000.0}};
+      return {{0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.4}, {0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 5.0}, {300.0, 1000.0, 3000.0}};
   }
   return {};
-}
-
-std::string list(const std::vector<double>& v) {
-  std::ostringstream s;
-  for (std::size_t k = 0; k < v.size(); ++k) s << (k ? ", " : "") << v[k];
-  return s.str();
 }
 
 /// F*/(P d^2) of a point's scene (0 for constant friction).
@@ -54,11 +50,18 @@ FigurePlan fig2_plan(FigurePreset p, FigureStages&) {
   const Fig2Ranges r = fig2_ranges(p);
   std::ostringstream s;
   s << "# Fig. 2: pressure-imposed mu(I), phi(I): constant mu_p = 0.2, 0.7 and the tanh law (Eq. 1)\n"
-       "# at several F*/(P d^2), each at several P (so several F*).\n";
-  s << "[grid]\n\"drive.inertial_number\" = [" << list(r.inertial) << "]\n";
-  s << "\"friction\" = [{law = \"coulomb\", mu = 0.2}, {law = \"coulomb\", mu = 0.7}";
-  for (double x : r.ratios) s << ", {law = \"tanh\", mu1 = 0.2, mu2 = 0.7, critical_force_pd2 = " << x << "}";
-  s << "]\n\"drive.pressure\" = [" << list(r.pressures) << "]\n";
+       "# at several F*/(P d^2), each at several P (so several F*), P/E = 1e-4.\n";
+  // Each P with E = 1e4 P: P/E = 1e-4 throughout, so that runs at the same F*/(P d^2) differ
+  // in P and F* only and dimensional analysis says they must agree (and each costs the same
+  // steps per strain: dt ~ E^(-1/2), gdot ~ P^(1/2)).
+  for (double pressure : r.pressures) {
+    s << "\n[[sweeps]]\nname = \"P" << pressure << "\"\n"
+      << "set = [\"drive.pressure=" << pressure << "\", \"material.youngs_modulus=" << 1e4 * pressure << "\"]\n"
+      << "grid = { \"drive.inertial_number\" = [" << toml_list(r.inertial) << "], "
+      << "\"friction\" = [{law = \"coulomb\", mu = 0.2}, {law = \"coulomb\", mu = 0.7}";
+    for (double x : r.ratios) s << ", {law = \"tanh\", mu1 = 0.2, mu2 = 0.7, critical_force_pd2 = " << x << "}";
+    s << "] }\n";
+  }
   return {base_scene_toml(p), s.str()};
 }
 
@@ -166,8 +169,8 @@ FigureData fig2_build(const SweepSpec& spec, FigurePreset preset) {
     for (const auto* r : runs)
       if (r->scene.drive.pressure == ranges.pressures.front()) branch_mu[mu_p][rounded(r->scene.drive.rate_value)] = r->value("mu");
   std::map<double, std::pair<double, int>> position;  // log x -> (sum f, count)
-  double worst_sigma = 0.0;
-  int pairs = 0, within = 0;
+  double worst_sigma = 0.0, worst_phi = 0.0;
+  int pairs = 0, within = 0, within_phi = 0;
   double rms_mf = 0.0;
   int n_mf = 0;
   for (const auto& [key, runs] : same_ratio) {
@@ -183,11 +186,16 @@ FigureData fig2_build(const SweepSpec& spec, FigurePreset preset) {
     }
     for (std::size_t a = 0; a < runs.size(); ++a)
       for (std::size_t b = a + 1; b < runs.size(); ++b) {
-        const double sigma = std::hypot(runs[a]->error("mu"), runs[b]->error("mu"));
-        const double z = std::abs(runs[a]->value("mu") - runs[b]->value("mu")) / sigma;
+        const auto z_of = [&](const char* name) {
+          const double sigma = std::hypot(runs[a]->error(name), runs[b]->error(name));
+          return std::abs(runs[a]->value(name) - runs[b]->value(name)) / sigma;
+        };
+        const double z = z_of("mu"), zp = z_of("volume_fraction");
         worst_sigma = std::max(worst_sigma, z);
+        worst_phi = std::max(worst_phi, zp);
         ++pairs;
         within += z <= 2.0;
+        within_phi += zp <= 2.0;
       }
   }
   std::ostringstream line;
@@ -200,8 +208,9 @@ FigureData fig2_build(const SweepSpec& spec, FigurePreset preset) {
          << acc.first / acc.second << "   ";
   f.findings.push_back(line.str());
   line.str("");
-  line << "same F*/(P d^2) and I at different P (so different F*): " << within << " of " << pairs
-       << " pairs agree within 2 sigma in mu (largest difference " << std::setprecision(2) << worst_sigma << " sigma)";
+  line << "same F*/(P d^2), I and P/E at different P (so different F*): " << within << " of " << pairs
+       << " pairs agree within 2 sigma in mu (largest difference " << std::setprecision(2) << worst_sigma << " sigma), "
+       << within_phi << " in phi (largest " << worst_phi << " sigma)";
   f.findings.push_back(line.str());
   line.str("");
   if (n_mf)

@@ -49,19 +49,12 @@ Fig3Ranges fig3_ranges(FigurePreset p) {
   return {};
 }
 
-std::string list(const std::vector<double>& v) {
-  std::ostringstream s;
-  s << std::setprecision(6);
-  for (std::size_t k = 0; k < v.size(); ++k) s << (k ? ", " : "") << v[k];
-  return s.str();
-}
-
 std::string volume_base(FigurePreset p) {
   // The figures' base scene turned volume-imposed (the packing is made at the imposed phi).
   return base_scene_toml(p) + "# volume-imposed: the drive below replaces the pressure-imposed one\n";
 }
 
-/// bulk phi = a + b global phi, from the calibration runs, with the rms scatter about it.
+/// bulk phi = a + b imposed global phi, from the calibration runs, with the rms scatter about it.
 struct Calibration {
   double a = 0.0195, b = 1.0;  ///< default: the quick cell's offset (global 0.562 -> bulk 0.5815)
   double scatter = 0.0;
@@ -73,7 +66,9 @@ Calibration calibrate(const SweepSpec& spec) {
   Calibration c;
   const auto runs = finished_points(spec);
   std::vector<std::pair<double, double>> xy;
-  for (const auto& r : runs) xy.emplace_back(r.value("volume_fraction_global"), r.value("volume_fraction"));
+  // Against the imposed global phi (what the plan controls): the measured one differs from it
+  // by up to 0.004 from seed to seed, as the cut between plates and layer falls.
+  for (const auto& r : runs) xy.emplace_back(r.scene.drive.volume_fraction, r.value("volume_fraction"));
   c.points = static_cast<int>(xy.size());
   if (xy.size() < 2) return c;
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
@@ -97,13 +92,6 @@ meanfield::MeanFieldModel tanh_model() {
   return {meanfield::CoulombianRheology::paper(), meanfield::EffectiveFriction(law)};
 }
 
-// Groups of the main sweep, by the "sweep" coordinate of each point.
-std::string group_of(const SweepPoint& p) {
-  for (const auto& [k, v] : p.coordinates)
-    if (k == "sweep") return v.size() >= 2 ? v.substr(1, v.size() - 2) : v;
-  return "";
-}
-
 struct CurvePoint {
   double rate, rescaled, rescaled_error, bulk_phi, gamma;
   std::string direction;
@@ -116,8 +104,8 @@ FigurePlan fig3_plan(FigurePreset p, FigureStages& stages) {
   std::ostringstream cal;
   cal << "# Bulk (central) phi against the imposed global phi of this cell, constant mu_p, gammadot = 10/s.\n"
       << "set = [\"drive={mode=\\\"volume\\\", volume_fraction=0.56, shear_rate=10.0}\", \"~cell.packing_fraction\"]\n"
-      << "[grid]\n\"drive.volume_fraction\" = [" << list(r.calibration_global) << "]\n"
-      << "\"friction.mu\" = [0.2, 0.7]\n\"seed\" = [" << list(r.calibration_seeds) << "]\n";
+      << "[grid]\n\"drive.volume_fraction\" = [" << toml_list(r.calibration_global) << "]\n"
+      << "\"friction.mu\" = [0.2, 0.7]\n\"seed\" = [" << toml_list(r.calibration_seeds) << "]\n";
   const Calibration c = calibrate(stages.run("calibration", {volume_base(p), cal.str()}));
 
   std::ostringstream s;
@@ -140,7 +128,7 @@ FigurePlan fig3_plan(FigurePreset p, FigureStages& stages) {
     }
     for (double x : ratios)
       s << (first ? "" : ", ") << "{law = \"tanh\", mu1 = 0.2, mu2 = 0.7, critical_force_ed2 = " << x << "}", first = false;
-    s << "], \"drive.shear_rate\" = [" << list(rates) << "] }\n"
+    s << "], \"drive.shear_rate\" = [" << toml_list(rates) << "] }\n"
       << "chain = { key = \"drive.shear_rate\", direction = \"" << direction << "\", set = [\"run.strain="
       << r.chained_strain << "\"] }\n";
   };
@@ -191,7 +179,7 @@ FigureData fig3_build(const SweepSpec& spec, FigurePreset preset) {
       label << "F*/(Ed2)=" << std::setprecision(2) << ratio;
     }
     const double gamma = ratio > 0 ? rate * d * d / std::sqrt(sc.friction.critical_force / rho) : 0.0;
-    const auto key = std::make_pair(group_of(*r.point), label.str());
+    const auto key = std::make_pair(sub_sweep_of(*r.point), label.str());
     ratio_of[key] = ratio;
     curves[key].push_back({rate, r.value("pressure_rescaled"), r.error("pressure_rescaled"), r.value("volume_fraction"),
                            gamma, r.point->direction});
@@ -368,7 +356,7 @@ FigureData fig3_build(const SweepSpec& spec, FigurePreset preset) {
                                              (std::filesystem::path(spec.output) / "calibration").string()));
     std::ostringstream o;
     o << std::setprecision(4) << "calibration (" << c.points << " runs, mu_p = 0.2 and 0.7, seeds): bulk phi = " << c.a
-      << " + " << c.b << " global phi, scatter " << std::setprecision(2) << c.scatter << ": a 0.002 step in bulk phi is "
+      << " + " << c.b << " x imposed global phi, scatter " << std::setprecision(2) << c.scatter << ": a 0.002 step in bulk phi is "
       << (c.scatter <= 0.001 ? "resolved" : "NOT resolved (use a larger cell)");
     f.findings.insert(f.findings.begin(), o.str());
   } catch (const std::exception& ex) {

@@ -27,12 +27,6 @@ Fig4Ranges fig4_ranges(FigurePreset p) {
   return {};
 }
 
-std::string list(const std::vector<double>& v) {
-  std::ostringstream s;
-  for (std::size_t k = 0; k < v.size(); ++k) s << (k ? ", " : "") << v[k];
-  return s.str();
-}
-
 std::string colour_at(double t) {
   std::ostringstream c;
   c << "viridis:" << t;
@@ -45,7 +39,7 @@ FigurePlan fig4_plan(FigurePreset p, FigureStages&) {
   const Fig4Ranges r = fig4_ranges(p);
   std::ostringstream s;
   s << "# Fig. 4: constant mu_p, pressure imposed (P = 1000 Pa): mu(I), phi(I) and Eqs. (4)-(5) fits.\n"
-    << "[grid]\n\"friction.mu\" = [" << list(r.mu_p) << "]\n\"drive.inertial_number\" = [" << list(r.inertial) << "]\n";
+    << "[grid]\n\"friction.mu\" = [" << toml_list(r.mu_p) << "]\n\"drive.inertial_number\" = [" << toml_list(r.inertial) << "]\n";
   return {base_scene_toml(p), s.str()};
 }
 

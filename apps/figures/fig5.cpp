@@ -35,19 +35,6 @@ Fig5Ranges fig5_ranges(FigurePreset p) {
   return {};
 }
 
-std::string list(const std::vector<double>& v) {
-  std::ostringstream s;
-  s << std::setprecision(6);
-  for (std::size_t k = 0; k < v.size(); ++k) s << (k ? ", " : "") << v[k];
-  return s.str();
-}
-
-std::string group_of(const SweepPoint& p) {
-  for (const auto& [k, v] : p.coordinates)
-    if (k == "sweep") return v.size() >= 2 ? v.substr(1, v.size() - 2) : v;
-  return "";
-}
-
 std::string marker_of(double mu_p) { return mu_p < 0.35 ? "v" : mu_p < 0.6 ? "o" : "^"; }
 
 }  // namespace
@@ -60,19 +47,19 @@ FigurePlan fig5_plan(FigurePreset p, FigureStages&) {
     << "# (c) soft grains at imposed volume, rates chosen so that gh spans the inertial and elastic regimes.\n"
     << "[[sweeps]]\nname = \"forces\"\nset = [\"output.snapshot_strain=" << r.snapshot_strain
     << "\", \"output.snapshot_contacts=true\"]\n"
-    << "grid = { \"friction.mu\" = [" << list(r.mu_p) << "], \"drive.inertial_number\" = [" << list(r.inertial) << "] }\n"
+    << "grid = { \"friction.mu\" = [" << toml_list(r.mu_p) << "], \"drive.inertial_number\" = [" << toml_list(r.inertial) << "] }\n"
     << "\n[[sweeps]]\nname = \"pressures\"\nset = [\"output.snapshot_strain=" << r.snapshot_strain
     << "\", \"output.snapshot_contacts=true\", \"friction.mu=0.5\"]\n"
-    << "grid = { \"drive.pressure\" = [" << list(r.extra_pressures) << "], \"drive.inertial_number\" = ["
-    << list(r.pressure_inertial) << "] }\n";
+    << "grid = { \"drive.pressure\" = [" << toml_list(r.extra_pressures) << "], \"drive.inertial_number\" = ["
+    << toml_list(r.pressure_inertial) << "] }\n";
   // gh ~ sqrt(rho/E) d gdot / 0.03 at phi_c - phi ~ 0.03: the rates that give the wanted gh.
   for (double e : r.moduli) {
     std::vector<double> rates;
     for (double gh : r.reduced_rates) rates.push_back(std::round(gh * 0.03 / (1e-3 * std::sqrt(2500.0 / e)) * 10.0) / 10.0);
     s << "\n[[sweeps]]\nname = \"soft\"\n"
       << "set = [\"drive={mode=\\\"volume\\\", volume_fraction=" << r.global_phi << ", shear_rate=10.0}\", \"~cell.packing_fraction\"]\n"
-      << "grid = { \"material.youngs_modulus\" = [" << e << "], \"friction.mu\" = [" << list(r.mu_p)
-      << "], \"drive.shear_rate\" = [" << list(rates) << "] }\n"
+      << "grid = { \"material.youngs_modulus\" = [" << e << "], \"friction.mu\" = [" << toml_list(r.mu_p)
+      << "], \"drive.shear_rate\" = [" << toml_list(rates) << "] }\n"
       << "chain = { key = \"drive.shear_rate\", set = [\"run.strain=" << (p == FigurePreset::smoke ? 1.0 : 8.0) << "\"] }\n";
   }
   return {base_scene_toml(p), s.str()};
@@ -104,7 +91,7 @@ FigureData fig5_build(const SweepSpec& spec, FigurePreset preset) {
   int n_tail = 0;
   const double imax = ranges.inertial.back();
   for (const auto& r : points) {
-    const std::string group = group_of(*r.point);
+    const std::string group = sub_sweep_of(*r.point);
     if (group != "forces" && group != "pressures") continue;
     std::vector<const rheometer::Snapshot*> steady;
     const double transient = r.value("transient_strain");
@@ -169,7 +156,7 @@ FigureData fig5_build(const SweepSpec& spec, FigurePreset preset) {
   double rms9 = 0.0;
   int n9 = 0;
   for (const auto& r : points) {
-    if (group_of(*r.point) != "soft") continue;
+    if (sub_sweep_of(*r.point) != "soft") continue;
     const double mu_p = r.scene.friction.mu, e = r.scene.material.youngs_modulus;
     const double phi = r.value("volume_fraction"), phi_c = paper.at(mu_p).phi_c;
     if (!(phi < phi_c)) continue;  // above the paper's jamming point: gh undefined

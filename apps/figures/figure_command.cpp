@@ -73,13 +73,27 @@ class Stages final : public FigureStages {
     int status = 0;
     SweepSpec spec = run_in((fs::path(dir_) / name).string(), plan, options_, status);
     if (status != 0 && status != 4) throw CLI::RuntimeError(status);  // interrupted
+    specs_.push_back(spec);
     return spec;
   }
+  const std::vector<SweepSpec>& specs() const { return specs_; }
 
  private:
   std::string dir_;
   const SweepOptions& options_;
+  std::vector<SweepSpec> specs_;
 };
+
+/// [s] CPU time of the finished points of the sweeps.
+double points_cpu_seconds(const std::vector<SweepSpec>& sweeps) {
+  double cpu = 0.0;
+  for (const auto& spec : sweeps)
+    for (const auto& r : finished_points(spec)) {
+      const auto it = r.record.numeric_attributes.find("cpu_seconds");
+      if (it != r.record.numeric_attributes.end()) cpu += it->second;
+    }
+  return cpu;
+}
 
 int figure(const FigureOptions& o) {
   const FigureApp& app = find_app(o.name);
@@ -105,14 +119,14 @@ int figure(const FigureOptions& o) {
   }
   std::cout << "\n" << data.title << "\n" << data.question << "\n";
   for (const auto& line : data.findings) std::cout << "  " << line << "\n";
-  double cpu = 0.0;
-  for (const auto& r : finished_points(spec)) {
-    const auto it = r.record.numeric_attributes.find("cpu_seconds");
-    if (it != r.record.numeric_attributes.end()) cpu += it->second;
-  }
+  std::vector<SweepSpec> all = stages.specs();
+  all.push_back(spec);
+  const double cpu = points_cpu_seconds(all);
+  std::size_t count = 0;
+  for (const auto& sw : all) count += sw.points.size();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::cout << std::setprecision(3) << "cost: " << spec.points.size() << " points, CPU " << cpu
-            << " s over all points (this and earlier invocations), wall " << wall << " s now\n";
+  std::cout << std::setprecision(3) << "cost: " << count << " points, CPU " << cpu
+            << " s over all points (this and earlier invocations), wall " << wall << " s this invocation\n";
   if (plot != 0) return 5;
   return status;
 }

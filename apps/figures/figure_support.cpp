@@ -76,6 +76,19 @@ std::vector<PointResult> finished_points(const SweepSpec& spec) {
   return out;
 }
 
+std::string sub_sweep_of(const SweepPoint& point) {
+  for (const auto& [key, value] : point.coordinates)
+    if (key == "sweep") return value.size() >= 2 ? value.substr(1, value.size() - 2) : value;  // unquote
+  return "";
+}
+
+std::string toml_list(const std::vector<double>& values) {
+  std::ostringstream s;
+  s << std::setprecision(6);
+  for (std::size_t k = 0; k < values.size(); ++k) s << (k ? ", " : "") << values[k];
+  return s.str();
+}
+
 std::string with_error(double value, double error, int digits) {
   std::ostringstream s;
   s << std::setprecision(digits) << value << " +- " << std::setprecision(2) << error;

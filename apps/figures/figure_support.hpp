@@ -43,6 +43,12 @@ struct PointResult {
 /// The finished points of the sweep, in point order (failed and missing ones left out).
 std::vector<PointResult> finished_points(const SweepSpec& spec);
 
+/// The name of the sub-sweep ([[sweeps]]) a point belongs to ("" at the top level).
+std::string sub_sweep_of(const SweepPoint& point);
+
+/// Numbers as the inside of a TOML array: "0.1, 0.2, 0.5".
+std::string toml_list(const std::vector<double>& values);
+
 /// "x = 0.1 +- 0.01" with `digits` significant digits.
 std::string with_error(double value, double error, int digits = 3);
 

@@ -2,12 +2,16 @@
 // grains, E = 1e7 Pa, e = 0.2): the paper's Coulombian rheology, the friction effect, stress
 // and momentum balances, Bagnold scaling under imposed volume, and the hard cases of SPEC §8.
 #include <catch2/catch.hpp>
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <string>
 
 #include "core/errors.hpp"
 #include "meanfield/coulombian_rheology.hpp"
+#include "rheometer/run_file.hpp"
 #include "rheometer/scene.hpp"
 #include "rheometer/shear_run.hpp"
 
@@ -200,4 +204,50 @@ TEST_CASE("the Adams servo holds the pressure of a default plate", "[rheometer][
   const RunOutcome r = run_shear_cell(s);
   CHECK(r.result("pressure").mean == Approx(1000.0).epsilon(0.02));
   CHECK(r.cost.servo_evaluations > 0);
+}
+
+TEST_CASE("a run started from another's final state continues its flow", "[rheometer][restart]") {
+  // Volume-imposed 6 d cell at gdot = 20 1/s. Reference: one run of 3 strain units averaged
+  // over its second half. Restart: 1.5 strain units from rest, then 1.5 from its final state,
+  // averaged from its start. Both average the same stretch of the flow.
+  const std::string tmp = std::filesystem::temp_directory_path() / ("granrheo_restart_" + std::to_string(::getpid()) + ".h5");
+  const std::string base =
+      "[cell]\nlx_d = 6\nly_d = 6\nheight_d = 7\n[drive]\nmode = \"volume\"\nvolume_fraction = 0.55\nshear_rate = 20.0\n"
+      "[run]\nstrain = 1.5\ntransient_strain = 0.5\ncentral_exclusion_d = 2\nprogress_seconds = 0\n";
+  const auto scene = [&](std::vector<std::string> overrides) {
+    return parse_scene("preset = \"quick\"\n" + base, "restart scene", overrides);
+  };
+  const RunOutcome reference = run_shear_cell(scene({"run.strain=3.0", "run.transient_strain=1.5"}));
+  const RunOutcome first = run_shear_cell(scene({}));
+  REQUIRE(first.record.has_final_state);
+  write_run_file(tmp, first.record);
+  const auto restarted = [&](double rate, std::vector<std::string> extra = {}) {
+    std::vector<std::string> o = {"run.start_from=\"" + tmp + "\"", "run.transient_strain=0",
+                                  "drive.shear_rate=" + std::to_string(rate)};
+    o.insert(o.end(), extra.begin(), extra.end());
+    return run_shear_cell(scene(o));
+  };
+  const RunOutcome same = restarted(20.0);
+  // Steady from its first step: the same averages as the uninterrupted run, within 3 combined
+  // standard errors plus 5% (the tangential springs restart from zero; a 6 d cell's short
+  // averages stay correlated).
+  for (const char* name : {"pressure", "mu", "volume_fraction"}) {
+    const SteadyValue& a = reference.result(name);
+    const SteadyValue& b = same.result(name);
+    INFO(name << ": uninterrupted " << a.mean << " +- " << a.error << ", restarted " << b.mean << " +- " << b.error);
+    CHECK(std::abs(a.mean - b.mean) <= 3.0 * std::hypot(a.error, b.error) + 0.05 * std::abs(a.mean));
+  }
+  CHECK(same.record.numeric_attributes.at("compression_steps") == 0.0);
+  // Twice the rate from the same state: the pressure rises about as gdot^2 (Bagnold, 4);
+  // measured 2.9 here. A 6 d cell averaged over 1.2 strain units right after the change is
+  // held to a factor 2 about 4; tests/rheometer's Bagnold tests measure the exponent itself.
+  const RunOutcome fast = restarted(40.0, {"run.transient_strain=0.3"});
+  const double ratio = fast.result("pressure").mean / same.result("pressure").mean;
+  INFO("P(40/s) / P(20/s) = " << ratio);
+  CHECK(ratio > 2.0);
+  CHECK(ratio < 8.0);
+  // Another cell (another seed) is refused, naming the file.
+  CHECK_THROWS_WITH(restarted(20.0, {"seed=7"}), Catch::Contains("run.start_from = \"" + tmp) &&
+                                                     Catch::Contains("allowed a run of the same cell"));
+  std::filesystem::remove(tmp);
 }
