@@ -75,7 +75,7 @@ struct RunSpec {
   double profile_bin_d = 0.5;          ///< [d] bin width of the profiles v_x(z), phi(z)
   double progress_seconds = 2.0;       ///< [s] wall time between progress lines (0: none)
   /// Result file of an earlier run of the same cell (same grains, seed and gap) whose final
-  /// state this run starts from, velocities rescaled to its shear rate; "" : a fresh start.
+  /// state this run starts from, its affine flow set to this rate; "" : a fresh start.
   std::string start_from;
 };
 

@@ -222,13 +222,14 @@ class ShearRun {
   void start_shear() {
     top_velocity_ = target_shear_rate() * gap();
     if (restart_ && restart_->top_velocity > 0.0) {
-      // The earlier run's flow, rescaled to this rate (Bagnold scaling of all velocities).
-      const double k = top_velocity_ / restart_->top_velocity;
-      for (std::size_t i = 0; i < p_.size(); ++i) {
-        if (p_.frozen[i]) continue;
-        p_.velocity[i] = k * p_.velocity[i];
-        p_.angular_velocity[i] = k * p_.angular_velocity[i];
-      }
+      // The earlier run's flow with the affine part of the velocity set to this rate; the
+      // fluctuations are kept and relax to the new rate within a strain of ~1. (Scaling every
+      // velocity with the rate, Bagnold-like, overshoots in the elastic regime, where the
+      // fluctuations grow more slowly than the rate: a 3x step then overlapped soft grains by
+      // 10% within 50 steps.)
+      const double added = (top_velocity_ - restart_->top_velocity) / gap();  // [1/s]
+      for (std::size_t i = 0; i < p_.size(); ++i)
+        if (!p_.frozen[i]) p_.velocity[i].x += added * (p_.position[i].z - cell_.bottom_plane);
     } else {
       // Linear initial profile: a layer started from rest needs ~15 strain units to settle.
       for (std::size_t i = 0; i < p_.size(); ++i)

@@ -153,7 +153,7 @@ FigureData fig3_build(const SweepSpec& spec, FigurePreset preset) {
                "and jump (DST) above it, with the elastic regime at high rates?";
   f.cols = 3;
   f.width = 16.0;
-  f.height = 5.8;
+  f.height = 8.0;
   const std::string ylabel = "$P/(\\rho_p d^2 \\dot\\gamma^2)$";
   const int pa = f.add_panel({.label = "(a)", .row = 0, .col = 0, .xlabel = "$\\dot\\gamma d \\sqrt{\\rho_p/E}$",
                               .ylabel = ylabel, .xscale = "log", .yscale = "log"});
@@ -282,6 +282,9 @@ FigureData fig3_build(const SweepSpec& spec, FigurePreset preset) {
              << "neighbouring rates x" << std::setprecision(3) << best;
         if (best > 1.0) line << " from " << at_low << " to " << at_high << " 1/s";
         line << (best >= 3.0 ? "  (DST jump)" : best > 1.0 ? "  (continuous)" : "");
+        if (best <= 1.0 && !q.empty())
+          line << ": no jump within " << q.front().rate << " to " << q.back().rate << " 1/s"
+               << (std::string(dir) == "down" ? " (it stays on the frictional branch: hysteresis)" : "");
         findings.push_back(line.str());
       }
       std::ostringstream mf;
@@ -292,52 +295,38 @@ FigureData fig3_build(const SweepSpec& spec, FigurePreset preset) {
       findings.push_back(std::string("mean field at phi=") + std::to_string(phi) + ": " + ex.what());
     }
   }
-  // The collapse: spread of log10 P/(rho d^2 gdot^2) across the F*/(E d^2) family at common
-  // abscissae, in (a) and in (b).
-  const auto spread = [&](bool collapsed) {
-    std::vector<std::vector<std::pair<double, double>>> family;
-    for (const auto& [key, c] : curves) {
-      if (key.first != "family" || ratio_of[key] == 0.0) continue;
-      std::vector<std::pair<double, double>> xy;
-      for (const auto& q : c) xy.emplace_back(std::log10(collapsed ? q.gamma : q.rate * elastic_x), std::log10(q.rescaled));
-      std::sort(xy.begin(), xy.end());
-      family.push_back(xy);
-    }
-    if (family.size() < 2) return std::make_pair(0.0, 0);
-    double lo = -1e300, hi = 1e300;
-    for (const auto& c : family) lo = std::max(lo, c.front().first), hi = std::min(hi, c.back().first);
-    const auto at = [](const std::vector<std::pair<double, double>>& c, double x) {
-      for (std::size_t k = 0; k + 1 < c.size(); ++k)
-        if (x >= c[k].first && x <= c[k + 1].first) {
-          const double w = (x - c[k].first) / (c[k + 1].first - c[k].first);
-          return c[k].second + w * (c[k + 1].second - c[k].second);
-        }
-      return c.back().second;
-    };
-    if (!(hi > lo)) return std::make_pair(-1.0, static_cast<int>(family.size()));
-    double sum = 0;
-    const int n = 20;
-    for (int k = 0; k < n; ++k) {
-      const double x = lo + (hi - lo) * k / (n - 1);
-      double m = 0, m2 = 0;
-      for (const auto& c : family) {
-        const double y = at(c, x);
-        m += y, m2 += y * y;
-      }
-      m /= family.size();
-      sum += std::sqrt(std::max(0.0, m2 / family.size() - m * m));
-    }
-    return std::make_pair(sum / n, static_cast<int>(family.size()));
+  // The collapse: where each F*/(E d^2) curve of the family thickens (the largest rise of
+  // P/(rho d^2 gdot^2) between neighbouring rates, at the geometric mean of the two rates), and
+  // how much those onsets scatter in gdot (a) and in Gamma = gdot d^2/sqrt(F*/rho_p) (b).
+  std::vector<double> log_rate, log_gamma;
+  for (const auto& [key, c] : curves) {
+    if (key.first != "family" || ratio_of[key] == 0.0) continue;
+    std::vector<CurvePoint> q = c;
+    std::sort(q.begin(), q.end(), [](auto& a, auto& b) { return a.rate < b.rate; });
+    double best = 1.0;
+    std::size_t at = q.size();
+    for (std::size_t k = 0; k + 1 < q.size(); ++k)
+      if (q[k + 1].rescaled / q[k].rescaled > best) best = q[k + 1].rescaled / q[k].rescaled, at = k;
+    if (at == q.size()) continue;
+    log_rate.push_back(0.5 * std::log10(q[at].rate * q[at + 1].rate));
+    log_gamma.push_back(0.5 * std::log10(q[at].gamma * q[at + 1].gamma));
+  }
+  const auto stddev = [](const std::vector<double>& v) {
+    double m = 0, m2 = 0;
+    for (double x : v) m += x, m2 += x * x;
+    m /= v.size();
+    return std::sqrt(std::max(0.0, m2 / v.size() - m * m));
   };
-  const double sa = spread(false).first;
-  const auto [sb, nb] = spread(true);
   std::ostringstream line;
-  line << std::setprecision(4) << "collapse of the " << nb << " F*/(E d^2) curves at phi=" << family_phi << ": ";
-  if (nb < 2 || sa < 0 || sb < 0) {
-    line << "fewer than 2 curves with a common range of rates";
+  line << std::setprecision(4) << "collapse at phi=" << family_phi << ": ";
+  if (log_gamma.size() < 2) {
+    line << "fewer than 2 F*/(E d^2) curves thicken within the rates run";
   } else {
-    line << std::setprecision(2) << "std of log10 P/(rho d2 gdot2) over their common range " << sa << " decades against "
-         << "gdot d sqrt(rho/E) (a), " << sb << " against gdot d2/sqrt(F*/rho) (b)";
+    double mean_gamma = 0;
+    for (double g : log_gamma) mean_gamma += g / log_gamma.size();
+    line << std::setprecision(2) << "thickening onsets of the " << log_gamma.size() << " F*/(E d^2) curves scatter by "
+         << stddev(log_rate) << " decades in gdot (a), " << stddev(log_gamma) << " in Gamma (b); Gamma_c = "
+         << std::pow(10.0, mean_gamma) << " (paper: 0.06)";
   }
   f.findings.push_back(line.str());
   try {

@@ -145,6 +145,7 @@ void add_figure_command(CLI::App& app) {
   cmd->add_option("--jobs", opt->sweep.jobs, "points at once (default: all cores)")->check(CLI::Range(1, 4096));
   cmd->add_option("--threads", opt->sweep.threads, "threads per point (default: cores / jobs)")->check(CLI::Range(1, 4096));
   cmd->add_flag("--estimate", opt->sweep.estimate_only, "print the points and the estimated cost, run nothing");
+  cmd->add_flag("--retry-failed", opt->sweep.retry_failed, "rerun the points that failed before");
   cmd->add_flag("--no-plot", opt->no_plot, "write the data only");
   cmd->callback([opt]() { throw CLI::RuntimeError(figure(*opt)); });
 }

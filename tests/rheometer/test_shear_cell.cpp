@@ -238,13 +238,14 @@ TEST_CASE("a run started from another's final state continues its flow", "[rheom
     CHECK(std::abs(a.mean - b.mean) <= 3.0 * std::hypot(a.error, b.error) + 0.05 * std::abs(a.mean));
   }
   CHECK(same.record.numeric_attributes.at("compression_steps") == 0.0);
-  // Twice the rate from the same state: the pressure rises about as gdot^2 (Bagnold, 4);
-  // measured 2.9 here. A 6 d cell averaged over 1.2 strain units right after the change is
-  // held to a factor 2 about 4; tests/rheometer's Bagnold tests measure the exponent itself.
-  const RunOutcome fast = restarted(40.0, {"run.transient_strain=0.3"});
+  // Twice the rate from the same state: the pressure rises towards gdot^2 (Bagnold, 4) as the
+  // fluctuations, kept from the slower flow, heat up within a strain of ~1. A 6 d cell averaged
+  // over 0.9 strain units after 0.6 is held to (1.5, 8); tests/rheometer's Bagnold tests
+  // measure the exponent itself.
+  const RunOutcome fast = restarted(40.0, {"run.transient_strain=0.6"});
   const double ratio = fast.result("pressure").mean / same.result("pressure").mean;
   INFO("P(40/s) / P(20/s) = " << ratio);
-  CHECK(ratio > 2.0);
+  CHECK(ratio > 1.5);
   CHECK(ratio < 8.0);
   // Another cell (another seed) is refused, naming the file.
   CHECK_THROWS_WITH(restarted(20.0, {"seed=7"}), Catch::Contains("run.start_from = \"" + tmp) &&
