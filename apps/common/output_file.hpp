@@ -1,6 +1,8 @@
 #pragma once
-// Atomic output: write to PATH.tmp, flush, then rename onto PATH, so that an interrupted run
+// Atomic output: write to PATH.tmpPID, flush, then rename onto PATH, so that an interrupted run
 // never leaves a file that looks complete.
+#include <unistd.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -12,7 +14,9 @@
 namespace granrheo::apps {
 
 inline void write_atomically(const std::string& path, const std::function<void(std::ostream&)>& body) {
-  const std::string tmp = path + ".tmp";
+  // The process id makes the temporary name unique, so that processes writing the same
+  // file at once (MPI ranks of a figure) never share one.
+  const std::string tmp = path + ".tmp" + std::to_string(::getpid());
   {
     std::ofstream out(tmp, std::ios::trunc);
     if (!out) throw InputError("output file " + path + " cannot be written: check the directory exists and is writable");

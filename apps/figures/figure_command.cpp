@@ -12,6 +12,7 @@
 #include "apps/common/python.hpp"
 #include "apps/figures/figures.hpp"
 #include "apps/sweep/sweep_runner.hpp"
+#include "apps/sweep/work_queue.hpp"
 #include "core/errors.hpp"
 
 namespace granrheo::apps {
@@ -69,7 +70,7 @@ class Stages final : public FigureStages {
  public:
   Stages(std::string dir, const SweepOptions& options) : dir_(std::move(dir)), options_(options) {}
   SweepSpec run(const std::string& name, const FigurePlan& plan) override {
-    std::cout << "stage " << name << ":\n";
+    if (launched_rank() == 0) std::cout << "stage " << name << ":\n";
     int status = 0;
     SweepSpec spec = run_in((fs::path(dir_) / name).string(), plan, options_, status);
     if (status != 0 && status != 4) throw CLI::RuntimeError(status);  // interrupted
@@ -100,12 +101,13 @@ int figure(const FigureOptions& o) {
   const FigurePreset preset = parse_preset(o.preset);
   const std::string dir = o.out.empty() ? app.name + "_" + o.preset : o.out;
   const auto start = std::chrono::steady_clock::now();
-  std::cout << "granrheo figure " << app.name << " (" << o.preset << "): " << app.summary << "\n";
+  const bool root = launched_rank() == 0;  // under mpirun, rank 0 draws the figure
+  if (root) std::cout << "granrheo figure " << app.name << " (" << o.preset << "): " << app.summary << "\n";
   Stages stages(dir, o.sweep);
   const FigurePlan plan = app.plan(preset, stages);
   int status = 0;
   const SweepSpec spec = run_in(dir, plan, o.sweep, status);
-  if (o.sweep.estimate_only) return 0;
+  if (o.sweep.estimate_only || !root) return o.sweep.estimate_only ? 0 : status;
   if (status != 0 && status != 4) return status;  // interrupted
 
   const FigureData data = app.build(spec, preset);

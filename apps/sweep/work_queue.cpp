@@ -18,6 +18,12 @@ bool launched_by_mpirun() {
   return std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMI_SIZE") || std::getenv("PMIX_RANK");
 }
 
+int launched_rank() {
+  for (const char* name : {"OMPI_COMM_WORLD_RANK", "PMI_RANK", "PMIX_RANK"})
+    if (const char* v = std::getenv(name)) return std::atoi(v);
+  return 0;
+}
+
 bool built_with_mpi() {
 #ifdef GRANRHEO_HAVE_MPI
   return true;
@@ -29,7 +35,13 @@ bool built_with_mpi() {
 WorkQueue::WorkQueue() {
   if (!launched_by_mpirun()) return;
 #ifdef GRANRHEO_HAVE_MPI
-  MPI_Init(nullptr, nullptr);
+  // Once per process: a figure runs several sweeps (stages), each with its own queue.
+  int started = 0;
+  MPI_Initialized(&started);
+  if (!started) {
+    MPI_Init(nullptr, nullptr);
+    std::atexit([] { MPI_Finalize(); });
+  }
   MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
   MPI_Comm_size(MPI_COMM_WORLD, &size_);
   mpi_ = true;
@@ -39,11 +51,7 @@ WorkQueue::WorkQueue() {
 #endif
 }
 
-WorkQueue::~WorkQueue() {
-#ifdef GRANRHEO_HAVE_MPI
-  if (mpi_) MPI_Finalize();
-#endif
-}
+WorkQueue::~WorkQueue() = default;  // MPI is finalised at exit
 
 std::optional<int> WorkQueue::next() {
   if (rank_ == 0) {

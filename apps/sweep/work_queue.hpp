@@ -10,7 +10,8 @@ namespace granrheo::apps {
 
 class WorkQueue {
  public:
-  /// Starts MPI when this process was started by mpirun (OpenMPI or a PMI launcher).
+  /// Starts MPI (once per process, finalised at exit) when this process was started by
+  /// mpirun (OpenMPI or a PMI launcher).
   WorkQueue();
   ~WorkQueue();
   WorkQueue(const WorkQueue&) = delete;
@@ -41,6 +42,8 @@ class WorkQueue {
 
 /// Whether this process runs under mpirun (MPI is then started by WorkQueue).
 bool launched_by_mpirun();
+/// This process's rank as mpirun's environment says (0 outside mpirun).
+int launched_rank();
 /// Whether this build has MPI support.
 bool built_with_mpi();
 

@@ -55,7 +55,7 @@ expect_ok "onset --csv $tmp/o.csv" "phi_DST = 0.5827"
 expect_ok "fit --synthetic --csv $tmp/f.csv" "mu_inf rate"
 printf '0 0.2\n0.9 0.2\n1.1 0.7\n5 0.7\n' > "$tmp/ramp.csv"
 expect_ok "volume --friction-table $tmp/ramp.csv --phi 0.585 --points 20" "branches"
-if [[ -s "$tmp/v.csv" && -s "$tmp/o.csv" && -s "$tmp/f.csv" && ! -e "$tmp/v.csv.tmp" ]]; then
+if [[ -s "$tmp/v.csv" && -s "$tmp/o.csv" && -s "$tmp/f.csv" && -z "$(find "$tmp" -name "*.tmp*")" ]]; then
   passed=$((passed + 1))
 else failed=$((failed + 1)); echo "FAILED: CSV outputs missing or temporary file left"; fi
 expect "volume --csv /nonexistent-dir/x.csv --points 5" "cannot be written"

@@ -102,6 +102,9 @@ r=list(csv.DictReader(open(sys.argv[1])))
 for x in r:
   print(",".join(v for k, v in x.items() if k not in ("wall_seconds", "cpu_seconds")))' "$1"; }
   check "MPI index equals the --jobs 2 index (but for timings)" diff <(strip grid/index.csv) <(strip mpi/index.csv)
+  out=$(mpirun --oversubscribe -np 2 "$bin" figure fig1 --preset smoke --out mpifig --no-plot 2>&1); rc=$?
+  check "a figure under mpirun: exit 0, drawn once by rank 0 (got $rc)" test $rc -eq 0 -a \
+        "$(grep -c '^granrheo figure fig1' <<< "$out")" -eq 1 -a -s mpifig/fig1.h5
 fi
 
 # --- chained up- and down-sweep, and whole tables replaced by grid values ------------------
