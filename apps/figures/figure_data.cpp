@@ -10,27 +10,13 @@
 #include <fstream>
 
 #include "apps/common/output_file.hpp"
+#include "apps/common/table_text.hpp"
 #include "core/errors.hpp"
 
 namespace granrheo::apps {
 namespace {
 
 namespace fs = std::filesystem;
-
-const H5::StrType& text_type() {
-  static const H5::StrType t = [] {
-    H5::StrType s(H5::PredType::C_S1, H5T_VARIABLE);
-    s.setCset(H5T_CSET_UTF8);
-    return s;
-  }();
-  return t;
-}
-
-void text(const H5::H5Object& o, const char* name, const std::string& v) {
-  H5::Attribute a = o.createAttribute(name, text_type(), H5::DataSpace(H5S_SCALAR));
-  const char* c = v.c_str();
-  a.write(text_type(), &c);
-}
 
 void number(const H5::H5Object& o, const char* name, double v) {
   H5::Attribute a = o.createAttribute(name, H5::PredType::IEEE_F64LE, H5::DataSpace(H5S_SCALAR));
@@ -44,18 +30,9 @@ void numbers(const H5::Group& g, const char* name, const std::vector<double>& v)
   ds.write(v.data(), H5::PredType::NATIVE_DOUBLE);
 }
 
-std::string csv_number(const std::vector<double>& v, std::size_t k) {
-  if (k >= v.size() || !std::isfinite(v[k])) return "";
-  char buf[64];
-  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v[k]);
-  return ec == std::errc{} ? std::string(buf, end) : "";
-}
-
-std::string csv_text(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
+/// Entry k of `v` for the CSV: empty where missing or not finite.
+std::string csv_entry(const std::vector<double>& v, std::size_t k) {
+  return k < v.size() && std::isfinite(v[k]) ? csv_number(v[k]) : "";
 }
 
 }  // namespace
@@ -66,29 +43,29 @@ void write_figure_data(const FigureData& f, const std::string& dir) {
   try {
     H5::Exception::dontPrint();
     H5::H5File file(tmp, H5F_ACC_TRUNC);
-    text(file, "format", "granrheo-figure");
-    text(file, "name", f.name);
-    text(file, "title", f.title);
-    text(file, "question", f.question);
+    write_text_attribute(file, "format", "granrheo-figure");
+    write_text_attribute(file, "name", f.name);
+    write_text_attribute(file, "title", f.title);
+    write_text_attribute(file, "question", f.question);
     number(file, "rows", f.rows);
     number(file, "cols", f.cols);
     number(file, "width", f.width);
     number(file, "height", f.height);
     std::string findings;
     for (const auto& line : f.findings) findings += line + "\n";
-    text(file, "findings", findings);
+    write_text_attribute(file, "findings", findings);
     H5::Group panels = file.createGroup("panels");
     for (std::size_t k = 0; k < f.panels.size(); ++k) {
       const Panel& p = f.panels[k];
       H5::Group g = panels.createGroup(std::to_string(k));
-      text(g, "label", p.label);
+      write_text_attribute(g, "label", p.label);
       number(g, "row", p.row);
       number(g, "col", p.col);
-      text(g, "xlabel", p.xlabel);
-      text(g, "ylabel", p.ylabel);
-      text(g, "xscale", p.xscale);
-      text(g, "yscale", p.yscale);
-      text(g, "note", p.note);
+      write_text_attribute(g, "xlabel", p.xlabel);
+      write_text_attribute(g, "ylabel", p.ylabel);
+      write_text_attribute(g, "xscale", p.xscale);
+      write_text_attribute(g, "yscale", p.yscale);
+      write_text_attribute(g, "note", p.note);
       number(g, "inset", p.inset ? 1.0 : 0.0);
       number(g, "host", p.host);
       number(g, "equal_aspect", p.equal_aspect ? 1.0 : 0.0);
@@ -100,13 +77,13 @@ void write_figure_data(const FigureData& f, const std::string& dir) {
       const Series& s = f.series[k];
       H5::Group g = series.createGroup(std::to_string(k));
       number(g, "panel", s.panel);
-      text(g, "label", s.label);
-      text(g, "kind", s.kind);
-      text(g, "marker", s.marker);
-      text(g, "linestyle", s.linestyle);
-      text(g, "color", s.color);
-      text(g, "colormap", s.colormap);
-      text(g, "color_label", s.color_label);
+      write_text_attribute(g, "label", s.label);
+      write_text_attribute(g, "kind", s.kind);
+      write_text_attribute(g, "marker", s.marker);
+      write_text_attribute(g, "linestyle", s.linestyle);
+      write_text_attribute(g, "color", s.color);
+      write_text_attribute(g, "colormap", s.colormap);
+      write_text_attribute(g, "color_label", s.color_label);
       number(g, "log_color", s.log_color ? 1.0 : 0.0);
       number(g, "open", s.open ? 1.0 : 0.0);
       numbers(g, "x", s.x);
@@ -130,9 +107,9 @@ void write_figure_data(const FigureData& f, const std::string& dir) {
       const Series& s = f.series[k];
       if (s.kind == "spheres") continue;  // snapshots are in the HDF5 file only
       for (std::size_t i = 0; i < s.x.size(); ++i)
-        o << k << "," << csv_text(s.label) << "," << f.panels[static_cast<std::size_t>(s.panel)].label << ","
-          << s.kind << "," << csv_number(s.x, i) << "," << csv_number(s.y, i) << "," << csv_number(s.xerr, i)
-          << "," << csv_number(s.yerr, i) << "," << csv_number(s.c, i) << "\n";
+        o << k << "," << csv_field(s.label) << "," << f.panels[static_cast<std::size_t>(s.panel)].label << ","
+          << s.kind << "," << csv_entry(s.x, i) << "," << csv_entry(s.y, i) << "," << csv_entry(s.xerr, i)
+          << "," << csv_entry(s.yerr, i) << "," << csv_entry(s.c, i) << "\n";
     }
   });
 }

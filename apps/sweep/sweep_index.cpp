@@ -12,6 +12,7 @@
 #include <limits>
 #include <map>
 
+#include "apps/common/table_text.hpp"
 #include "apps/sweep/point_files.hpp"
 #include "core/errors.hpp"
 #include "rheometer/run_file.hpp"
@@ -50,20 +51,6 @@ class Table {
   std::vector<Column> columns_;
 };
 
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
-
-std::string number_text(double v) {
-  if (std::isnan(v)) return "";
-  char buf[64];
-  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  return ec == std::errc{} ? std::string(buf, end) : "";
-}
-
 /// A coordinate's value as a number when it is one (TOML number text), else NaN.
 double numeric_value(const std::string& text) {
   double v = kNaN;
@@ -81,7 +68,7 @@ void write_csv(const std::string& path, const Table& t) {
     for (std::size_t r = 0; r < t.rows(); ++r) {
       for (std::size_t c = 0; c < t.columns().size(); ++c) {
         const Column& col = t.columns()[c];
-        o << (c ? "," : "") << (col.numeric ? number_text(col.numbers[r]) : csv_field(col.texts[r]));
+        o << (c ? "," : "") << (col.numeric ? csv_number(col.numbers[r]) : csv_field(col.texts[r]));
       }
       o << "\n";
     }
@@ -95,13 +82,8 @@ void write_h5(const std::string& path, const Table& t, const SweepSpec& spec) {
   try {
     H5::Exception::dontPrint();
     H5::H5File file(tmp, H5F_ACC_TRUNC);
-    const H5::StrType str(H5::PredType::C_S1, H5T_VARIABLE);
-    str.setCset(H5T_CSET_UTF8);
-    const auto attribute = [&](const H5::H5Object& o, const char* name, const std::string& v) {
-      H5::Attribute a = o.createAttribute(name, str, H5::DataSpace(H5S_SCALAR));
-      const char* c = v.c_str();
-      a.write(str, &c);
-    };
+    const H5::StrType& str = h5_text_type();
+    const auto attribute = write_text_attribute;
     attribute(file, "format", "granrheo-sweep-index");
     attribute(file, "sweep", spec.source);
     attribute(file, "scene", spec.scene);
