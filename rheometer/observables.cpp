@@ -103,4 +103,14 @@ BulkSample measure_bulk(const core::Particles& p, const ShearCell& cell, const L
   return s;
 }
 
+void add_collision_stress(BulkSample& s, const ShearCell& cell, const LayerSlab& slab,
+                          const std::vector<core::CollisionRecord>& collisions, double window) {
+  const double z1 = slab.central_low(), z2 = slab.central_high();
+  const double scale = 1.0 / (cell.area * (z2 - z1) * window);
+  for (const core::CollisionRecord& c : collisions) {
+    const double w = segment_fraction(c.zi, c.zj, z1, z2);
+    if (w > 0.0) add_outer(s.stress, c.impulse, c.branch, w * scale);
+  }
+}
+
 }  // namespace granrheo::rheometer

@@ -7,6 +7,7 @@
 
 #include "core/box.hpp"
 #include "core/particles.hpp"
+#include "core/event_driven_engine.hpp"
 #include "core/soft_sphere_engine.hpp"
 #include "rheometer/shear_cell.hpp"
 
@@ -37,6 +38,13 @@ struct BulkSample {
 /// evaluation (branch and force per contact); `bins` splits [bottom, top] evenly.
 BulkSample measure_bulk(const core::Particles& p, const ShearCell& cell, const LayerSlab& slab,
                         const std::vector<std::vector<core::ContactForce>>& contacts, int bins);
+
+/// Adds the collisional stress of the rigid engine to a sample measured with no contacts:
+/// sigma += (1/(V T)) sum_collisions w J (x) l over the central region, each branch l weighted
+/// by the fraction w of it inside the region at the collision, T [s] the window the collisions
+/// were recorded in.
+void add_collision_stress(BulkSample& s, const ShearCell& cell, const LayerSlab& slab,
+                          const std::vector<core::CollisionRecord>& collisions, double window);
 
 /// Index of stress components in BulkSample::stress.
 enum StressComponent { xx = 0, yy = 1, zz = 2, xy = 3, xz = 4, yz = 5 };

@@ -180,7 +180,7 @@ struct TableSchema {
 const std::vector<TableSchema>& schema() {
   static const std::vector<TableSchema> tables = {
       {"", {"preset", "seed", "threads"},
-       {"grains", "material", "friction", "cell", "drive", "time", "run", "output"}},
+       {"grains", "material", "friction", "cell", "drive", "time", "engine", "run", "output"}},
       {"grains", {"diameter", "polydispersity", "density"}, {}},
       {"material", {"youngs_modulus", "poisson_ratio", "restitution", "tangential_damping_ratio"}, {}},
       {"friction",
@@ -192,6 +192,7 @@ const std::vector<TableSchema>& schema() {
        {"servo"}},
       {"drive.servo", {"integrator", "mass_ratio", "damping_ratio", "layer_stiffness", "relative_tolerance"}, {}},
       {"time", {"dt_fraction", "time_step", "skin_d"}, {}},
+      {"engine", {"kind", "tangential_restitution", "tc_model", "auto_rigid_below"}, {}},
       {"run",
        {"strain", "transient_strain", "target_relative_error", "sample_strain", "central_exclusion_d",
         "profile_bin_d", "progress_seconds", "start_from"},
@@ -759,6 +760,15 @@ void read_run(const Reader& r, Scene& s) {
   if (auto from = r.string("start_from")) u.start_from = *from;
 }
 
+void read_engine(const Reader& r, Scene& s) {
+  auto& e = s.engine;
+  const std::string kind = r.choice("kind", "engine", {"soft", "rigid", "auto"}, "soft");
+  e.kind = kind == "rigid" ? EngineKind::rigid : kind == "auto" ? EngineKind::automatic : EngineKind::soft;
+  e.tangential_restitution = r.number("tangential_restitution", e.tangential_restitution, Range::cc(-1, 1));
+  e.tc_model = r.boolean("tc_model", e.tc_model);
+  e.auto_rigid_below = r.number("auto_rigid_below", e.auto_rigid_below, Range::gt(0));
+}
+
 void read_output(const Reader& r, Scene& s) {
   auto& o = s.output;
   if (auto file = r.string("file")) {
@@ -794,6 +804,7 @@ Scene parse_scene(std::string_view text, std::string_view source, const std::vec
   read_friction(top.table("friction"), s);
   read_cell(top.table("cell"), s);
   read_time(top.table("time"), s);
+  read_engine(top.table("engine"), s);
   read_run(top.table("run"), s);
   read_output(top.table("output"), s);
   return s;
@@ -892,6 +903,14 @@ std::string scene_to_toml(const Scene& s) {
   else
     o << "dt_fraction = " << num(s.time.dt_fraction) << "  # of the Rayleigh time\n";
   o << "skin_d = " << num(s.time.skin_d) << "\n";
+
+  o << "\n[engine]\n";
+  o << "kind = "
+    << (s.engine.kind == EngineKind::rigid ? "\"rigid\"" : s.engine.kind == EngineKind::automatic ? "\"auto\"" : "\"soft\"")
+    << "\n";
+  o << "tangential_restitution = " << num(s.engine.tangential_restitution) << "  # beta0, rigid engine\n";
+  o << "tc_model = " << yes(s.engine.tc_model) << "\n";
+  o << "auto_rigid_below = " << num(s.engine.auto_rigid_below) << "  # rho d^2 gamma_dot^2 / E\n";
 
   o << "\n[run]\n";
   o << "strain = " << num(s.run.strain) << "\n";

@@ -79,6 +79,22 @@ struct RunSpec {
   std::string start_from;
 };
 
+/// Which engine integrates the grains (SPEC §7): the soft Hertz-Mindlin engine, the
+/// event-driven rigid limit, or the cheaper of the two for the scene.
+enum class EngineKind { soft, rigid, automatic };
+
+struct EngineSpec {
+  EngineKind kind = EngineKind::soft;
+  /// [-] beta0 of Walton's rule (rigid engine): the tangential contact velocity of a sticking
+  /// collision is reversed to -beta0 g_t; -1 smooth, 0 no tangential rebound, 1 perfectly rough.
+  double tangential_restitution = 0.0;
+  /// Rigid engine: a collision within the Hertz contact time t_c of either grain's previous
+  /// one is elastic (TC model), which prevents inelastic collapse.
+  bool tc_model = true;
+  /// [-] `auto` takes the rigid engine when rho d^2 gamma_dot^2 / E is below this.
+  double auto_rigid_below = 1e-7;
+};
+
 struct OutputSpec {
   std::string file = "run.h5";     ///< HDF5 result; an XDMF file of the same stem goes beside it
   double snapshot_strain = 0.0;    ///< [-] strain between snapshots (0: none)
@@ -97,6 +113,7 @@ struct Scene {
   DriveSpec drive;
   ServoSpec servo;
   TimeSpec time;
+  EngineSpec engine;
   RunSpec run;
   OutputSpec output;
 };

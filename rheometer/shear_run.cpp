@@ -17,6 +17,7 @@
 #include "rheometer/observables.hpp"
 #include "rheometer/plates.hpp"
 #include "rheometer/restart.hpp"
+#include "rheometer/rigid_shear_run.hpp"
 #include "rheometer/shear_cell.hpp"
 #include "rheometer/statistics.hpp"
 #include "rheometer/steady_state.hpp"
@@ -55,6 +56,82 @@ double scene_time_step(const Scene& s) {
   const contact::Material m = scene_material(s);
   const double r_min = 0.5 * s.grains.diameter * (1.0 - s.grains.polydispersity);
   return s.time.time_step > 0.0 ? s.time.time_step : m.time_step(r_min, s.time.dt_fraction);
+}
+
+Snapshot grain_snapshot(const core::Particles& p, const ShearCell& cell, double time, double strain,
+                        bool with_spin) {
+  Snapshot snap;
+  snap.time = time;
+  snap.strain = strain;
+  const auto row = [](const Vec3& v) { return std::array<double, 3>{v.x, v.y, v.z}; };
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    snap.position.push_back(row(p.position[i]));
+    snap.velocity.push_back(row(p.velocity[i]));
+    if (with_spin) snap.angular_velocity.push_back(row(p.angular_velocity[i]));
+    snap.radius.push_back(p.radius[i]);
+    snap.id.push_back(p.id[i]);
+    snap.body.push_back(static_cast<std::uint8_t>(cell.body_of(p.id[i])));
+  }
+  return snap;
+}
+
+RunOutcome steady_outcome(SteadyInputsOfRun in) {
+  const Scene& scene = in.scene;
+  const ShearCell& cell = in.cell;
+  const SampleSeries& series = in.series;
+  RunOutcome out;
+  const std::size_t first = steady_start(series, scene.run.transient_strain);
+  if (series.size() < first + 16) {
+    std::ostringstream msg;
+    msg << "only " << series.size() - std::min(first, series.size())
+        << " steady samples after the transient; raise run.strain or lower run.sample_strain";
+    throw InputError(scene.source + ": run.strain = " + std::to_string(scene.run.strain) + ": " + msg.str());
+  }
+  const SteadyInputs inputs{cell.diameter, scene.grains.density, scene.run.central_exclusion_d * cell.diameter};
+  const SteadyState st = analyse_steady_state(series, first, inputs);
+  RunRecord& r = out.record;
+  r.results = st.values;
+  r.profile = st.profile;
+  r.series = series.table();
+  r.snapshots = std::move(in.snapshots);
+  r.has_final_state = true;
+  r.final_state = std::move(in.final_state);
+  r.final_top_plane = in.top_plane;
+  r.scene_toml = scene_to_toml(scene);
+  r.code_version = GRANRHEO_VERSION;
+  r.seed = scene.seed;
+  r.box_lo = {cell.box.lo().x, cell.box.lo().y, cell.box.lo().z};
+  r.box_hi = {cell.box.hi().x, cell.box.hi().y, cell.box.hi().z};
+  r.text_attributes["friction_law"] = scene.friction.law;
+  r.text_attributes["drive_mode"] = scene.drive.mode == DriveMode::pressure ? "pressure" : "volume";
+  r.text_attributes["stop_reason"] = in.stop_reason;
+  auto& a = r.numeric_attributes;
+  a["lx"] = cell.box.length(0);
+  a["ly"] = cell.box.length(1);
+  a["top_velocity"] = in.top_velocity;
+  a["grains_free"] = cell.free_count;
+  a["grains_bottom_plate"] = cell.bottom_count;
+  a["grains_top_plate"] = cell.top_count;
+  a["diameter"] = cell.diameter;
+  a["density"] = scene.grains.density;
+  // Momentum balance: in steady state the two plates carry the same shear stress.
+  const SteadyValue& imbalance = find_value(st.values, "shear_stress_imbalance");
+  const SteadyValue& tau = find_value(st.values, "shear_stress");
+  if (std::abs(imbalance.mean) > 3.0 * imbalance.error + 0.02 * std::abs(tau.mean))
+    out.warnings.push_back("the plates' shear stresses differ by " +
+                           std::to_string(imbalance.mean / tau.mean * 100.0) +
+                           "% (more than 3 standard errors): the run may not be steady");
+  out.stop_reason = in.stop_reason;
+  return out;
+}
+
+void add_cost_attributes(RunOutcome& out) {
+  auto& a = out.record.numeric_attributes;
+  const RunCost& c = out.cost;
+  a["wall_seconds"] = c.wall_seconds;
+  a["cpu_seconds"] = c.cpu_seconds;
+  a["steps"] = static_cast<double>(c.steps);
+  a["particle_steps_per_second"] = c.particle_steps_per_second;
 }
 
 namespace {
@@ -331,20 +408,7 @@ class ShearRun {
   }
 
   Snapshot state_snapshot(double strain, bool with_spin = true) const {
-    Snapshot snap;
-    snap.time = time_;
-    snap.strain = strain;
-    const std::size_t n = p_.size();
-    const auto row = [](const Vec3& v) { return std::array<double, 3>{v.x, v.y, v.z}; };
-    for (std::size_t i = 0; i < n; ++i) {
-      snap.position.push_back(row(p_.position[i]));
-      snap.velocity.push_back(row(p_.velocity[i]));
-      if (with_spin) snap.angular_velocity.push_back(row(p_.angular_velocity[i]));
-      snap.radius.push_back(p_.radius[i]);
-      snap.id.push_back(p_.id[i]);
-      snap.body.push_back(static_cast<std::uint8_t>(cell_.body_of(p_.id[i])));
-    }
-    return snap;
+    return grain_snapshot(p_, cell_, time_, strain, with_spin);
   }
 
   void snapshot(double strain) {
@@ -423,41 +487,12 @@ class ShearRun {
   }
 
   RunOutcome finish() {
-    RunOutcome out;
-    const std::size_t first = steady_start(series_, scene_.run.transient_strain);
-    if (series_.size() < first + 16) {
-      std::ostringstream msg;
-      msg << "only " << series_.size() - std::min(first, series_.size())
-          << " steady samples after the transient; raise run.strain or lower run.sample_strain";
-      throw InputError(scene_.source + ": run.strain = " + std::to_string(scene_.run.strain) + ": " + msg.str());
-    }
-    const SteadyState st = analyse_steady_state(series_, first, steady_inputs());
+    RunOutcome out = steady_outcome({scene_, cell_, series_, top_plane_, top_velocity_, stop_reason_,
+                                     std::move(snapshots_), state_snapshot(series_.strain.back())});
     RunRecord& r = out.record;
-    r.results = st.values;
-    r.profile = st.profile;
-    r.series = series_.table();
-    r.snapshots = std::move(snapshots_);
-    r.has_final_state = true;
-    r.final_state = state_snapshot(series_.strain.back());
-    r.final_top_plane = top_plane_;
-    r.scene_toml = scene_to_toml(scene_);
-    r.code_version = GRANRHEO_VERSION;
-    r.seed = scene_.seed;
-    r.box_lo = {cell_.box.lo().x, cell_.box.lo().y, cell_.box.lo().z};
-    r.box_hi = {cell_.box.hi().x, cell_.box.hi().y, cell_.box.hi().z};
-    r.text_attributes["friction_law"] = scene_.friction.law;
-    r.text_attributes["drive_mode"] = scene_.drive.mode == DriveMode::pressure ? "pressure" : "volume";
-    r.text_attributes["stop_reason"] = stop_reason_;
     auto& a = r.numeric_attributes;
+    r.text_attributes["engine"] = "soft";
     a["time_step"] = dt_;
-    a["lx"] = cell_.box.length(0);
-    a["ly"] = cell_.box.length(1);
-    a["top_velocity"] = top_velocity_;
-    a["grains_free"] = cell_.free_count;
-    a["grains_bottom_plate"] = cell_.bottom_count;
-    a["grains_top_plate"] = cell_.top_count;
-    a["diameter"] = cell_.diameter;
-    a["density"] = scene_.grains.density;
     a["compression_steps"] = static_cast<double>(compression_steps_);
 
     RunCost& c = out.cost;
@@ -471,20 +506,9 @@ class ShearRun {
     c.threads = omp_get_max_threads();
     c.shear_steps = steps_ - shear_start_steps_;
     c.shear_wall_seconds = c.wall_seconds - shear_start_wall_;
-    a["wall_seconds"] = c.wall_seconds;
-    a["cpu_seconds"] = c.cpu_seconds;
-    a["steps"] = static_cast<double>(c.steps);
-    a["particle_steps_per_second"] = c.particle_steps_per_second;
+    add_cost_attributes(out);
 
-    // Momentum balance: in steady state the two plates carry the same shear stress.
-    const SteadyValue& imbalance = find_value(st.values, "shear_stress_imbalance");
-    const SteadyValue& tau = find_value(st.values, "shear_stress");
-    if (std::abs(imbalance.mean) > 3.0 * imbalance.error + 0.02 * std::abs(tau.mean))
-      warnings_.push_back("the plates' shear stresses differ by " +
-                          std::to_string(imbalance.mean / tau.mean * 100.0) +
-                          "% (more than 3 standard errors): the run may not be steady");
-    out.stop_reason = stop_reason_;
-    out.warnings = warnings_;
+    out.warnings.insert(out.warnings.begin(), warnings_.begin(), warnings_.end());
     return out;
   }
 
@@ -535,6 +559,17 @@ auto with_shear_run(const Scene& scene, const std::function<void(const RunProgre
 }  // namespace
 
 RunOutcome run_shear_cell(const Scene& scene, const std::function<void(const RunProgress&)>& progress) {
+  const EngineChoice choice = choose_engine(scene);
+  if (choice.kind == EngineKind::rigid) {
+    RunOutcome out = run_rigid_shear_cell(scene, progress);
+    out.record.text_attributes["engine_choice"] = choice.reason;
+    return out;
+  }
+  if (scene.engine.kind == EngineKind::automatic) {
+    RunOutcome out = with_shear_run(scene, progress, [](auto& run) { return run.run(); });
+    out.record.text_attributes["engine_choice"] = choice.reason;
+    return out;
+  }
   return with_shear_run(scene, progress, [](auto& run) { return run.run(); });
 }
 

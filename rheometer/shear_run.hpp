@@ -72,6 +72,29 @@ struct ShearStart {
   double time_step;     ///< [s]
 };
 
+/// The grains as a snapshot (positions, velocities, optionally spins, radii, ids, bodies).
+Snapshot grain_snapshot(const core::Particles& p, const ShearCell& cell, double time, double strain,
+                        bool with_spin);
+
+struct SampleSeries;
+/// What both engines hand over at the end of a run.
+struct SteadyInputsOfRun {
+  const Scene& scene;
+  const ShearCell& cell;
+  const SampleSeries& series;
+  double top_plane;       ///< [m] at the end
+  double top_velocity;    ///< [m/s]
+  std::string stop_reason;
+  std::vector<Snapshot> snapshots;
+  Snapshot final_state;
+};
+/// The steady-state analysis and the run record common to both engines (results, profile,
+/// series, final state, attributes, plate-imbalance warning); the cost is left to the engine.
+/// Throws InputError when fewer than 16 samples remain after the transient.
+RunOutcome steady_outcome(SteadyInputsOfRun in);
+/// Copies out.cost into the record's numeric attributes.
+void add_cost_attributes(RunOutcome& out);
+
 /// Builds and compresses the cell of `scene` and hands the state at strain 0 to `use`
 /// (e.g. to export it for LAMMPS); nothing is sheared.
 void prepare_shear_cell(const Scene& scene, const std::function<void(const ShearStart&)>& use);

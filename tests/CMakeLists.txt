@@ -9,9 +9,10 @@ function(granrheo_test_binary name)
   set_tests_properties(${name}_slow PROPERTIES LABELS slow)
 endfunction()
 
-granrheo_test_binary(test_core main.cpp core/test_box_and_lists.cpp core/test_engine.cpp)
+granrheo_test_binary(test_core main.cpp core/test_box_and_lists.cpp core/test_engine.cpp
+                     core/test_event_driven.cpp)
 granrheo_test_binary(test_contact main.cpp contact/test_laws.cpp contact/test_collisions.cpp
-                     contact/test_table_friction.cpp)
+                     contact/test_table_friction.cpp contact/test_rough_collision.cpp)
 granrheo_test_binary(test_meanfield main.cpp meanfield/test_coulombian_laws.cpp
                      meanfield/test_effective_friction.cpp meanfield/test_volume_imposed.cpp
                      meanfield/test_soft_particles.cpp meanfield/test_fit.cpp)

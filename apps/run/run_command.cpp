@@ -16,6 +16,7 @@
 #include "core/errors.hpp"
 #include "rheometer/run_file.hpp"
 #include "rheometer/scene.hpp"
+#include "rheometer/rigid_shear_run.hpp"
 #include "rheometer/shear_run.hpp"
 
 namespace granrheo::apps {
@@ -61,6 +62,17 @@ void print_summary(const rheometer::RunOutcome& out) {
               << std::setprecision(6) << v.mean << std::setw(14) << std::setprecision(2) << v.error
               << "  " << v.unit << "\n";
   const auto& c = out.cost;
+  const auto engine = out.record.text_attributes.find("engine");
+  if (engine != out.record.text_attributes.end() && engine->second == "rigid") {
+    const auto& a = out.record.numeric_attributes;
+    std::cout << std::setprecision(4) << "\ncost (rigid engine): " << c.steps << " collisions of "
+              << c.grains << " grains, wall " << c.wall_seconds << " s, CPU " << c.cpu_seconds
+              << " s, " << c.particle_steps_per_second << " collisions/s, "
+              << a.at("collisions_per_grain_per_strain") << " collisions per free grain and unit strain, "
+              << 100.0 * a.at("tc_elastic_fraction") << "% made elastic by TC\n";
+    for (const auto& w : out.warnings) std::cout << "warning: " << w << "\n";
+    return;
+  }
   std::cout << std::setprecision(4) << "\ncost: " << c.steps << " steps of " << c.grains
             << " grains, wall " << c.wall_seconds << " s, CPU " << c.cpu_seconds << " s on "
             << c.threads << " threads, " << c.particle_steps_per_second
@@ -89,6 +101,8 @@ int run(const RunOptions& o) {
     throw InputError(scene.source + ": output.file = \"" + scene.output.file +
                      "\" is invalid: allowed a path in an existing directory");
   std::cout << "# scene as understood (" << scene.source << ")\n" << rheometer::scene_to_toml(scene) << "\n";
+  if (scene.engine.kind != rheometer::EngineKind::soft)
+    std::cout << rheometer::choose_engine(scene).reason << "\n";
   const rheometer::RunOutcome out =
       rheometer::run_shear_cell(scene, o.quiet ? std::function<void(const rheometer::RunProgress&)>{}
                                                : print_progress);

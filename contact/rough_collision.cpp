@@ -1,0 +1,84 @@
+#include "contact/rough_collision.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace granrheo::contact {
+
+RoughCollision::RoughCollision(RoughCollisionParams params, RigidFrictionLaw law)
+    : params_(params), law_(std::move(law)) {
+  require(params_.restitution > 0.0 && params_.restitution <= 1.0, "material.restitution",
+          params_.restitution, "(0, 1]");
+  require(params_.tangential_restitution >= -1.0 && params_.tangential_restitution <= 1.0,
+          "engine.tangential_restitution", params_.tangential_restitution,
+          "[-1, 1] (-1 smooth, 0 sticking without rebound, 1 perfectly rough)");
+  require(params_.effective_modulus >= 0.0, "material.youngs_modulus", params_.effective_modulus, ">= 0");
+  const bool force_dependent =
+      std::holds_alternative<TanhFriction>(law_) || std::holds_alternative<StepFriction>(law_);
+  if (force_dependent)
+    require(params_.effective_modulus > 0.0, "material.youngs_modulus", params_.effective_modulus,
+            "> 0 for a force-dependent friction law in the rigid limit (mu_p is taken at the "
+            "mean force J_n / t_c of the Hertz collision)");
+}
+
+double RoughCollision::friction_coefficient(double fn) const {
+  return std::visit(
+      [fn](const auto& law) -> double {
+        if constexpr (std::is_same_v<std::decay_t<decltype(law)>, SmoothSurface>) return 0.0;
+        else return law.mu(fn);
+      },
+      law_);
+}
+
+core::ImpactOutcome RoughCollision::resolve(const core::ImpactInput& in) const {
+  using core::Vec3;
+  core::ImpactOutcome out;
+  const Vec3& n = in.normal;
+  const Vec3& g = in.contact_velocity;
+  const double inv_m = in.inv_mass_i + in.inv_mass_j;  // 1/m*
+  const double gn = dot(g, n);                          // < 0: approaching
+  const double speed = -gn;
+  if (params_.effective_modulus > 0.0 && speed > 0.0) {
+    const double reff = in.radius_i * in.radius_j / (in.radius_i + in.radius_j);
+    out.contact_time = hertz_collision_time(1.0 / inv_m, reff, params_.effective_modulus, speed);
+  }
+  out.elastic = params_.tc_model && out.contact_time > 0.0 &&
+                (in.since_last_i < out.contact_time || in.since_last_j < out.contact_time);
+  const double e = out.elastic ? 1.0 : params_.restitution;
+  const double jn = (1.0 + e) * speed / inv_m;  // [N s]
+  out.normal_impulse = jn;
+  out.impulse = jn * n;
+  if (out.elastic || !rotates()) return out;
+
+  const Vec3 gt = g - gn * n;
+  const double gt_norm = norm(gt);
+  if (!(gt_norm > 0.0)) return out;
+  // 1/m_t: the tangential contact velocity changes by J_t / m_t (spheres, impulse at the contact).
+  const double inv_mt = inv_m + in.radius_i * in.radius_i * in.inv_inertia_i +
+                        in.radius_j * in.radius_j * in.inv_inertia_j;
+  const double stick = (1.0 + params_.tangential_restitution) * gt_norm / inv_mt;
+  const double force = out.contact_time > 0.0 ? jn / out.contact_time
+                                              : std::numeric_limits<double>::infinity();
+  out.friction_coefficient = friction_coefficient(force);
+  const double slide = out.friction_coefficient * jn;
+  out.sliding = slide < stick;
+  out.impulse -= ((out.sliding ? slide : stick) / gt_norm) * gt;
+  return out;
+}
+
+RoughCollision make_rough_collision(const Material& m, const FrictionSpec& f, double beta0, bool tc_model) {
+  RoughCollisionParams p;
+  p.restitution = m.restitution;
+  p.tangential_restitution = beta0;
+  p.effective_modulus = m.effective_modulus();
+  p.tc_model = tc_model;
+  RigidFrictionLaw law;
+  if (f.law == "none") law = SmoothSurface{};
+  else if (f.law == "coulomb") law = CoulombFriction(f.mu);
+  else if (f.law == "tanh") law = TanhFriction(f.mu1, f.mu2, f.critical_force, f.transition_width);
+  else if (f.law == "step") law = StepFriction(f.mu1, f.mu2, f.critical_force);
+  else require(false, "friction.law", f.law, "none, coulomb, tanh or step in the rigid limit");
+  return RoughCollision(p, law);
+}
+
+}  // namespace granrheo::contact

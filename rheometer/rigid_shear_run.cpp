@@ -1,0 +1,231 @@
+#include "rheometer/rigid_shear_run.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <memory>
+#include <sstream>
+
+#include "contact/rough_collision.hpp"
+#include "core/errors.hpp"
+#include "core/event_driven_engine.hpp"
+#include "rheometer/observables.hpp"
+#include "rheometer/shear_cell.hpp"
+#include "rheometer/steady_state.hpp"
+
+namespace granrheo::rheometer {
+
+using core::Vec3;
+
+namespace {
+
+double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
+// [1/s] the imposed shear rate V_top / h of a volume-imposed scene at gap h [m].
+double imposed_shear_rate(const Scene& s, double gap) {
+  const DriveSpec& dr = s.drive;
+  switch (dr.rate) {
+    case RateControl::inertial_number:
+      return dr.rate_value * std::sqrt(dr.pressure / s.grains.density) / s.grains.diameter;
+    case RateControl::shear_rate: return dr.rate_value;
+    case RateControl::top_velocity: return dr.rate_value / gap;
+  }
+  return 0.0;
+}
+
+class RigidRun {
+ public:
+  RigidRun(const Scene& scene, const std::function<void(const RunProgress&)>& progress)
+      : scene_(scene), progress_(progress) {
+    cell_ = build_shear_cell(p_, scene_);
+    rule_ = std::make_unique<contact::RoughCollision>(contact::make_rough_collision(
+        scene_material(scene_), scene_friction(scene_), scene_.engine.tangential_restitution,
+        scene_.engine.tc_model));
+    start_wall_ = std::chrono::steady_clock::now();
+    start_cpu_ = cpu_seconds();
+  }
+
+  RunOutcome run() {
+    const double gap = cell_.gap(cell_.top_plane);
+    rate_ = imposed_shear_rate(scene_, gap);
+    top_velocity_ = rate_ * gap;
+    for (std::size_t i = 0; i < p_.size(); ++i) {
+      const Body b = cell_.body_of(p_.id[i]);
+      if (b == Body::top_plate) p_.velocity[i] = {top_velocity_, 0.0, 0.0};
+      else if (b == Body::free) p_.velocity[i] = {rate_ * (p_.position[i].z - cell_.bottom_plane), 0.0, 0.0};
+      else p_.velocity[i] = {};
+    }
+    core::EventDrivenEngine engine(p_, cell_.box, *rule_, {.record_collisions = true});
+    const RunSpec& run = scene_.run;
+    const double window = run.sample_strain / rate_;  // [s] between samples
+    const int bins = std::max(4, static_cast<int>(std::lround(gap / (run.profile_bin_d * cell_.diameter))));
+    double strain = 0.0;
+    try {
+      while (strain < run.strain) {
+        engine.advance_to(window);
+        engine.synchronize();
+        strain += run.sample_strain;
+        time_ += window;
+        sample(engine.take_collisions(), window, strain, bins);
+        check_bounds();
+        report(strain, engine);
+      }
+    } catch (const SimulationError& e) {
+      std::ostringstream msg;
+      msg << e.what() << "; the rigid shear cell was at strain " << strain << " (global phi "
+          << cell_.global_volume_fraction(cell_.top_plane) << ")";
+      throw SimulationError(msg.str());
+    }
+    RunOutcome out = steady_outcome({scene_, cell_, series_, cell_.top_plane, top_velocity_,
+                                     "strain reached", {}, grain_snapshot(p_, cell_, time_, strain, true)});
+    const core::EventDrivenStats& st = engine.stats();
+    RunRecord& r = out.record;
+    r.text_attributes["engine"] = "rigid";
+    auto& a = r.numeric_attributes;
+    a["collisions"] = static_cast<double>(st.collisions);
+    a["collisions_per_grain_per_strain"] = static_cast<double>(st.collisions) * 2.0 / cell_.free_count / strain;
+    a["tc_elastic_fraction"] = st.collisions ? static_cast<double>(st.elastic_collisions) / st.collisions : 0.0;
+    a["sliding_fraction"] = st.collisions ? static_cast<double>(st.sliding_collisions) / st.collisions : 0.0;
+    a["cell_crossings"] = static_cast<double>(st.cell_crossings);
+    RunCost& c = out.cost;
+    c.wall_seconds = wall_seconds();
+    c.cpu_seconds = cpu_seconds() - start_cpu_;
+    c.steps = st.collisions;  // events play the part of steps
+    c.shear_steps = st.collisions;
+    c.grains = p_.size();
+    c.particle_steps_per_second = static_cast<double>(st.collisions) / c.wall_seconds;
+    c.threads = 1;
+    c.shear_wall_seconds = c.wall_seconds;
+    add_cost_attributes(out);
+    a["collisions_per_second"] = c.particle_steps_per_second;
+    return out;
+  }
+
+ private:
+  void sample(const std::vector<core::CollisionRecord>& collisions, double window, double strain, int bins) {
+    Vec3 top{}, bottom{};  // [N s] momentum the grains gave each plate
+    for (const core::CollisionRecord& c : collisions) {
+      const Body bi = cell_.body_of(p_.id[c.i]), bj = cell_.body_of(p_.id[c.j]);
+      if (bi == Body::top_plate) top += c.impulse;
+      if (bj == Body::top_plate) top -= c.impulse;
+      if (bi == Body::bottom_plate) bottom += c.impulse;
+      if (bj == Body::bottom_plate) bottom -= c.impulse;
+    }
+    const Vec3 ft = (1.0 / window) * top, fb = (1.0 / window) * bottom;
+    const LayerSlab slab{cell_.bottom_plane, cell_.top_plane, scene_.run.central_exclusion_d * cell_.diameter};
+    BulkSample b = measure_bulk(p_, cell_, slab, {}, bins);
+    add_collision_stress(b, cell_, slab, collisions, window);
+    SampleSeries& s = series_;
+    const double area = cell_.area;
+    s.time.push_back(time_);
+    s.strain.push_back(strain);
+    s.gap.push_back(cell_.gap(cell_.top_plane));
+    s.top_velocity.push_back(top_velocity_);
+    s.tau_top.push_back(-ft.x / area);
+    s.p_top.push_back(ft.z / area);
+    s.tau_bottom.push_back(fb.x / area);
+    s.p_bottom.push_back(-fb.z / area);
+    s.tau_bulk.push_back(-b.stress[xz]);
+    s.p_bulk.push_back(b.stress[zz]);
+    s.sigma_xx.push_back(b.stress[xx]);
+    s.sigma_yy.push_back(b.stress[yy]);
+    s.kinetic_pressure.push_back(b.kinetic_stress[zz]);
+    s.volume_fraction.push_back(b.volume_fraction);
+    s.volume_fraction_global.push_back(cell_.global_volume_fraction(cell_.top_plane));
+    s.shear_rate.push_back(b.shear_rate);
+    s.contacts_per_grain.push_back(0.0);  // contacts are instantaneous in the rigid limit
+    s.kinetic_energy.push_back(p_.kinetic_energy());
+    s.plate_velocity_z.push_back(0.0);
+    s.max_overlap.push_back(0.0);
+    s.velocity_profile.push_back(b.velocity_x);
+    s.volume_fraction_profile.push_back(b.volume_fraction_bins);
+  }
+
+  void check_bounds() const {
+    const double margin = cell_.plate_thickness + cell_.diameter;
+    for (std::size_t i = 0; i < p_.size(); ++i) {
+      if (p_.frozen[i]) continue;
+      const double z = p_.position[i].z;
+      if (z < cell_.bottom_plane - margin || z > cell_.top_plane + margin) {
+        std::ostringstream msg;
+        msg << "grain " << p_.id[i] << " escaped through a plate (z = " << z / cell_.diameter
+            << " d, plates' inner planes at " << cell_.bottom_plane / cell_.diameter << " d and "
+            << cell_.top_plane / cell_.diameter << " d); use thicker plates (cell.plate_thickness_d)";
+        throw SimulationError(msg.str());
+      }
+    }
+  }
+
+  void report(double strain, const core::EventDrivenEngine& engine) {
+    if (!progress_ || scene_.run.progress_seconds <= 0.0) return;
+    const double wall = wall_seconds();
+    if (wall < next_progress_) return;
+    next_progress_ = wall + scene_.run.progress_seconds;
+    const std::size_t n = series_.size(), first = n - std::max<std::size_t>(1, n / 5);
+    double tau = 0.0, p = 0.0, phi = 0.0;
+    for (std::size_t k = first; k < n; ++k) tau += series_.tau_top[k], p += series_.p_top[k], phi += series_.volume_fraction[k];
+    const double m = static_cast<double>(n - first);
+    const double inertial = rate_ * cell_.diameter / std::sqrt(std::max(p / m, 1e-300) / scene_.grains.density);
+    (void)engine;
+    progress_({"shear (rigid)", strain, scene_.run.strain, wall, strain > 0 ? wall * (scene_.run.strain - strain) / strain : 0.0,
+               p / m, p != 0.0 ? tau / p : 0.0, phi / m, inertial});
+  }
+
+  double wall_seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_wall_).count();
+  }
+
+  const Scene& scene_;
+  std::function<void(const RunProgress&)> progress_;
+  core::Particles p_;
+  ShearCell cell_;
+  std::unique_ptr<contact::RoughCollision> rule_;
+  SampleSeries series_;
+  double rate_ = 0.0, top_velocity_ = 0.0, time_ = 0.0, next_progress_ = 0.0, start_cpu_ = 0.0;
+  std::chrono::steady_clock::time_point start_wall_;
+};
+
+}  // namespace
+
+double rigidity_number(const Scene& s) {
+  const double gap = s.cell.height_d * s.grains.diameter;
+  const double rate = imposed_shear_rate(s, gap);
+  return s.grains.density * s.grains.diameter * s.grains.diameter * rate * rate / s.material.youngs_modulus;
+}
+
+EngineChoice choose_engine(const Scene& s) {
+  if (s.engine.kind != EngineKind::automatic) return {s.engine.kind, "engine.kind = " + std::string(s.engine.kind == EngineKind::rigid ? "\"rigid\"" : "\"soft\"")};
+  std::ostringstream why;
+  if (s.drive.mode == DriveMode::pressure) {
+    why << "engine auto: soft, because the rigid engine imposes the volume only (drive.mode = \"pressure\")";
+    return {EngineKind::soft, why.str()};
+  }
+  const double k = rigidity_number(s);
+  // Cost per unit strain: soft ~ grains / (gamma_dot dt), dt ~ 0.1 t_R ∝ sqrt(rho/E) d, i.e.
+  // ∝ k^(-1/2); rigid ~ grains x collisions per grain per strain (~10-100 in dense flow),
+  // independent of E. With about 1e7 particle-steps/s against 5e5 collisions/s the
+  // crossover lies near k ~ 1e-7 (measured: docs/rigid.md).
+  const double steps_per_strain = 1.0 / (std::sqrt(k) * 0.1 * 0.5 * M_PI / 0.9);  // 1/(gamma_dot dt)
+  why << "engine auto: " << (k < s.engine.auto_rigid_below ? "rigid" : "soft") << ", because rho d^2 gamma_dot^2 / E = "
+      << k << (k < s.engine.auto_rigid_below ? " < " : " >= ") << s.engine.auto_rigid_below
+      << " (engine.auto_rigid_below); the soft engine would take ~" << steps_per_strain
+      << " steps per unit strain (~" << steps_per_strain / 1e7 << " s per grain and strain at 1e7 particle-steps/s), the rigid ~30 collisions per grain (~"
+      << 30.0 / 5e5 << " s per grain and strain at 5e5 collisions/s)";
+  return {k < s.engine.auto_rigid_below ? EngineKind::rigid : EngineKind::soft, why.str()};
+}
+
+RunOutcome run_rigid_shear_cell(const Scene& scene, const std::function<void(const RunProgress&)>& progress) {
+  if (scene.drive.mode != DriveMode::volume)
+    throw InputError(scene.source +
+                     ": engine.kind = \"rigid\" with drive.mode = \"pressure\" is not offered: the rigid "
+                     "engine imposes the volume (drive.mode = \"volume\" with drive.volume_fraction); "
+                     "the pressure-imposed laws follow from a volume sweep by I = f1(phi)^(-1/2), "
+                     "mu = f2/f1 (granrheo meanfield, docs/rigid.md)");
+  if (!scene.run.start_from.empty())
+    throw InputError(scene.source + ": run.start_from = \"" + scene.run.start_from +
+                     "\" is not offered with engine.kind = \"rigid\": allowed only with the soft engine");
+  RigidRun run(scene, progress);
+  return run.run();
+}
+
+}  // namespace granrheo::rheometer

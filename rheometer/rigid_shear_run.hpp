@@ -1,0 +1,37 @@
+#pragma once
+// The shear cell of SPEC §3 in the rigid limit (SPEC §7): the same rough plates, made of the
+// same frozen grains, at imposed volume, with the event-driven engine and Walton's collision
+// rule. The stress is the collisional momentum transfer plus the kinetic part; the
+// observables, steady state, error bars and result file are those of a soft run.
+//
+// Imposed pressure is not offered: a plate under a constant load between events would need
+// its own parabolic trajectory in every collision prediction with its grains and a collision
+// rule for a body of finite mass made of many grains (each plate-grain collision changes
+// the velocity of the whole plate, invalidating every prediction of every grain near it).
+// The rigid limit's pressure-imposed laws follow exactly from a volume sweep instead
+// (SPEC §7): P = rho d^2 gamma_dot^2 f1(phi), tau = rho d^2 gamma_dot^2 f2(phi), so that
+// I = f1(phi)^(-1/2) and mu = f2/f1 (meanfield/rigid_volume_imposed.hpp).
+#include <functional>
+
+#include "rheometer/shear_run.hpp"
+
+namespace granrheo::rheometer {
+
+/// Runs a volume-imposed scene with the event-driven engine. Throws InputError for a
+/// pressure-imposed scene (with the reason and the alternative) and SimulationError for
+/// inelastic collapse or a grain escaping through a plate.
+RunOutcome run_rigid_shear_cell(const Scene& scene,
+                                const std::function<void(const RunProgress&)>& progress = {});
+
+/// [-] rho d^2 gamma_dot^2 / E, the scene's distance from the rigid limit at its imposed rate
+/// (in volume mode an inertial number is taken at drive.pressure, as the soft run does).
+double rigidity_number(const Scene& scene);
+
+/// The engine `auto` picks, and a sentence saying why.
+struct EngineChoice {
+  EngineKind kind = EngineKind::soft;
+  std::string reason;
+};
+EngineChoice choose_engine(const Scene& scene);
+
+}  // namespace granrheo::rheometer

@@ -1,0 +1,199 @@
+// The event-driven engine (SPEC §7): the queue against a brute-force search for the next
+// event, delayed states, the elastic hard-sphere gas against Carnahan-Starling and Enskog,
+// energy conservation, Haff's law of homogeneous cooling, inelastic collapse diagnosed.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "contact/rough_collision.hpp"
+#include "core/errors.hpp"
+#include "core/event_driven_engine.hpp"
+#include "support/hard_sphere_gas.hpp"
+
+using namespace granrheo;
+using core::Vec3;
+
+namespace {
+
+contact::RoughCollision smooth(double e, bool tc = false, double effective_modulus = 0.0) {
+  return contact::RoughCollision({.restitution = e, .tangential_restitution = -1.0,
+                                  .effective_modulus = effective_modulus, .tc_model = tc},
+                                 contact::SmoothSurface{});
+}
+
+// Random non-overlapping grains (polydisperse) in a periodic box by random sequential
+// addition, some of them frozen and moving (plate-like grains).
+core::Particles random_grains(const core::Box& box, int count, std::uint64_t seed, int frozen) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  core::Particles p;
+  while (static_cast<int>(p.size()) < count) {
+    const Vec3 x{box.length(0) * u(rng), box.length(1) * u(rng), box.length(2) * u(rng)};
+    const double r = 0.5 * (0.8 + 0.4 * u(rng));
+    bool free = true;
+    for (std::size_t k = 0; k < p.size() && free; ++k)
+      free = norm(box.minimum_image_any(x - p.position[k])) > r + p.radius[k];
+    if (free) p.add(x, r, 1000.0, {u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5}, {u(rng), u(rng), u(rng)});
+  }
+  for (int k = 0; k < frozen; ++k) {
+    p.freeze(static_cast<std::size_t>(k));
+    p.velocity[static_cast<std::size_t>(k)] = {0.3, 0.0, 0.0};
+  }
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("The event queue gives the brute-force next event, with cell crossings",
+          "[core][event_driven][queue]") {
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const core::Box box({0, 0, 0}, {6.0, 7.0, 5.5}, {true, true, true});
+    core::Particles p = random_grains(box, 60, seed, seed == 3 ? 8 : 0);
+    contact::RoughCollision rule({.restitution = 0.7, .tangential_restitution = 0.3},
+                                 contact::CoulombFriction(0.4));
+    core::EventDrivenEngine engine(p, box, rule);
+    int collisions = 0, crossings = 0;
+    for (int event = 0; event < 3000; ++event) {
+      const auto brute = engine.brute_force_next_event();
+      const auto queued = engine.queued_next_event();
+      INFO("seed " << seed << ", event " << event << ": brute " << brute.time << " (" << brute.i
+                   << ", " << brute.j << "), queue " << queued.time << " (" << queued.i << ", "
+                   << queued.j << ")");
+      REQUIRE(queued.time == Approx(brute.time).epsilon(1e-9).margin(1e-12));
+      // Ties (two crossings at once) may come in either order; a collision must match.
+      if (brute.j >= 0 && std::abs(queued.time - brute.time) > 1e-9) {
+        REQUIRE(queued.i == brute.i);
+        REQUIRE(queued.j == brute.j);
+      }
+      (queued.j >= 0 ? collisions : crossings)++;
+      // Delayed states: a grain outside the event keeps its stored state exactly.
+      std::vector<Vec3> before, velocity;
+      std::vector<double> time;
+      for (std::uint32_t k = 0; k < p.size(); ++k) {
+        before.push_back(engine.stored_position(k));
+        velocity.push_back(engine.stored_velocity(k));
+        time.push_back(engine.stored_time(k));
+      }
+      engine.process_one();
+      for (std::uint32_t k = 0; k < p.size(); ++k) {
+        if (static_cast<std::int64_t>(k) == queued.i || static_cast<std::int64_t>(k) == queued.j) continue;
+        REQUIRE(engine.stored_position(k).x == before[k].x);
+        REQUIRE(engine.stored_position(k).y == before[k].y);
+        REQUIRE(engine.stored_position(k).z == before[k].z);
+        REQUIRE(engine.stored_velocity(k).x == velocity[k].x);
+        REQUIRE(engine.stored_time(k) == time[k]);
+      }
+    }
+    CHECK(collisions > 300);
+    CHECK(crossings > 300);
+  }
+}
+
+TEST_CASE("Elastic hard-sphere gas: Carnahan-Starling pressure, Enskog collision frequency, "
+          "energy conserved",
+          "[core][event_driven][gas]") {
+  const auto rule = smooth(1.0);
+  for (double phi : {0.1, 0.2, 0.3, 0.4}) {
+    auto gas = testing::make_hard_sphere_gas(10, phi);  // 4000 grains
+    core::Particles& p = gas.particles;
+    const double n = gas.number_density, volume = gas.box.volume();
+    const double e0 = p.kinetic_energy();
+    core::EventDrivenEngine engine(p, gas.box, rule, {.record_collisions = true});
+    engine.run_collisions(40 * p.size());  // melts the lattice
+    engine.synchronize();
+    engine.take_collisions();
+    const double t0 = engine.elapsed();
+    const std::uint64_t c0 = engine.stats().collisions;
+    double virial = 0.0;  // sum of r_ij . J_ij
+    for (int chunk = 0; chunk < 20; ++chunk) {
+      engine.run_collisions(10 * p.size());
+      for (const auto& c : engine.take_collisions()) virial += dot(c.branch, c.impulse);
+    }
+    engine.synchronize();
+    const double span = engine.elapsed() - t0;
+    const double kt = testing::temperature(p);
+    const double pressure = n * kt + virial / (3.0 * volume * span);
+    const double g = testing::carnahan_starling_contact(phi);
+    const double cs = n * kt * (1.0 + 4.0 * phi * g);  // = n kT (1+phi+phi^2-phi^3)/(1-phi)^3
+    const double frequency = 2.0 * static_cast<double>(engine.stats().collisions - c0) / (p.size() * span);
+    const double enskog = 4.0 * n * g * std::sqrt(std::numbers::pi * kt);  // sigma = m = 1
+    INFO("phi = " << phi << ": P/(n kT) = " << pressure / (n * kt) << " (CS " << cs / (n * kt)
+                  << "), collision frequency " << frequency << " (Enskog " << enskog
+                  << "), energy drift " << p.kinetic_energy() / e0 - 1.0);
+    WARN("phi = " << phi << ": P/P_CS - 1 = " << pressure / cs - 1.0 << ", omega/omega_Enskog - 1 = "
+                  << frequency / enskog - 1.0 << ", energy drift " << p.kinetic_energy() / e0 - 1.0);
+    CHECK(std::abs(pressure / cs - 1.0) < 0.01);
+    CHECK(std::abs(frequency / enskog - 1.0) < 0.02);
+    CHECK(std::abs(p.kinetic_energy() / e0 - 1.0) < 1e-12);
+    CHECK(engine.stats().energy_lost == Approx(0.0).margin(1e-9 * e0));
+  }
+}
+
+TEST_CASE("Homogeneous cooling at e = 0.9, phi = 0.1 follows Haff's law over a tenfold drop of T",
+          "[core][event_driven][cooling]") {
+  auto gas = testing::make_hard_sphere_gas(8, 0.1);  // 2048 grains, box 22 d: below clustering
+  core::Particles& p = gas.particles;
+  {
+    const auto elastic = smooth(1.0);
+    core::EventDrivenEngine melt(p, gas.box, elastic);
+    melt.run_collisions(30 * p.size());
+    melt.synchronize();
+  }
+  const double e = 0.9, t0 = testing::temperature(p);
+  const auto rule = smooth(e);
+  core::EventDrivenEngine engine(p, gas.box, rule);
+  // dT/dt = -(1 - e^2) omega T / 3 with omega = omega_0 sqrt(T/T0):
+  // T(t) = T0 / (1 + t/tau)^2, 1/tau = (1 - e^2) omega_0 / 6 (Haff 1983).
+  const double omega0 = 4.0 * gas.number_density * testing::carnahan_starling_contact(0.1) *
+                        std::sqrt(std::numbers::pi * t0);
+  const double tau = 6.0 / ((1.0 - e * e) * omega0);
+  for (double ratio : {1.5, 2.0, 3.0, 5.0, 7.0, 10.0}) {
+    const double t = tau * (std::sqrt(ratio) - 1.0);
+    engine.advance_to(t - engine.elapsed());
+    engine.synchronize();
+    const double haff = t0 / ratio, measured = testing::temperature(p);
+    INFO("T0/T = " << ratio << ": measured T/T_Haff = " << measured / haff);
+    WARN("T0/T = " << ratio << ": T/T_Haff - 1 = " << measured / haff - 1.0);
+    CHECK(std::abs(measured / haff - 1.0) < 0.03);
+  }
+}
+
+TEST_CASE("Inelastic collapse stops with a diagnostic naming the grain, or is prevented by TC",
+          "[core][event_driven][collapse]") {
+  // A column of ten grains hitting a wall at e = 0.2 (Bernu & Mazighi 1990: a 1-d column of
+  // N grains collapses for e below about 1 - pi/N): infinitely many collisions in a finite time.
+  auto make = [] {
+    core::Particles p;
+    for (int k = 0; k < 10; ++k) p.add({2.0 + 1.001 * k, 5.0, 5.0}, 0.5, 1000.0, {k == 0 ? 1.0 : 0.0, 0, 0});
+    p.add({2.0 + 1.001 * 10, 5.0, 5.0}, 0.5, 1000.0);
+    p.freeze(10);
+    return p;
+  };
+  const core::Box box({0, 0, 0}, {15.0, 10.0, 10.0}, {false, false, false});
+  {
+    core::Particles p = make();
+    const auto rule = smooth(0.2);
+    core::EventDrivenEngine engine(p, box, rule);
+    try {
+      engine.advance_to(100.0);
+      FAIL("no collapse detected");
+    } catch (const SimulationError& err) {
+      const std::string msg = err.what();
+      INFO(msg);
+      CHECK(msg.find("inelastic collapse") != std::string::npos);
+      CHECK(msg.find("grain ") != std::string::npos);
+    }
+  }
+  {
+    // TC with the Hertz contact time of E = 1e7 Pa grains: finite, energy bounded.
+    core::Particles p = make();
+    const auto rule = smooth(0.2, true, 1e7 / (2.0 * (1.0 - 0.09)));
+    core::EventDrivenEngine engine(p, box, rule);
+    REQUIRE_NOTHROW(engine.advance_to(100.0));
+    engine.synchronize();
+    for (std::size_t k = 0; k < p.size(); ++k) CHECK(std::isfinite(p.position[k].x));
+    CHECK(p.kinetic_energy() <= 0.5 * p.mass[0] * 1.0);
+    CHECK(engine.stats().elastic_collisions > 0);
+  }
+}
