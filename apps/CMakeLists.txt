@@ -1,4 +1,4 @@
-add_executable(granrheo granrheo/main.cpp bench/bench_command.cpp meanfield/meanfield_command.cpp
+add_executable(granrheo granrheo/main.cpp bench/bench_command.cpp bench/rigid_bench.cpp meanfield/meanfield_command.cpp
                meanfield/data_files.cpp
                run/run_command.cpp run/export_lammps.cpp
                network/network_command.cpp network/run_snapshots.cpp network/friction_comparison.cpp

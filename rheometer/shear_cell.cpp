@@ -33,6 +33,9 @@ ShearCell build_shear_cell(core::Particles& p, const Scene& scene) {
   opt.polydispersity = w;
   opt.density = scene.grains.density;
   opt.seed = scene.seed;
+  // Hard spheres must start apart: an overlap left by the packing would make the rigid
+  // engine collide the pair again and again at the same instant.
+  if (scene.engine.kind != EngineKind::soft) opt.overlap_tolerance = 1e-8;
   core::add_random_packing(packed, packing_box, opt);
 
   // Ids by body: bottom plate, top plate, free layer.

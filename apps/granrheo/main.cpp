@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "apps/bench/bench_command.hpp"
+#include "apps/bench/rigid_bench.hpp"
 #include "apps/figures/figure_command.hpp"
 #include "apps/meanfield/meanfield_command.hpp"
 #include "apps/network/network_command.hpp"
@@ -15,6 +16,7 @@ int main(int argc, char** argv) {
   CLI::App app{"granrheo: rheology of dry granular materials with force-dependent friction"};
   app.require_subcommand(1);
   granrheo::apps::add_bench_command(app);
+  granrheo::apps::add_rigid_bench_command(app);
   granrheo::apps::add_meanfield_command(app);
   granrheo::apps::add_run_command(app);
   granrheo::apps::add_export_lammps_command(app);

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "contact/restitution.hpp"
+#include "contact/rough_collision.hpp"
 #include "support/two_grains.hpp"
 
 using namespace granrheo;
@@ -107,4 +108,64 @@ TEST_CASE("LAMMPS tsuji input reproduces the two-grain calibration", "[contact]"
   CHECK(granrheo::contact::lammps_tsuji_restitution_input(0.2) == Approx(0.07036).margin(2e-4));
   CHECK(granrheo::contact::lammps_tsuji_restitution_input(0.5) == Approx(0.3667).margin(2e-3));
   CHECK(granrheo::contact::lammps_tsuji_restitution_input(0.9) == Approx(0.8621).margin(2e-3));
+}
+
+TEST_CASE("Rigid versus soft: binary collisions converge to Walton's rule as E/(rho v^2) grows",
+          "[contact][collision][rigid]") {
+  // The same collision (equal grains, relative speed v = 1 m/s at impact angles from head-on
+  // to grazing, mu_p = 0.5, e = 0.2) through the soft engine at E/(rho v^2) = 1e4, 1e6, 1e8
+  // and through Walton's rule (beta0 = 0: the Mindlin spring with x_t = 1 hardly rebounds in
+  // sticking collisions). The error of the soft outcome (post-collision velocities and
+  // spins, relative to v) comes from the finite contact duration: the line of centres turns
+  // and the contact point moves while the grains overlap, by ~ delta/d ∝ (rho v^2/E)^(2/5).
+  const double v = 1.0, mu = 0.5;
+  const FrictionSpec friction{.law = "coulomb", .mu = mu};
+  for (double tangential : {0.0, 0.2, 1.0, 5.0}) {  // v_t / v_n: head-on, sticking, mixed, sliding
+    double previous = 1e30;
+    for (double stiffness : {1e4, 1e6, 1e8}) {
+      Material m = base;
+      m.youngs_modulus = stiffness * m.density * v * v;
+      const double dt = m.time_step(0.5 * d) / 8.0;
+      const auto model = std::get<FrictionalModel<CoulombFriction>>(make_contact_model(m, friction, dt));
+      const Vec3 v0{0.5 * v, 0.5 * tangential * v, 0}, v1{-0.5 * v, -0.5 * tangential * v, 0};
+      const auto r = collide(model, m, d, {0, 0, 0}, {d, 0, 0}, v0, v1, dt);
+      // Walton: grain i = 1 (above along n = +x), j = 0.
+      const RoughCollision rule = make_rough_collision(m, friction, 0.0, false);
+      core::ImpactInput in;
+      in.normal = {1, 0, 0};
+      in.contact_velocity = v1 - v0;
+      const double mass = grain_mass(), inertia = 0.1 * mass * d * d;
+      in.inv_mass_i = in.inv_mass_j = 1.0 / mass;
+      in.inv_inertia_i = in.inv_inertia_j = 1.0 / inertia;
+      in.radius_i = in.radius_j = 0.5 * d;
+      in.since_last_i = in.since_last_j = 1e30;
+      const core::ImpactOutcome out = rule.resolve(in);
+      const Vec3 w1 = v1 + (1.0 / mass) * out.impulse, w0 = v0 - (1.0 / mass) * out.impulse;
+      const Vec3 spin = -(0.5 * d / inertia) * cross(in.normal, out.impulse);  // same on both
+      const auto& q = r.final_state;
+      const double error = std::max({norm(q.velocity[1] - w1), norm(q.velocity[0] - w0),
+                                     0.5 * d * norm(q.angular_velocity[1] - spin),
+                                     0.5 * d * norm(q.angular_velocity[0] - spin)}) / v;
+      WARN("v_t/v_n = " << tangential << ", E/(rho v^2) = " << stiffness << ": max delta/d = "
+                        << r.max_overlap / d << ", soft - Walton = " << error << " v"
+                        << (out.sliding ? " (Walton slides)" : " (Walton sticks)"));
+      if (tangential == 0.0) {
+        // Head-on: the soft model is Walton's rule plus geometry; the error falls with the overlap.
+        CHECK(error < previous);
+        previous = error;
+        if (stiffness == 1e8) CHECK(error < 0.001);
+      } else if (tangential == 5.0) {
+        // Gross sliding: the error falls (0.61, 0.33, 0.25 v) but levels off near 0.25 v (5% of
+        // v_t): not a stiffness effect. Suspected: the soft model's Coulomb bound uses the
+        // total normal force |F_n| (elastic + damping), which turns negative while the damped
+        // grains separate, so its tangential impulse exceeds mu J_n (docs/rigid.md).
+        CHECK(error < previous);
+        previous = error;
+        if (stiffness == 1e8) CHECK(error < 0.3);
+      } else {
+        // Partial slip: Mindlin's tangential spring is not a constant beta0; bounded only.
+        CHECK(error < 0.15);
+      }
+    }
+  }
 }

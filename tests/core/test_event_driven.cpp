@@ -9,7 +9,7 @@
 #include "contact/rough_collision.hpp"
 #include "core/errors.hpp"
 #include "core/event_driven_engine.hpp"
-#include "support/hard_sphere_gas.hpp"
+#include "core/hard_sphere_gas.hpp"
 
 using namespace granrheo;
 using core::Vec3;
@@ -95,7 +95,7 @@ TEST_CASE("Elastic hard-sphere gas: Carnahan-Starling pressure, Enskog collision
           "[core][event_driven][gas]") {
   const auto rule = smooth(1.0);
   for (double phi : {0.1, 0.2, 0.3, 0.4}) {
-    auto gas = testing::make_hard_sphere_gas(10, phi);  // 4000 grains
+    auto gas = core::make_hard_sphere_gas(10, phi);  // 4000 grains
     core::Particles& p = gas.particles;
     const double n = gas.number_density, volume = gas.box.volume();
     const double e0 = p.kinetic_energy();
@@ -112,9 +112,9 @@ TEST_CASE("Elastic hard-sphere gas: Carnahan-Starling pressure, Enskog collision
     }
     engine.synchronize();
     const double span = engine.elapsed() - t0;
-    const double kt = testing::temperature(p);
+    const double kt = core::temperature(p);
     const double pressure = n * kt + virial / (3.0 * volume * span);
-    const double g = testing::carnahan_starling_contact(phi);
+    const double g = core::carnahan_starling_contact(phi);
     const double cs = n * kt * (1.0 + 4.0 * phi * g);  // = n kT (1+phi+phi^2-phi^3)/(1-phi)^3
     const double frequency = 2.0 * static_cast<double>(engine.stats().collisions - c0) / (p.size() * span);
     const double enskog = 4.0 * n * g * std::sqrt(std::numbers::pi * kt);  // sigma = m = 1
@@ -132,7 +132,7 @@ TEST_CASE("Elastic hard-sphere gas: Carnahan-Starling pressure, Enskog collision
 
 TEST_CASE("Homogeneous cooling at e = 0.9, phi = 0.1 follows Haff's law over a tenfold drop of T",
           "[core][event_driven][cooling]") {
-  auto gas = testing::make_hard_sphere_gas(8, 0.1);  // 2048 grains, box 22 d: below clustering
+  auto gas = core::make_hard_sphere_gas(8, 0.1);  // 2048 grains, box 22 d: below clustering
   core::Particles& p = gas.particles;
   {
     const auto elastic = smooth(1.0);
@@ -140,19 +140,19 @@ TEST_CASE("Homogeneous cooling at e = 0.9, phi = 0.1 follows Haff's law over a t
     melt.run_collisions(30 * p.size());
     melt.synchronize();
   }
-  const double e = 0.9, t0 = testing::temperature(p);
+  const double e = 0.9, t0 = core::temperature(p);
   const auto rule = smooth(e);
   core::EventDrivenEngine engine(p, gas.box, rule);
   // dT/dt = -(1 - e^2) omega T / 3 with omega = omega_0 sqrt(T/T0):
   // T(t) = T0 / (1 + t/tau)^2, 1/tau = (1 - e^2) omega_0 / 6 (Haff 1983).
-  const double omega0 = 4.0 * gas.number_density * testing::carnahan_starling_contact(0.1) *
+  const double omega0 = 4.0 * gas.number_density * core::carnahan_starling_contact(0.1) *
                         std::sqrt(std::numbers::pi * t0);
   const double tau = 6.0 / ((1.0 - e * e) * omega0);
   for (double ratio : {1.5, 2.0, 3.0, 5.0, 7.0, 10.0}) {
     const double t = tau * (std::sqrt(ratio) - 1.0);
     engine.advance_to(t - engine.elapsed());
     engine.synchronize();
-    const double haff = t0 / ratio, measured = testing::temperature(p);
+    const double haff = t0 / ratio, measured = core::temperature(p);
     INFO("T0/T = " << ratio << ": measured T/T_Haff = " << measured / haff);
     WARN("T0/T = " << ratio << ": T/T_Haff - 1 = " << measured / haff - 1.0);
     CHECK(std::abs(measured / haff - 1.0) < 0.03);

@@ -1,0 +1,105 @@
+// The shear cell in the rigid limit (SPEC §7): the event-driven engine with Walton's rule
+// between the same rough plates gives the same observables as a soft run, its plates carry
+// equal shear stresses, no grains overlap, only the physics asked for is simulated, and the
+// engine choice (`auto`) and its refusals are explained.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <string>
+
+#include "core/errors.hpp"
+#include "rheometer/rigid_shear_run.hpp"
+#include "rheometer/scene.hpp"
+#include "rheometer/shear_run.hpp"
+
+using namespace granrheo;
+using namespace granrheo::rheometer;
+
+namespace {
+
+Scene rigid_scene(const std::string& extra) {
+  return parse_scene("preset = \"quick\"\n[engine]\nkind = \"rigid\"\n[material]\nyoungs_modulus = 1e9\n"
+                     "[drive]\nmode = \"volume\"\nvolume_fraction = 0.50\nshear_rate = 10.0\n"
+                     "[run]\nstrain = 6.0\nprogress_seconds = 0.0\n" + extra,
+                     "rigid test scene");
+}
+
+}  // namespace
+
+TEST_CASE("Rigid shear cell: Bagnold stresses with error bars, balanced plates, no overlap",
+          "[rheometer][rigid]") {
+  const Scene s = rigid_scene("[friction]\nlaw = \"coulomb\"\nmu = 0.5\n");
+  const RunOutcome out = run_shear_cell(s);
+  const auto& a = out.record.numeric_attributes;
+  CHECK(out.record.text_attributes.at("engine") == "rigid");
+  const SteadyValue& mu = out.result("mu");
+  const SteadyValue& p = out.result("pressure_rescaled");
+  const SteadyValue& imbalance = out.result("shear_stress_imbalance");
+  const SteadyValue& tau = out.result("shear_stress");
+  INFO("mu = " << mu.mean << " +- " << mu.error << ", P/(rho d^2 gdot^2) = " << p.mean << " +- "
+               << p.error << ", collisions per grain and strain "
+               << a.at("collisions_per_grain_per_strain"));
+  // Dense frictional flow at bulk phi ~ 0.515: mu between mu_1-like and mu_inf-like values,
+  // a Bagnold pressure of order 1-10 (measured 2.0 +- 0.1 over strain 10).
+  CHECK(mu.mean > 0.4);
+  CHECK(mu.mean < 0.8);
+  CHECK(p.mean > 1.0);
+  CHECK(p.mean < 5.0);
+  CHECK(p.error < 0.15 * p.mean);
+  // Momentum balance: both plates carry the same shear stress.
+  CHECK(std::abs(imbalance.mean) < 3.0 * imbalance.error + 0.05 * tau.mean);
+  // The bulk stress from collisional momentum transfer agrees with the plates'.
+  CHECK(out.result("pressure_bulk").mean == Approx(out.result("pressure").mean).epsilon(0.1));
+  // Hard spheres: no pair of grains overlaps at the end (beyond round-off).
+  const Snapshot& f = out.record.final_state;
+  const double lx = a.at("lx"), ly = a.at("ly");
+  double worst = 0.0;
+  for (std::size_t i = 0; i < f.position.size(); ++i)
+    for (std::size_t j = i + 1; j < f.position.size(); ++j) {
+      if (f.body[i] != 0 && f.body[j] != 0) continue;
+      double dx = f.position[i][0] - f.position[j][0], dy = f.position[i][1] - f.position[j][1];
+      const double dz = f.position[i][2] - f.position[j][2];
+      dx -= lx * std::round(dx / lx);
+      dy -= ly * std::round(dy / ly);
+      worst = std::max(worst, f.radius[i] + f.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz));
+    }
+  CHECK(worst < 1e-9 * s.grains.diameter);
+}
+
+TEST_CASE("Rigid shear cell: frictionless grains do not spin; impossible requests are refused",
+          "[rheometer][rigid]") {
+  Scene s = rigid_scene("[friction]\nlaw = \"none\"\n");
+  s.run.strain = 3.0;
+  const RunOutcome out = run_shear_cell(s);
+  for (const auto& w : out.record.final_state.angular_velocity)
+    CHECK(w[0] * w[0] + w[1] * w[1] + w[2] * w[2] == 0.0);
+  // Pressure-imposed: refused with the reason and the alternative.
+  const Scene pressure = parse_scene("preset = \"quick\"\n[engine]\nkind = \"rigid\"\n", "p");
+  try {
+    run_rigid_shear_cell(pressure);
+    FAIL("pressure mode accepted");
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    CHECK(msg.find("drive.mode = \"pressure\"") != std::string::npos);
+    CHECK(msg.find("f1(phi)^(-1/2)") != std::string::npos);
+  }
+  CHECK_THROWS_AS(parse_scene("[engine]\nkind = \"hard\"\n", "bad"), InputError);
+  CHECK_THROWS_AS(parse_scene("[engine]\ntangential_restitution = 2.0\n", "bad"), InputError);
+}
+
+TEST_CASE("engine auto: rigid where rho d^2 gamma_dot^2 / E is small, soft otherwise, and says why",
+          "[rheometer][rigid]") {
+  Scene s = rigid_scene("");
+  s.engine.kind = EngineKind::automatic;
+  const EngineChoice stiff = choose_engine(s);  // 2500 * 1e-6 * 100 / 1e9 = 2.5e-10
+  CHECK(stiff.kind == EngineKind::rigid);
+  CHECK(stiff.reason.find("2.5e-10") != std::string::npos);
+  s.material.youngs_modulus = 1e5;  // 2.5e-6
+  CHECK(choose_engine(s).kind == EngineKind::soft);
+  s.drive.mode = DriveMode::pressure;
+  s.material.youngs_modulus = 1e12;
+  const EngineChoice pressure = choose_engine(s);
+  CHECK(pressure.kind == EngineKind::soft);
+  CHECK(pressure.reason.find("volume only") != std::string::npos);
+  CHECK(rigidity_number(rigid_scene("")) == Approx(2.5e-10).epsilon(1e-9));
+}
