@@ -141,20 +141,7 @@ class RigidRun {
     s.volume_fraction_profile.push_back(b.volume_fraction_bins);
   }
 
-  void check_bounds() const {
-    const double margin = cell_.plate_thickness + cell_.diameter;
-    for (std::size_t i = 0; i < p_.size(); ++i) {
-      if (p_.frozen[i]) continue;
-      const double z = p_.position[i].z;
-      if (z < cell_.bottom_plane - margin || z > cell_.top_plane + margin) {
-        std::ostringstream msg;
-        msg << "grain " << p_.id[i] << " escaped through a plate (z = " << z / cell_.diameter
-            << " d, plates' inner planes at " << cell_.bottom_plane / cell_.diameter << " d and "
-            << cell_.top_plane / cell_.diameter << " d); use thicker plates (cell.plate_thickness_d)";
-        throw SimulationError(msg.str());
-      }
-    }
-  }
+  void check_bounds() const { check_grains_between_plates(p_, cell_, cell_.top_plane); }
 
   void report(double strain, const core::EventDrivenEngine& engine) {
     if (!progress_ || scene_.run.progress_seconds <= 0.0) return;

@@ -75,6 +75,21 @@ Snapshot grain_snapshot(const core::Particles& p, const ShearCell& cell, double 
   return snap;
 }
 
+void check_grains_between_plates(const core::Particles& p, const ShearCell& cell, double top_plane) {
+  const double margin = cell.plate_thickness + cell.diameter;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.frozen[i]) continue;
+    const double z = p.position[i].z;
+    if (z < cell.bottom_plane - margin || z > top_plane + margin) {
+      std::ostringstream msg;
+      msg << "grain " << p.id[i] << " escaped through a plate (z = " << z / cell.diameter
+          << " d, plates' inner planes at " << cell.bottom_plane / cell.diameter << " d and "
+          << top_plane / cell.diameter << " d); use thicker plates (cell.plate_thickness_d)";
+      throw SimulationError(msg.str());
+    }
+  }
+}
+
 RunOutcome steady_outcome(SteadyInputsOfRun in) {
   const Scene& scene = in.scene;
   const ShearCell& cell = in.cell;
@@ -386,18 +401,7 @@ class ShearRun {
 
   // A free grain beyond a plate has leaked through it; a top plate beyond the box has left.
   void check_bounds() const {
-    const double margin = cell_.plate_thickness + cell_.diameter;
-    for (std::size_t i = 0; i < p_.size(); ++i) {
-      if (p_.frozen[i]) continue;
-      const double z = p_.position[i].z;
-      if (z < cell_.bottom_plane - margin || z > top_plane_ + margin) {
-        std::ostringstream msg;
-        msg << "grain " << p_.id[i] << " escaped through a plate (z = " << z / cell_.diameter
-            << " d, plates' inner planes at " << cell_.bottom_plane / cell_.diameter << " d and "
-            << top_plane_ / cell_.diameter << " d); use thicker plates (cell.plate_thickness_d)";
-        throw SimulationError(msg.str());
-      }
-    }
+    check_grains_between_plates(p_, cell_, top_plane_);
     if (top_plane_ + cell_.plate_thickness + cell_.diameter > cell_.box.hi().z) {
       std::ostringstream msg;
       msg << "the top plate rose to a gap of " << gap() / cell_.diameter

@@ -92,6 +92,8 @@ struct SteadyInputsOfRun {
 /// series, final state, attributes, plate-imbalance warning); the cost is left to the engine.
 /// Throws InputError when fewer than 16 samples remain after the transient.
 RunOutcome steady_outcome(SteadyInputsOfRun in);
+/// Throws SimulationError naming the first free grain found beyond a plate (leaked through).
+void check_grains_between_plates(const core::Particles& p, const ShearCell& cell, double top_plane);
 /// Copies out.cost into the record's numeric attributes.
 void add_cost_attributes(RunOutcome& out);
 
