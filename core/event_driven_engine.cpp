@@ -171,6 +171,11 @@ void EventDrivenEngine::predict_crossing(std::uint32_t i) {
   crossing_face_[i] = static_cast<std::int8_t>(face);
 }
 
+void EventDrivenEngine::rescan(std::uint32_t i) {
+  candidate_[i] = Candidate{};
+  scan(i, -1, candidate_[i]);
+}
+
 void EventDrivenEngine::predict(std::uint32_t i) {
   candidate_[i] = Candidate{};
   if (!p_.frozen[i]) scan(i, -1, candidate_[i]);
@@ -240,14 +245,8 @@ void EventDrivenEngine::cross_cell_face(std::uint32_t i) {
   if (p_.frozen[i]) {
     offer_frozen_collisions(i, face);
   } else {
-    const Candidate& cand = candidate_[i];
-    const bool valid = cand.time < never && count_[cand.partner] == cand.partner_count;
-    if (valid) {
-      scan(i, face, candidate_[i]);
-    } else {
-      candidate_[i] = Candidate{};
-      scan(i, -1, candidate_[i]);
-    }
+    if (candidate_[i].time < never && fresh(candidate_[i])) scan(i, face, candidate_[i]);
+    else rescan(i);
   }
   predict_crossing(i);
   schedule(i);
@@ -352,12 +351,11 @@ bool EventDrivenEngine::process_next(double limit) {
     return true;
   }
   const Candidate c = candidate_[i];
-  if (count_[c.partner] == c.partner_count) {
+  if (fresh(c)) {
     collide(i, c.partner);
   } else {
     ++stats_.invalid_events;
-    candidate_[i] = Candidate{};
-    scan(i, -1, candidate_[i]);
+    rescan(i);
     schedule(i);
   }
   return true;
@@ -426,11 +424,10 @@ EventDrivenEngine::NextEvent EventDrivenEngine::queued_next_event() {
     const double t = queue_.top_key();
     if (crossing_time_[i] <= candidate_[i].time) return {t, i, -1};
     const Candidate c = candidate_[i];
-    if (count_[c.partner] == c.partner_count) return {t, std::min<std::int64_t>(i, c.partner), std::max<std::int64_t>(i, c.partner)};
+    if (fresh(c)) return {t, std::min<std::int64_t>(i, c.partner), std::max<std::int64_t>(i, c.partner)};
     now_ = t;  // lazy invalidation: re-predict and look again
     ++stats_.invalid_events;
-    candidate_[i] = Candidate{};
-    scan(i, -1, candidate_[i]);
+    rescan(i);
     schedule(i);
   }
 }

@@ -136,6 +136,9 @@ class EventDrivenEngine {
   void scan(std::uint32_t i, int entered, Candidate& best) const;
   void predict_crossing(std::uint32_t i);
   void predict(std::uint32_t i);  // full: collisions and crossing
+  void rescan(std::uint32_t i);   // collisions only, all 27 cells
+  /// The candidate's partner has not collided since the prediction.
+  bool fresh(const Candidate& c) const { return count_[c.partner] == c.partner_count; }
   void schedule(std::uint32_t i) {
     queue_.update(i, std::min(candidate_[i].time, crossing_time_[i]));
   }

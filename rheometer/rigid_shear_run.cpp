@@ -68,7 +68,7 @@ class RigidRun {
         time_ += window;
         sample(engine.take_collisions(), window, strain, bins);
         check_bounds();
-        report(strain, engine);
+        report(strain);
       }
     } catch (const SimulationError& e) {
       std::ostringstream msg;
@@ -143,7 +143,7 @@ class RigidRun {
 
   void check_bounds() const { check_grains_between_plates(p_, cell_, cell_.top_plane); }
 
-  void report(double strain, const core::EventDrivenEngine& engine) {
+  void report(double strain) {
     if (!progress_ || scene_.run.progress_seconds <= 0.0) return;
     const double wall = wall_seconds();
     if (wall < next_progress_) return;
@@ -153,7 +153,6 @@ class RigidRun {
     for (std::size_t k = first; k < n; ++k) tau += series_.tau_top[k], p += series_.p_top[k], phi += series_.volume_fraction[k];
     const double m = static_cast<double>(n - first);
     const double inertial = rate_ * cell_.diameter / std::sqrt(std::max(p / m, 1e-300) / scene_.grains.density);
-    (void)engine;
     progress_({"shear (rigid)", strain, scene_.run.strain, wall, strain > 0 ? wall * (scene_.run.strain - strain) / strain : 0.0,
                p / m, p != 0.0 ? tau / p : 0.0, phi / m, inertial});
   }
