@@ -20,10 +20,11 @@ struct Rhs {
 };
 }  // namespace
 
-double restitution_from_damping_factor(double alpha) {
+HertzTsujiCollision integrate_hertz_tsuji_collision(double alpha) {
   const Rhs f{alpha};
   const double h = 1e-4;  // undamped collision lasts 2.94 time units
   double x = 0.0, v = 1.0;
+  double abs_impulse = 0.0;  // integral of |x''| (trapezoid per step)
   for (int step = 0; step < 10'000'000; ++step) {
     double k1x, k1v, k2x, k2v, k3x, k3v, k4x, k4v;
     f(x, v, k1x, k1v);
@@ -32,6 +33,8 @@ double restitution_from_damping_factor(double alpha) {
     f(x + h * k3x, v + h * k3v, k4x, k4v);
     const double xn = x + h / 6.0 * (k1x + 2 * k2x + 2 * k3x + k4x);
     const double vn = v + h / 6.0 * (k1v + 2 * k2v + 2 * k3v + k4v);
+    double dx1, a1;
+    f(xn, vn, dx1, a1);
     if (step > 0 && xn <= 0.0) {
       // Cubic Hermite interpolation of x(s) on the step, root by bisection, then v there.
       double lo = 0.0, hi = 1.0;
@@ -48,12 +51,24 @@ double restitution_from_damping_factor(double alpha) {
       const double s2 = s * s;
       const double vs = ((6 * s2 - 6 * s) * x + (3 * s2 - 4 * s + 1) * h * v +
                          (-6 * s2 + 6 * s) * xn + (3 * s2 - 2 * s) * h * vn) / h;
-      return -vs;
+      // The last partial step: the force there is the damping part only (x -> 0), small.
+      abs_impulse += 0.5 * s * h * (std::abs(k1v) + std::abs(a1));
+      return {-vs, abs_impulse / (1.0 - vs)};
     }
+    abs_impulse += 0.5 * h * (std::abs(k1v) + std::abs(a1));
     x = xn;
     v = vn;
   }
-  return 0.0;  // never separates (over-damped beyond any practical alpha)
+  return {0.0, 1.0};  // never separates (over-damped beyond any practical alpha)
+}
+
+double restitution_from_damping_factor(double alpha) {
+  return integrate_hertz_tsuji_collision(alpha).restitution;
+}
+
+double coulomb_budget_factor(double e) {
+  if (e == 1.0) return 1.0;
+  return integrate_hertz_tsuji_collision(damping_factor_from_restitution(e)).abs_impulse_ratio;
 }
 
 double damping_factor_from_restitution(double e) {

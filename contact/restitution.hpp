@@ -15,6 +15,21 @@ double damping_factor_closed_form(double restitution);
 /// Restitution of the dimensionless collision for a given alpha (the inverse map).
 double restitution_from_damping_factor(double alpha);
 
+/// Outcome of the dimensionless head-on Hertz-Tsuji collision.
+struct HertzTsujiCollision {
+  double restitution;        ///< [-] e = -x'(t_end)
+  /// [-] integral of |F_ne + F_nd| dt over the normal impulse J_n = integral of F dt: above 1
+  /// because the damped force turns attractive while the grains separate.
+  double abs_impulse_ratio;
+};
+HertzTsujiCollision integrate_hertz_tsuji_collision(double alpha);
+
+/// kappa(e) = integral |F_ne + F_nd| dt / J_n of a soft collision of true restitution e: the
+/// soft Coulomb criterion bounds |F_t| by mu_p |F_n| (SPEC §1), so a contact sliding all
+/// through its collision transfers the tangential impulse mu_p kappa(e) J_n, not mu_p J_n.
+/// kappa(1) = 1, kappa(0.5) = 1.067, kappa(0.2) = 1.208.
+double coulomb_budget_factor(double restitution);
+
 }  // namespace granrheo::contact
 
 namespace granrheo::contact {

@@ -1,7 +1,10 @@
 #include "contact/rough_collision.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include "contact/restitution.hpp"
 
 namespace granrheo::contact {
 
@@ -12,6 +15,9 @@ RoughCollision::RoughCollision(RoughCollisionParams params, RigidFrictionLaw law
   require(params_.tangential_restitution >= -1.0 && params_.tangential_restitution <= 1.0,
           "engine.tangential_restitution", params_.tangential_restitution,
           "[-1, 1] (-1 smooth, 0 sticking without rebound, 1 perfectly rough)");
+  require(params_.tc_smooth_fraction >= 0.0 && params_.tc_smooth_fraction <= 1.0, "engine.tc_smooth_below",
+          params_.tc_smooth_fraction, "[0, 1] (a fraction of t_c)");
+  require(params_.coulomb_budget >= 1.0, "coulomb_budget", params_.coulomb_budget, ">= 1");
   require(params_.effective_modulus >= 0.0, "material.youngs_modulus", params_.effective_modulus, ">= 0");
   const bool force_dependent =
       std::holds_alternative<TanhFriction>(law_) || std::holds_alternative<StepFriction>(law_);
@@ -48,7 +54,12 @@ core::ImpactOutcome RoughCollision::resolve(const core::ImpactInput& in) const {
   const double jn = (1.0 + e) * speed / inv_m;  // [N s]
   out.normal_impulse = jn;
   out.impulse = jn * n;
-  if (out.elastic || !rotates()) return out;
+  // Deep inside t_c (a grain rattling in a wedge or a touching cluster) frictional collisions
+  // could still collapse: those stay smooth, and smooth elastic sequences end.
+  const bool smooth = out.elastic && (!params_.tc_keeps_friction ||
+                                      std::min(in.since_last_i, in.since_last_j) <
+                                          params_.tc_smooth_fraction * out.contact_time);
+  if (smooth || !rotates()) return out;
 
   const Vec3 gt = g - gn * n;
   const double gt_norm = norm(gt);
@@ -60,18 +71,21 @@ core::ImpactOutcome RoughCollision::resolve(const core::ImpactInput& in) const {
   const double force = out.contact_time > 0.0 ? jn / out.contact_time
                                               : std::numeric_limits<double>::infinity();
   out.friction_coefficient = friction_coefficient(force);
-  const double slide = out.friction_coefficient * jn;
+  const double slide = out.friction_coefficient * (out.elastic ? 1.0 : params_.coulomb_budget) * jn;
   out.sliding = slide < stick;
   out.impulse -= ((out.sliding ? slide : stick) / gt_norm) * gt;
   return out;
 }
 
-RoughCollision make_rough_collision(const Material& m, const FrictionSpec& f, double beta0, bool tc_model) {
+RoughCollision make_rough_collision(const Material& m, const FrictionSpec& f, const WaltonOptions& o) {
   RoughCollisionParams p;
   p.restitution = m.restitution;
-  p.tangential_restitution = beta0;
+  p.tangential_restitution = o.tangential_restitution;
   p.effective_modulus = m.effective_modulus();
-  p.tc_model = tc_model;
+  p.tc_model = o.tc_model;
+  p.tc_keeps_friction = o.tc_keeps_friction;
+  p.tc_smooth_fraction = o.tc_smooth_fraction;
+  p.coulomb_budget = o.soft_coulomb_budget ? coulomb_budget_factor(m.restitution) : 1.0;
   RigidFrictionLaw law;
   if (f.law == "none") law = SmoothSurface{};
   else if (f.law == "coulomb") law = CoulombFriction(f.mu);

@@ -5,8 +5,11 @@
 // whichever is smaller. mu_p is the scene's friction law at the mean force of the Hertz
 // collision the soft model would make, F = J_n / t_c, so force-dependent laws (tanh, step)
 // act in both engines alike. TC model (Luding & McNamara 1998): a collision within t_c of
-// either grain's previous one is elastic and smooth (e = 1, no tangential impulse), which
-// stops inelastic collapse at the time scale where the soft grains would be in contact.
+// either grain's previous one is elastic (e = 1), which stops inelastic collapse at the time
+// scale where the soft grains would be in contact; it is also smooth there unless
+// tc_keeps_friction. Two options make the rule the rigid limit of the soft model
+// (docs/rigid.md): TC collisions keep friction, as enduring soft contacts do, and Coulomb
+// sliding transfers mu_p kappa(e) J_n, the impulse of the soft bound mu_p |F_ne + F_nd|.
 #include <variant>
 
 #include "contact/friction_laws.hpp"
@@ -28,6 +31,25 @@ struct RoughCollisionParams {
   /// force of non-Coulombian laws); 0: infinitely stiff (t_c = 0: no TC, Coulomb laws only).
   double effective_modulus = 0.0;
   bool tc_model = true;                 ///< collisions within t_c of the previous are elastic
+  /// TC-elastic collisions keep Walton's tangential impulse (e = 1 in the normal only);
+  /// false: elastic and smooth (Luding & McNamara).
+  bool tc_keeps_friction = false;
+  /// [-] with tc_keeps_friction: a TC collision within this fraction of t_c of the previous
+  /// one stays smooth (rough grains can collapse in a wedge even at e = 1).
+  double tc_smooth_fraction = 1e-3;
+  /// [-] kappa: Coulomb sliding transfers mu_p kappa J_n. 1: Walton's rule; kappa(e) of
+  /// coulomb_budget_factor(): the rigid limit of the soft model's bound mu_p |F_ne + F_nd|.
+  double coulomb_budget = 1.0;
+};
+
+/// The scene's choices for the rigid rule (SPEC §7, docs/rigid.md).
+struct WaltonOptions {
+  double tangential_restitution = 0.0;  ///< [-] beta0
+  bool tc_model = true;
+  bool tc_keeps_friction = true;
+  double tc_smooth_fraction = 1e-3;
+  /// true: kappa = coulomb_budget_factor(e), as the soft model slides; false: kappa = 1.
+  bool soft_coulomb_budget = true;
 };
 
 class RoughCollision final : public core::CollisionRule {
@@ -49,6 +71,6 @@ class RoughCollision final : public core::CollisionRule {
 
 /// The rule for a material (e, E*) and the scene's friction choice (law "none" is smooth).
 RoughCollision make_rough_collision(const Material& material, const FrictionSpec& friction,
-                                    double tangential_restitution, bool tc_model);
+                                    const WaltonOptions& options);
 
 }  // namespace granrheo::contact

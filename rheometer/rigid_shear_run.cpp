@@ -19,6 +19,11 @@ using core::Vec3;
 
 namespace {
 
+contact::WaltonOptions walton_options(const EngineSpec& e) {
+  return {.tangential_restitution = e.tangential_restitution, .tc_model = e.tc_model,
+          .tc_keeps_friction = e.tc_keeps_friction, .tc_smooth_fraction = e.tc_smooth_below, .soft_coulomb_budget = e.soft_coulomb_budget};
+}
+
 double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
 // [1/s] the imposed shear rate V_top / h of a volume-imposed scene at gap h [m].
@@ -38,9 +43,8 @@ class RigidRun {
   RigidRun(const Scene& scene, const std::function<void(const RunProgress&)>& progress)
       : scene_(scene), progress_(progress) {
     cell_ = build_shear_cell(p_, scene_);
-    rule_ = std::make_unique<contact::RoughCollision>(contact::make_rough_collision(
-        scene_material(scene_), scene_friction(scene_), scene_.engine.tangential_restitution,
-        scene_.engine.tc_model));
+    rule_ = std::make_unique<contact::RoughCollision>(
+        contact::make_rough_collision(scene_material(scene_), scene_friction(scene_), walton_options(scene_.engine)));
     start_wall_ = std::chrono::steady_clock::now();
     start_cpu_ = cpu_seconds();
   }
@@ -74,6 +78,9 @@ class RigidRun {
       std::ostringstream msg;
       msg << e.what() << "; the rigid shear cell was at strain " << strain << " (global phi "
           << cell_.global_volume_fraction(cell_.top_plane) << ")";
+      if (rule_->params().tc_keeps_friction)
+        msg << "; TC-elastic collisions were frictional: raise engine.tc_smooth_below ("
+            << scene_.engine.tc_smooth_below << " of t_c) or set engine.tc_friction = false";
       throw SimulationError(msg.str());
     }
     RunOutcome out = steady_outcome({scene_, cell_, series_, cell_.top_plane, top_velocity_,

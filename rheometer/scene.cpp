@@ -192,7 +192,7 @@ const std::vector<TableSchema>& schema() {
        {"servo"}},
       {"drive.servo", {"integrator", "mass_ratio", "damping_ratio", "layer_stiffness", "relative_tolerance"}, {}},
       {"time", {"dt_fraction", "time_step", "skin_d"}, {}},
-      {"engine", {"kind", "tangential_restitution", "tc_model", "auto_rigid_below"}, {}},
+      {"engine", {"kind", "tangential_restitution", "tc_model", "tc_friction", "tc_smooth_below", "sliding_impulse", "auto_rigid_below"}, {}},
       {"run",
        {"strain", "transient_strain", "target_relative_error", "sample_strain", "central_exclusion_d",
         "profile_bin_d", "progress_seconds", "start_from"},
@@ -766,6 +766,9 @@ void read_engine(const Reader& r, Scene& s) {
   e.kind = kind == "rigid" ? EngineKind::rigid : kind == "auto" ? EngineKind::automatic : EngineKind::soft;
   e.tangential_restitution = r.number("tangential_restitution", e.tangential_restitution, Range::cc(-1, 1));
   e.tc_model = r.boolean("tc_model", e.tc_model);
+  e.tc_keeps_friction = r.boolean("tc_friction", e.tc_keeps_friction);
+  e.tc_smooth_below = r.number("tc_smooth_below", e.tc_smooth_below, Range::cc(0, 1));
+  e.soft_coulomb_budget = r.choice("sliding_impulse", "engine sliding impulse", {"soft", "walton"}, "soft") == "soft";
   e.auto_rigid_below = r.number("auto_rigid_below", e.auto_rigid_below, Range::gt(0));
 }
 
@@ -910,6 +913,10 @@ std::string scene_to_toml(const Scene& s) {
     << "\n";
   o << "tangential_restitution = " << num(s.engine.tangential_restitution) << "  # beta0, rigid engine\n";
   o << "tc_model = " << yes(s.engine.tc_model) << "\n";
+  o << "tc_friction = " << yes(s.engine.tc_keeps_friction) << "\n";
+  o << "tc_smooth_below = " << num(s.engine.tc_smooth_below) << "  # of t_c\n";
+  o << "sliding_impulse = " << (s.engine.soft_coulomb_budget ? "\"soft\"" : "\"walton\"")
+    << "  # mu_p kappa(e) J_n as the soft bound, or mu_p J_n\n";
   o << "auto_rigid_below = " << num(s.engine.auto_rigid_below) << "  # rho d^2 gamma_dot^2 / E\n";
 
   o << "\n[run]\n";

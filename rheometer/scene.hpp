@@ -91,6 +91,15 @@ struct EngineSpec {
   /// Rigid engine: a collision within the Hertz contact time t_c of either grain's previous
   /// one is elastic (TC model), which prevents inelastic collapse.
   bool tc_model = true;
+  /// Rigid engine: TC-elastic collisions keep their tangential (Walton) impulse, as the soft
+  /// grains' enduring contacts keep their friction.
+  bool tc_keeps_friction = true;
+  /// [-] Rigid engine, with tc_keeps_friction: TC collisions within this fraction of t_c of
+  /// either grain's previous one stay smooth (collapse of rough grains in wedges).
+  double tc_smooth_below = 1e-3;
+  /// Rigid engine: Coulomb sliding transfers mu_p kappa(e) J_n, the rigid limit of the soft
+  /// bound mu_p |F_ne + F_nd| (`sliding_impulse = "soft"`), or mu_p J_n (`"walton"`).
+  bool soft_coulomb_budget = true;
   /// [-] `auto` takes the rigid engine when rho d^2 gamma_dot^2 / E is below this.
   double auto_rigid_below = 1e-7;
 };

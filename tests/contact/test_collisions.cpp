@@ -125,12 +125,19 @@ TEST_CASE("Rigid versus soft: binary collisions converge to Walton's rule as E/(
     for (double stiffness : {1e4, 1e6, 1e8}) {
       Material m = base;
       m.youngs_modulus = stiffness * m.density * v * v;
+      // Gross sliding without the tangential dashpot: with x_t = 1 the dashpot force
+      // eta_t v_t exceeds the Coulomb limit early in the contact and the spring reset
+      // xi = -(F_t + eta_t v_t)/k_t stores a stretch against the slip, which the loading
+      // contact then releases: the net tangential impulse is 0.66 mu_p J_n at 1e8 (measured,
+      // docs/rigid.md), a property of that soft model, not a stiffness effect.
+      if (tangential == 5.0) m.tangential_damping_ratio = 0.0;
       const double dt = m.time_step(0.5 * d) / 8.0;
       const auto model = std::get<FrictionalModel<CoulombFriction>>(make_contact_model(m, friction, dt));
       const Vec3 v0{0.5 * v, 0.5 * tangential * v, 0}, v1{-0.5 * v, -0.5 * tangential * v, 0};
       const auto r = collide(model, m, d, {0, 0, 0}, {d, 0, 0}, v0, v1, dt);
       // Walton: grain i = 1 (above along n = +x), j = 0.
-      const RoughCollision rule = make_rough_collision(m, friction, 0.0, false);
+      // Walton's rule as the rigid limit of this soft model: sliding transfers mu_p kappa(e) J_n.
+      const RoughCollision rule = make_rough_collision(m, friction, {.tc_model = false});
       core::ImpactInput in;
       in.normal = {1, 0, 0};
       in.contact_velocity = v1 - v0;
@@ -155,13 +162,13 @@ TEST_CASE("Rigid versus soft: binary collisions converge to Walton's rule as E/(
         previous = error;
         if (stiffness == 1e8) CHECK(error < 0.001);
       } else if (tangential == 5.0) {
-        // Gross sliding: the error falls (0.61, 0.33, 0.25 v) but levels off near 0.25 v (5% of
-        // v_t): not a stiffness effect. Suspected: the soft model's Coulomb bound uses the
-        // total normal force |F_n| (elastic + damping), which turns negative while the damped
-        // grains separate, so its tangential impulse exceeds mu J_n (docs/rigid.md).
+        // Gross sliding (x_t = 0): the soft bound mu_p |F_n| counts the attractive end of the
+        // damped collision, so the tangential impulse tends to mu_p kappa(e) J_n (kappa(0.2) =
+        // 1.208); the rest of the error is the turn of the line of centres while the grains
+        // slide across each other, ~ v_t t_c / d.
         CHECK(error < previous);
         previous = error;
-        if (stiffness == 1e8) CHECK(error < 0.3);
+        if (stiffness == 1e8) CHECK(error < 0.06);
       } else {
         // Partial slip: Mindlin's tangential spring is not a constant beta0; bounded only.
         CHECK(error < 0.15);

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <random>
 
+#include "contact/restitution.hpp"
 #include "contact/rough_collision.hpp"
 #include "core/errors.hpp"
 
@@ -139,7 +140,7 @@ TEST_CASE("Rigid-limit tanh law: mu_p at the mean force J_n / t_c of the Hertz c
           "[contact][rigid][friction]") {
   Material m;
   FrictionSpec f{.law = "tanh", .mu1 = 0.2, .mu2 = 0.7, .critical_force = 0.05, .transition_width = 0.005};
-  const RoughCollision rule = make_rough_collision(m, f, 0.0, false);
+  const RoughCollision rule = make_rough_collision(m, f, {.tc_model = false});
   Grain b = grain(0.5e-3, 2500, {0, 0, 0}, {}, {});
   for (double v : {0.01, 0.1, 1.0, 10.0}) {
     Grain a = grain(0.5e-3, 2500, {1e-3, 0, 0}, {-v, 5 * v, 0}, {});
@@ -149,8 +150,9 @@ TEST_CASE("Rigid-limit tanh law: mu_p at the mean force J_n / t_c of the Hertz c
     INFO("v = " << v << ": mean force " << fn << " N");
     CHECK(out.friction_coefficient == Approx(TanhFriction(0.2, 0.7, 0.05, 0.005).mu(fn)).epsilon(1e-12));
     CHECK(out.sliding);
+    // Sliding transfers mu_p kappa(e) J_n, the soft bound's impulse (engine.sliding_impulse = "soft").
     CHECK(norm(out.impulse - out.normal_impulse * in.normal) ==
-          Approx(out.friction_coefficient * out.normal_impulse).epsilon(1e-12));
+          Approx(out.friction_coefficient * coulomb_budget_factor(m.restitution) * out.normal_impulse).epsilon(1e-12));
   }
   // Low speed: Coulomb mu1, high speed mu2.
   Grain slow = grain(0.5e-3, 2500, {1e-3, 0, 0}, {-1e-3, 5e-3, 0}, {});
@@ -160,4 +162,44 @@ TEST_CASE("Rigid-limit tanh law: mu_p at the mean force J_n / t_c of the Hertz c
   // A force-dependent law needs a stiffness.
   CHECK_THROWS_AS(RoughCollision({.effective_modulus = 0.0}, StepFriction(0.2, 0.7, 1.0)), InputError);
   CHECK_THROWS_AS(RoughCollision({.restitution = 1.5}, CoulombFriction(0.5)), InputError);
+}
+
+TEST_CASE("Soft Coulomb impulse kappa(e) and frictional TC collisions", "[contact][rigid]") {
+  // kappa(e) = integral |F_ne + F_nd| dt / J_n of the head-on Hertz-Tsuji collision: 1 without
+  // damping, above 1 as the damped force turns attractive at the end (an independent RK4
+  // integration of x'' = -x^{3/2} - alpha x^{1/4} x' at step 1e-5 gives 1.20810 at e = 0.2,
+  // 1.06704 at 0.5, 1.00213 at 0.9).
+  CHECK(coulomb_budget_factor(1.0) == 1.0);
+  CHECK(coulomb_budget_factor(0.2) == Approx(1.20810).epsilon(2e-5));
+  CHECK(coulomb_budget_factor(0.5) == Approx(1.06704).epsilon(2e-5));
+  CHECK(coulomb_budget_factor(0.9) == Approx(1.00213).epsilon(2e-5));
+  // A TC-elastic collision (within t_c of the previous one) keeps Walton's tangential
+  // impulse with kappa = 1 (e = 1), or none when smooth.
+  Material m;
+  const FrictionSpec f{.law = "coulomb", .mu = 0.5};
+  Grain a = grain(0.5e-3, 2500, {1e-3, 0, 0}, {-0.1, 0.5, 0}, {}), b = grain(0.5e-3, 2500, {0, 0, 0}, {}, {});
+  core::ImpactInput in = input(a, b);
+  const double tc = make_rough_collision(m, f, {}).resolve(in).contact_time;
+  REQUIRE(tc > 0.0);
+  in.since_last_i = 0.5 * tc;
+  const core::ImpactOutcome rough = make_rough_collision(m, f, {}).resolve(in);
+  const core::ImpactOutcome smooth = make_rough_collision(m, f, {.tc_keeps_friction = false}).resolve(in);
+  REQUIRE(rough.elastic);
+  REQUIRE(rough.sliding);
+  CHECK(rough.normal_impulse == Approx(smooth.normal_impulse).epsilon(1e-15));
+  CHECK(norm(rough.impulse - rough.normal_impulse * in.normal) == Approx(0.5 * rough.normal_impulse).epsilon(1e-12));
+  CHECK(norm(smooth.impulse - smooth.normal_impulse * in.normal) < 1e-15 * smooth.normal_impulse);
+  // Deep inside t_c (below tc_smooth_fraction = 1e-3 of it) frictional TC collisions are smooth.
+  in.since_last_i = 0.5e-3 * tc;
+  const core::ImpactOutcome deep = make_rough_collision(m, f, {}).resolve(in);
+  CHECK(deep.elastic);
+  CHECK(norm(deep.impulse - deep.normal_impulse * in.normal) < 1e-15 * deep.normal_impulse);
+  // Outside t_c the same collision is inelastic and slides with mu_p kappa(0.2) J_n, or
+  // mu_p J_n with Walton's original bound.
+  in.since_last_i = 1e30;
+  const core::ImpactOutcome soft = make_rough_collision(m, f, {}).resolve(in);
+  const core::ImpactOutcome walton = make_rough_collision(m, f, {.soft_coulomb_budget = false}).resolve(in);
+  CHECK(norm(soft.impulse - soft.normal_impulse * in.normal) ==
+        Approx(0.5 * 1.20810 * soft.normal_impulse).epsilon(2e-5));
+  CHECK(norm(walton.impulse - walton.normal_impulse * in.normal) == Approx(0.5 * walton.normal_impulse).epsilon(1e-12));
 }

@@ -40,7 +40,7 @@ TEST_CASE("Rigid shear cell: Bagnold stresses with error bars, balanced plates, 
                << p.error << ", collisions per grain and strain "
                << a.at("collisions_per_grain_per_strain"));
   // Dense frictional flow at bulk phi ~ 0.515: mu between mu_1-like and mu_inf-like values,
-  // a Bagnold pressure of order 1-10 (measured 2.0 +- 0.1 over strain 10).
+  // a Bagnold pressure of order 1-10 (measured 3.56 +- 0.05 over strain 100 at E = 1e9).
   CHECK(mu.mean > 0.4);
   CHECK(mu.mean < 0.8);
   CHECK(p.mean > 1.0);
@@ -85,6 +85,35 @@ TEST_CASE("Rigid shear cell: frictionless grains do not spin; impossible request
   }
   CHECK_THROWS_AS(parse_scene("[engine]\nkind = \"hard\"\n", "bad"), InputError);
   CHECK_THROWS_AS(parse_scene("[engine]\ntangential_restitution = 2.0\n", "bad"), InputError);
+  CHECK_THROWS_AS(parse_scene("[engine]\nsliding_impulse = \"mean\"\n", "bad"), InputError);
+  CHECK_THROWS_AS(parse_scene("[engine]\ntc_smooth_below = 2\n", "bad"), InputError);
+  CHECK_THROWS_AS(parse_scene("[engine]\ntc_friction = 1\n", "bad"), InputError);
+}
+
+TEST_CASE("Rigid versus soft, shear: the event-driven Bagnold pressure is the soft one's stiff limit",
+          "[rheometer][rigid][soft]") {
+  // Volume-imposed shear at global phi 0.50 (bulk ~0.515), mu_p = 0.5, e = 0.2, through both
+  // engines from the same scene. rho d^2 gdot^2 / E = 2.5e-9: the soft P/(rho d^2 gdot^2) has
+  // converged in stiffness there (3.72(14) at E = 1e8, 3.73(15) at 1e9, docs/rigid.md).
+  // The rigid rule is the soft model's limit only with frictional TC collisions and the
+  // soft Coulomb impulse mu_p kappa(e) J_n: smooth TC collisions give 2.0, Walton's mu_p J_n 3.3.
+  // Both runs are seeded and single-threaded (deterministic); the tolerance is the 5% target
+  // or 2.5 combined standard errors of these strain-15 runs, whichever is larger.
+  const std::string common =
+      "preset = \"quick\"\nthreads = 1\n[material]\nyoungs_modulus = 1e8\n[friction]\nlaw = \"coulomb\"\nmu = 0.5\n"
+      "[drive]\nmode = \"volume\"\nvolume_fraction = 0.50\nshear_rate = 10.0\n"
+      "[run]\nstrain = 15.0\nprogress_seconds = 0.0\n";
+  const RunOutcome rigid = run_shear_cell(parse_scene(common + "[engine]\nkind = \"rigid\"\n", "rigid"));
+  const RunOutcome soft = run_shear_cell(parse_scene(common + "[engine]\nkind = \"soft\"\n", "soft"));
+  REQUIRE(rigid.record.text_attributes.at("engine") == "rigid");
+  const SteadyValue &pr = rigid.result("pressure_rescaled"), &ps = soft.result("pressure_rescaled");
+  const SteadyValue &mr = rigid.result("mu"), &ms = soft.result("mu");
+  const double p_sigma = std::hypot(pr.error, ps.error), m_sigma = std::hypot(mr.error, ms.error);
+  WARN("P/(rho d^2 gdot^2): rigid " << pr.mean << " +- " << pr.error << ", soft " << ps.mean << " +- "
+       << ps.error << " (ratio " << pr.mean / ps.mean << "); mu: rigid " << mr.mean << " +- " << mr.error
+       << ", soft " << ms.mean << " +- " << ms.error);
+  CHECK(std::abs(pr.mean - ps.mean) < std::max(0.05 * ps.mean, 2.5 * p_sigma));
+  CHECK(std::abs(mr.mean - ms.mean) < std::max(0.05 * ms.mean, 2.5 * m_sigma));
 }
 
 TEST_CASE("engine auto: rigid where rho d^2 gamma_dot^2 / E is small, soft otherwise, and says why",
