@@ -1,5 +1,6 @@
 #include "rheometer/rigid_shear_run.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -186,6 +187,23 @@ double rigidity_number(const Scene& s) {
   return s.grains.density * s.grains.diameter * s.grains.diameter * rate * rate / s.material.youngs_modulus;
 }
 
+RigidCostModel rigid_cost_model(const Scene& s) {
+  // Measured on the quick cell (1441 and 1566 grains, mu_p = 0.5, e = 0.2, one core,
+  // docs/rigid.md): soft CPU per grain and strain A k^(-1/2), A = 1.1e-7 s at global phi 0.50
+  // and 1.55e-7 s at 0.55 (dt ∝ E^(-1/2)); rigid 1.6e-4 s at 0.50 and 1.85e-3 s at 0.55
+  // (250 and 2500 collisions per grain and strain, E-independent to within a factor 2).
+  // Both interpolated log-linearly in phi and extrapolated within [0.40, 0.60]; the
+  // statistical error per unit strain was the same for both engines to within 20%.
+  const double phi = std::clamp(s.drive.volume_fraction, 0.40, 0.60);
+  const double w = (phi - 0.50) / 0.05;
+  RigidCostModel m;
+  m.rigidity = rigidity_number(s);
+  m.soft_per_grain_strain = 1.1e-7 * std::pow(1.55e-7 / 1.1e-7, w) / std::sqrt(m.rigidity);
+  m.rigid_per_grain_strain = 1.6e-4 * std::pow(1.85e-3 / 1.6e-4, w);
+  m.crossover = std::pow(1.1e-7 * std::pow(1.55e-7 / 1.1e-7, w) / m.rigid_per_grain_strain, 2.0);
+  return m;
+}
+
 EngineChoice choose_engine(const Scene& s) {
   if (s.engine.kind != EngineKind::automatic) return {s.engine.kind, "engine.kind = " + std::string(s.engine.kind == EngineKind::rigid ? "\"rigid\"" : "\"soft\"")};
   std::ostringstream why;
@@ -193,18 +211,16 @@ EngineChoice choose_engine(const Scene& s) {
     why << "engine auto: soft, because the rigid engine imposes the volume only (drive.mode = \"pressure\")";
     return {EngineKind::soft, why.str()};
   }
-  const double k = rigidity_number(s);
-  // Cost per unit strain: soft ~ grains / (gamma_dot dt), dt ~ 0.1 t_R ∝ sqrt(rho/E) d, i.e.
-  // ∝ k^(-1/2); rigid ~ grains x collisions per grain per strain (~10-100 in dense flow),
-  // independent of E. With about 1e7 particle-steps/s against 5e5 collisions/s the
-  // crossover lies near k ~ 1e-7 (measured: docs/rigid.md).
-  const double steps_per_strain = 1.0 / (std::sqrt(k) * 0.1 * 0.5 * M_PI / 0.9);  // 1/(gamma_dot dt)
-  why << "engine auto: " << (k < s.engine.auto_rigid_below ? "rigid" : "soft") << ", because rho d^2 gamma_dot^2 / E = "
-      << k << (k < s.engine.auto_rigid_below ? " < " : " >= ") << s.engine.auto_rigid_below
-      << " (engine.auto_rigid_below); the soft engine would take ~" << steps_per_strain
-      << " steps per unit strain (~" << steps_per_strain / 1e7 << " s per grain and strain at 1e7 particle-steps/s), the rigid ~30 collisions per grain (~"
-      << 30.0 / 5e5 << " s per grain and strain at 5e5 collisions/s)";
-  return {k < s.engine.auto_rigid_below ? EngineKind::rigid : EngineKind::soft, why.str()};
+  const RigidCostModel m = rigid_cost_model(s);
+  const bool given = s.engine.auto_rigid_below > 0.0;
+  const double below = given ? s.engine.auto_rigid_below : m.crossover;
+  const bool rigid = m.rigidity < below;
+  why << "engine auto: " << (rigid ? "rigid" : "soft") << ", because rho d^2 gamma_dot^2 / E = " << m.rigidity
+      << (rigid ? " < " : " >= ") << below
+      << (given ? " (engine.auto_rigid_below)" : " (the measured crossover at this phi, docs/rigid.md)")
+      << "; expected CPU per grain and unit strain: soft ~" << m.soft_per_grain_strain << " s, rigid ~"
+      << m.rigid_per_grain_strain << " s";
+  return {rigid ? EngineKind::rigid : EngineKind::soft, why.str()};
 }
 
 RunOutcome run_rigid_shear_cell(const Scene& scene, const std::function<void(const RunProgress&)>& progress) {

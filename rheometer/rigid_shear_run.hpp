@@ -27,6 +27,15 @@ RunOutcome run_rigid_shear_cell(const Scene& scene,
 /// (in volume mode an inertial number is taken at drive.pressure, as the soft run does).
 double rigidity_number(const Scene& scene);
 
+/// What `auto` expects each engine to cost on a volume-imposed scene (measured cost model).
+struct RigidCostModel {
+  double rigidity = 0.0;               ///< [-] rho d^2 gamma_dot^2 / E
+  double soft_per_grain_strain = 0.0;  ///< [s] CPU per grain and unit strain, soft engine
+  double rigid_per_grain_strain = 0.0; ///< [s] the same, rigid engine
+  double crossover = 0.0;              ///< [-] rigidity below which the rigid engine is cheaper
+};
+RigidCostModel rigid_cost_model(const Scene& scene);
+
 /// The engine `auto` picks, and a sentence saying why.
 struct EngineChoice {
   EngineKind kind = EngineKind::soft;

@@ -769,7 +769,7 @@ void read_engine(const Reader& r, Scene& s) {
   e.tc_keeps_friction = r.boolean("tc_friction", e.tc_keeps_friction);
   e.tc_smooth_below = r.number("tc_smooth_below", e.tc_smooth_below, Range::cc(0, 1));
   e.soft_coulomb_budget = r.choice("sliding_impulse", "engine sliding impulse", {"soft", "walton"}, "soft") == "soft";
-  e.auto_rigid_below = r.number("auto_rigid_below", e.auto_rigid_below, Range::gt(0));
+  e.auto_rigid_below = r.number("auto_rigid_below", e.auto_rigid_below, Range::ge(0));
 }
 
 void read_output(const Reader& r, Scene& s) {
@@ -917,7 +917,7 @@ std::string scene_to_toml(const Scene& s) {
   o << "tc_smooth_below = " << num(s.engine.tc_smooth_below) << "  # of t_c\n";
   o << "sliding_impulse = " << (s.engine.soft_coulomb_budget ? "\"soft\"" : "\"walton\"")
     << "  # mu_p kappa(e) J_n as the soft bound, or mu_p J_n\n";
-  o << "auto_rigid_below = " << num(s.engine.auto_rigid_below) << "  # rho d^2 gamma_dot^2 / E\n";
+  o << "auto_rigid_below = " << num(s.engine.auto_rigid_below) << "  # rho d^2 gamma_dot^2 / E; 0: the measured crossover\n";
 
   o << "\n[run]\n";
   o << "strain = " << num(s.run.strain) << "\n";

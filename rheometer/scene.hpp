@@ -100,8 +100,9 @@ struct EngineSpec {
   /// Rigid engine: Coulomb sliding transfers mu_p kappa(e) J_n, the rigid limit of the soft
   /// bound mu_p |F_ne + F_nd| (`sliding_impulse = "soft"`), or mu_p J_n (`"walton"`).
   bool soft_coulomb_budget = true;
-  /// [-] `auto` takes the rigid engine when rho d^2 gamma_dot^2 / E is below this.
-  double auto_rigid_below = 1e-7;
+  /// [-] `auto` takes the rigid engine when rho d^2 gamma_dot^2 / E is below this; 0: below
+  /// the measured cost crossover at the scene's phi (rigid_cost_model()).
+  double auto_rigid_below = 0.0;
 };
 
 struct OutputSpec {

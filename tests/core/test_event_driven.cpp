@@ -197,3 +197,88 @@ TEST_CASE("Inelastic collapse stops with a diagnostic naming the grain, or is pr
     CHECK(engine.stats().elastic_collisions > 0);
   }
 }
+
+namespace {
+
+// Largest overlap (sum of radii minus distance, minimum image) over all pairs, in units of
+// the pair's contact distance; 0 if none overlaps.
+double worst_overlap(const core::Particles& p, const core::Box& box) {
+  double worst = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t j = i + 1; j < p.size(); ++j) {
+      const double sigma = p.radius[i] + p.radius[j];
+      worst = std::max(worst, (sigma - norm(box.minimum_image_any(p.position[i] - p.position[j]))) / sigma);
+    }
+  return worst;
+}
+
+}  // namespace
+
+TEST_CASE("Hard cases: grazing, exact contact, round-off overlaps, fast grains across periodic faces",
+          "[core][event_driven][hard]") {
+  const core::Box box({0, 0, 0}, {10.0, 10.0, 10.0}, {true, true, true});
+  const auto elastic = smooth(1.0);
+  SECTION("grazing: a miss by 1e-12 of the contact distance, and a hit by as little") {
+    for (double offset : {1.0 - 1e-12, 1.0 + 1e-12}) {
+      core::Particles p;
+      p.add({2.0, 5.0, 5.0}, 0.5, 1000.0, {1.0, 0.0, 0.0});
+      p.add({5.0, 5.0 + offset, 5.0}, 0.5, 1000.0, {});
+      core::EventDrivenEngine engine(p, box, elastic);
+      engine.advance_to(5.0);
+      engine.synchronize();
+      INFO("impact parameter / sigma = " << offset);
+      CHECK(engine.stats().collisions == (offset < 1.0 ? 1u : 0u));
+      // A grazing hit changes the velocities by ~sqrt(1 - b^2) ~ 1.4e-6: finite, energy kept.
+      CHECK(std::abs(p.velocity[0].x + p.velocity[1].x - 1.0) < 1e-15);
+      CHECK(p.kinetic_energy() == Approx(0.5 * p.mass[0]).epsilon(1e-14));
+      CHECK(worst_overlap(p, box) < 1e-12);
+    }
+  }
+  SECTION("exact contact and round-off overlaps: approaching pairs collide at once, receding ones do not") {
+    for (double gap : {0.0, -1e-13, -1e-10}) {  // [sigma] distance - sigma
+      for (double approach : {1.0, -1.0}) {
+        core::Particles p;
+        p.add({5.0, 5.0, 5.0}, 0.5, 1000.0, {0.5 * approach, 0.0, 0.0});
+        p.add({6.0 + gap, 5.0, 5.0}, 0.5, 1000.0, {-0.5 * approach, 0.0, 0.0});
+        core::EventDrivenEngine engine(p, box, elastic);
+        engine.advance_to(1.0);
+        engine.synchronize();
+        INFO("gap " << gap << ", approaching " << (approach > 0));
+        CHECK(engine.stats().collisions == (approach > 0 ? 1u : 0u));
+        CHECK(p.velocity[0].x < 0.0);  // moving apart afterwards in both cases
+        CHECK(p.velocity[1].x > 0.0);
+        CHECK(worst_overlap(p, box) <= 0.0);
+      }
+    }
+  }
+  SECTION("a grain 1e4 times faster than the rest crosses periodic faces and cells: the queue stays exact") {
+    core::Particles p = random_grains(box, 300, 11, 0);
+    p.velocity[0] = {7.3e3, -4.1e3, 2.9e3};
+    core::EventDrivenEngine engine(p, box, elastic);
+    const double energy = [&] {
+      double e = 0.0;
+      for (std::size_t k = 0; k < p.size(); ++k) e += 0.5 * p.mass[k] * norm2(p.velocity[k]);
+      return e;
+    }();
+    for (int step = 0; step < 20000; ++step) {
+      if (step % 2000 == 0) {
+        const auto brute = engine.brute_force_next_event();
+        const auto queued = engine.queued_next_event();
+        REQUIRE(queued.time == Approx(brute.time).epsilon(1e-9));
+      }
+      REQUIRE(engine.process_one());
+    }
+    engine.synchronize();
+    double e = 0.0;
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      e += 0.5 * p.mass[k] * norm2(p.velocity[k]);
+      for (int a = 0; a < 3; ++a) {
+        CHECK(p.position[k][a] >= 0.0);
+        CHECK(p.position[k][a] <= 10.0);
+      }
+    }
+    CHECK(engine.stats().cell_crossings > 1000);
+    CHECK(e == Approx(energy).epsilon(1e-10));
+    CHECK(worst_overlap(p, box) < 1e-12);
+  }
+}
