@@ -27,7 +27,67 @@ EventDrivenEngine::EventDrivenEngine(Particles& p, const Box& box, const Collisi
     }
     cell_width_[k] = len / cells_[k];
   }
+  le_ = options_.shear_velocity != 0.0;
+  if (le_) {
+    if (!box_.periodic(0) || !box_.periodic(2))
+      throw InputError("event-driven engine: Lees-Edwards images (shear_velocity = " +
+                       std::to_string(options_.shear_velocity) + ") need a box periodic along x and z");
+    for (std::uint8_t f : p_.frozen)
+      if (f) throw InputError("event-driven engine: frozen grains are not allowed with Lees-Edwards images");
+  }
   restart();
+}
+
+double EventDrivenEngine::offset_at(double t) const {
+  const double lx = box_.length(0);
+  double d = std::fmod(options_.shear_offset + options_.shear_velocity * (origin_ + t), lx);
+  if (d < 0.0) d += lx;
+  return d;
+}
+
+Vec3 EventDrivenEngine::nearest_image(Vec3 d, Vec3& vshift) const {
+  vshift = {};
+  if (le_) {
+    const double m = std::round(d.z / box_.length(2));
+    d.z -= m * box_.length(2);
+    d.x -= m * offset_at(now_);
+    d.x -= box_.length(0) * std::round(d.x / box_.length(0));  // the offset may add a box length
+    vshift.x = m * options_.shear_velocity;
+  }
+  return box_.minimum_image(d);
+}
+
+void EventDrivenEngine::sheared_row(int cx, int m, int& first, int& count) const {
+  // The image m of a grain at x is at x + m D(t); D runs from D(now) to D(next tick).
+  const double w = cell_width_[0], d0 = offset_at(now_);
+  const double d1 = d0 + options_.shear_velocity * (std::min(next_tick_, now_ + 1e300) - now_);
+  const double dmin = std::min(d0, d1), dmax = std::max(d0, d1);
+  const double lo = (cx - 1) * w - (m > 0 ? dmax : -dmin);  // relative to box_.lo().x
+  const double hi = (cx + 2) * w - (m > 0 ? dmin : -dmax);
+  first = static_cast<int>(std::floor(lo / w));
+  count = static_cast<int>(std::floor(hi / w)) - first + 1;
+}
+
+void EventDrivenEngine::schedule_tick() {
+  if (!le_) return;
+  const double w = cell_width_[0], u = options_.shear_velocity;
+  const double r = std::fmod(offset_at(now_), w);
+  double dt = u > 0.0 ? (w - r) / u : (r > 0.0 ? r : w) / -u;
+  if (!(dt > 1e-9 * w / std::abs(u))) dt += w / std::abs(u);  // at a tick, by round-off
+  next_tick_ = now_ + dt;
+  queue_.update(tick_slot_, next_tick_);
+}
+
+void EventDrivenEngine::shear_tick() {
+  schedule_tick();  // first: the rescans look ahead to the next tick
+  for (int layer : {0, cells_[2] - 1})
+    for (int cy = 0; cy < cells_[1]; ++cy)
+      for (int cx = 0; cx < cells_[0]; ++cx)
+        for (std::int32_t j = head_[cell_index({cx, cy, layer})]; j >= 0; j = next_[static_cast<std::size_t>(j)]) {
+          const auto u = static_cast<std::uint32_t>(j);
+          rescan(u);
+          schedule(u);
+        }
 }
 
 int EventDrivenEngine::cell_coordinate(double x, int axis) const {
@@ -71,14 +131,17 @@ void EventDrivenEngine::restart() {
     for (int k = 0; k < 3; ++k) cell_of_[i][k] = cell_coordinate(p_.position[i][k], k);
     insert(i);
   }
-  queue_.reset(n);
+  queue_.reset(n + 1);  // slot n: the Lees-Edwards tick
+  tick_slot_ = static_cast<std::uint32_t>(n);
+  next_tick_ = never;
+  schedule_tick();
   for (std::uint32_t i = 0; i < n; ++i) predict(i);
 }
 
 double EventDrivenEngine::pair_time(const Vec3& xi, const Vec3& vi, double ri, std::uint32_t j,
-                                     const Vec3& shift) const {
+                                     const Vec3& shift, const Vec3& vshift) const {
   const GrainState& g = state_[j];
-  const Vec3 dv = vi - g.v;
+  const Vec3 dv = vi - (g.v + vshift);
   const Vec3 dr = xi - (g.x + (now_ - g.t) * g.v + shift);
   const double b = dot(dr, dv);
   if (b >= 0.0) return never;
@@ -92,8 +155,9 @@ double EventDrivenEngine::pair_time(const Vec3& xi, const Vec3& vi, double ri, s
 
 double EventDrivenEngine::pair_time(std::uint32_t i, std::uint32_t j) const {
   const Vec3 xi = position_at(i, now_);
-  const Vec3 shift = xi - position_at(j, now_) - box_.minimum_image(xi - position_at(j, now_));
-  return pair_time(xi, state_[i].v, state_[i].r, j, shift);
+  Vec3 vshift;
+  const Vec3 shift = xi - position_at(j, now_) - nearest_image(xi - position_at(j, now_), vshift);
+  return pair_time(xi, state_[i].v, state_[i].r, j, shift, vshift);
 }
 
 void EventDrivenEngine::scan(std::uint32_t i, int entered, Candidate& best) const {
@@ -124,22 +188,39 @@ void EventDrivenEngine::scan(std::uint32_t i, int entered, Candidate& best) cons
       index[k][o + 1] = cc;
       shift[k][o + 1] = sh;
     }
+  auto scan_cell = [&](int cx, int cy, int cz, const Vec3& sh, const Vec3& vsh) {
+    for (std::int32_t j = head_[cell_index({cx, cy, cz})]; j >= 0; j = next_[static_cast<std::size_t>(j)]) {
+      const auto u = static_cast<std::uint32_t>(j);
+      if (u == i || (frozen_i && p_.frozen[u])) continue;
+      const double t = pair_time(xi, vi, ri, u, sh, vsh);
+      if (t < best.time) best = {t, u, count_[u]};
+    }
+  };
   for (int dz = from[2]; dz <= to[2]; ++dz) {
     const int cz = index[2][dz + 1];
     if (cz < 0) continue;
+    // A row across a Lees-Edwards face: its image m = +-1 is offset by m D along x and moves
+    // at m U; the x cells that can meet grain i before the next tick (the caller scans all 27).
+    const int m = le_ ? (c[2] + dz >= cells_[2] ? 1 : c[2] + dz < 0 ? -1 : 0) : 0;
     for (int dy = from[1]; dy <= to[1]; ++dy) {
       const int cy = index[1][dy + 1];
       if (cy < 0) continue;
+      if (m != 0) {
+        int first = 0, count = 0;
+        sheared_row(c[0], m, first, count);
+        const double d = offset_at(now_);
+        for (int k = first; k < first + count; ++k) {
+          const int wrap = static_cast<int>(std::floor(static_cast<double>(k) / cells_[0]));
+          const int cx = k - wrap * cells_[0];
+          scan_cell(cx, cy, cz, {wrap * box_.length(0) + m * d, shift[1][dy + 1], shift[2][dz + 1]},
+                    {m * options_.shear_velocity, 0.0, 0.0});
+        }
+        continue;
+      }
       for (int dx = from[0]; dx <= to[0]; ++dx) {
         const int cx = index[0][dx + 1];
         if (cx < 0) continue;
-        const Vec3 sh{shift[0][dx + 1], shift[1][dy + 1], shift[2][dz + 1]};
-        for (std::int32_t j = head_[cell_index({cx, cy, cz})]; j >= 0; j = next_[static_cast<std::size_t>(j)]) {
-          const auto u = static_cast<std::uint32_t>(j);
-          if (u == i || (frozen_i && p_.frozen[u])) continue;
-          const double t = pair_time(xi, vi, ri, u, sh);
-          if (t < best.time) best = {t, u, count_[u]};
-        }
+        scan_cell(cx, cy, cz, {shift[0][dx + 1], shift[1][dy + 1], shift[2][dz + 1]}, {});
       }
     }
   }
@@ -224,6 +305,7 @@ void EventDrivenEngine::cross_cell_face(std::uint32_t i) {
   int& c = cell_of_[i][axis];
   const double lo = box_.lo()[axis];
   double& x = state_[i].x[axis];
+  int wrapped = 0;  // +1: left through the top face, -1: through the bottom
   if (up) {
     ++c;
     x = lo + c * cell_width_[axis];
@@ -231,6 +313,7 @@ void EventDrivenEngine::cross_cell_face(std::uint32_t i) {
       c = 0;
       x = lo;
       ++p_.image[i][axis];
+      wrapped = 1;
     }
   } else {
     x = lo + c * cell_width_[axis];
@@ -239,9 +322,28 @@ void EventDrivenEngine::cross_cell_face(std::uint32_t i) {
       c = cells_[axis] - 1;
       x = box_.hi()[axis];
       --p_.image[i][axis];
+      wrapped = -1;
     }
   }
+  const bool sheared = le_ && axis == 2 && wrapped != 0;
+  if (sheared) {
+    // Lees-Edwards: the grain comes back as the image of the box below (or above), offset by
+    // -+D along x and moving -+U: a velocity change like a collision's.
+    GrainState& g = state_[i];
+    g.x.x -= wrapped * offset_at(now_);
+    g.v.x -= wrapped * options_.shear_velocity;
+    const double lx = box_.length(0);
+    const double k = std::floor((g.x.x - box_.lo().x) / lx);
+    g.x.x -= k * lx;
+    p_.image[i][0] += static_cast<int>(k);
+    cell_of_[i][0] = cell_coordinate(g.x.x, 0);
+    ++count_[i];
+  }
   insert(i);
+  if (sheared || (le_ && in_boundary_layer(i))) {
+    predict(i);
+    return;
+  }
   if (p_.frozen[i]) {
     offer_frozen_collisions(i, face);
   } else {
@@ -256,12 +358,13 @@ void EventDrivenEngine::collide(std::uint32_t i, std::uint32_t j) {
   bring_to_now(i);
   bring_to_now(j);
   GrainState &a = state_[i], &b = state_[j];
-  const Vec3 dr = box_.minimum_image(a.x - b.x);
+  Vec3 image_velocity;
+  const Vec3 dr = nearest_image(a.x - b.x, image_velocity);
   const double dist = norm(dr);
   const Vec3 n = (1.0 / dist) * dr;
   ImpactInput in;
   in.normal = n;
-  in.contact_velocity = a.v - b.v;
+  in.contact_velocity = a.v - (b.v + image_velocity);
   in.radius_i = a.r;
   in.radius_j = b.r;
   if (rotates_)
@@ -346,6 +449,10 @@ bool EventDrivenEngine::process_next(double limit) {
   if (!(t < never) || !(t <= limit)) return false;
   const std::uint32_t i = queue_.top();
   now_ = t;
+  if (i == tick_slot_) {
+    shear_tick();
+    return true;
+  }
   if (crossing_time_[i] <= candidate_[i].time) {
     cross_cell_face(i);
     return true;
@@ -385,6 +492,7 @@ void EventDrivenEngine::synchronize() {
     last_collision_[i] -= now_;
   }
   queue_.shift(now_);
+  if (next_tick_ < never) next_tick_ -= now_;
   origin_ += now_;
   now_ = 0.0;
 }
@@ -408,10 +516,24 @@ EventDrivenEngine::NextEvent EventDrivenEngine::brute_force_next_event() const {
       const double t = std::max(now_, state_[i].t + (boundary - state_[i].x[k]) / v);
       if (t < best.time) best = {t, i, -1};
     }
+    const Vec3 xi = position_at(i, now_);
     for (std::uint32_t j = i + 1; j < n; ++j) {
       if (p_.frozen[i] && p_.frozen[j]) continue;
-      const double t = pair_time(i, j);
-      if (t < best.time) best = {t, i, j};
+      // Every image of j in the 27 neighbouring boxes (Lees-Edwards offsets included).
+      for (int m = -1; m <= 1; ++m) {
+        if (m != 0 && !box_.periodic(2)) continue;
+        for (int b = -1; b <= 1; ++b) {
+          if (b != 0 && !box_.periodic(1)) continue;
+          for (int a = -1; a <= 1; ++a) {
+            if (a != 0 && !box_.periodic(0)) continue;
+            const double ox = a * box_.length(0) + (le_ ? m * offset_at(now_) : 0.0);
+            const Vec3 shift{ox, b * box_.length(1), m * box_.length(2)};
+            const Vec3 vshift{le_ ? m * options_.shear_velocity : 0.0, 0.0, 0.0};
+            const double t = pair_time(xi, state_[i].v, state_[i].r, j, shift, vshift);
+            if (t < best.time) best = {t, i, j};
+          }
+        }
+      }
     }
   }
   return best;
@@ -422,6 +544,11 @@ EventDrivenEngine::NextEvent EventDrivenEngine::queued_next_event() {
     if (queue_.empty() || !(queue_.top_key() < never)) return {};
     const std::uint32_t i = queue_.top();
     const double t = queue_.top_key();
+    if (i == tick_slot_) {  // not a physical event: process it and look again
+      now_ = t;
+      shear_tick();
+      continue;
+    }
     if (crossing_time_[i] <= candidate_[i].time) return {t, i, -1};
     const Candidate c = candidate_[i];
     if (fresh(c)) return {t, std::min<std::int64_t>(i, c.partner), std::max<std::int64_t>(i, c.partner)};

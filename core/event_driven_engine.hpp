@@ -31,6 +31,11 @@ struct EventDrivenOptions {
   double collapse_fraction = 0.25;
   /// Record every collision (grains, branch, impulse) for stress measurements.
   bool record_collisions = false;
+  /// [m/s] Lees-Edwards images (x and z periodic): the image of the box above (+z) moves at
+  /// +shear_velocity along x, so the box is sheared at gamma_dot = shear_velocity / L_z;
+  /// 0: plain periodic images. No frozen grains with it.
+  double shear_velocity = 0.0;
+  double shear_offset = 0.0;  ///< [m] x offset of the +z image at time 0
 };
 
 /// One recorded collision (force on i from j is impulse / time window).
@@ -82,6 +87,8 @@ class EventDrivenEngine {
   const Vec3& stored_velocity(std::uint32_t i) const { return state_[i].v; }
   double stored_time(std::uint32_t i) const { return state_[i].t; }
 
+  /// [m] x offset of the +z Lees-Edwards image now, in [0, L_x) (0 without Lees-Edwards).
+  double shear_offset() const { return le_ ? offset_at(now_) : 0.0; }
   double time() const { return now_; }                     ///< [s] since the last re-basing
   double elapsed() const { return origin_ + now_; }        ///< [s] since construction
   const EventDrivenStats& stats() const { return stats_; }
@@ -122,8 +129,21 @@ class EventDrivenEngine {
     state_[i].t = now_;
   }
   /// Absolute collision time [s] of a grain at xi (now) moving at vi with grain j, whose
-  /// image is shifted by `shift` [m]; never if none.
-  double pair_time(const Vec3& xi, const Vec3& vi, double ri, std::uint32_t j, const Vec3& shift) const;
+  /// image is shifted by `shift` [m] and moves `vshift` [m/s] faster (Lees-Edwards); never if none.
+  double pair_time(const Vec3& xi, const Vec3& vi, double ri, std::uint32_t j, const Vec3& shift,
+                   const Vec3& vshift = {}) const;
+  /// x_i - x_j to the nearest image of j now, and that image's extra velocity.
+  Vec3 nearest_image(Vec3 d, Vec3& vshift) const;
+  /// [m] Lees-Edwards offset at engine time t, in [0, L_x).
+  double offset_at(double t) const;
+  /// Cells of a row across a Lees-Edwards face (image m = +-1) that can hold partners of a
+  /// grain in x-cell cx until the next tick: first cell (unwrapped) and count.
+  void sheared_row(int cx, int m, int& first, int& count) const;
+  bool in_boundary_layer(std::uint32_t i) const { return cell_of_[i][2] == 0 || cell_of_[i][2] == cells_[2] - 1; }
+  /// Every time the offset passes a multiple of the x cell width the grains of the two
+  /// boundary layers see new cells across the face: rescan them.
+  void shear_tick();
+  void schedule_tick();
   double pair_time(std::uint32_t i, std::uint32_t j) const;  // minimum image
   int cell_coordinate(double x, int axis) const;
   std::uint32_t cell_index(const std::array<int, 3>& c) const {
@@ -172,6 +192,9 @@ class EventDrivenEngine {
   std::uint64_t window_start_ = 0;
   double window_time_ = 0.0;                       // [s] elapsed() at the window's start
   std::vector<std::uint32_t> window_count_;        // count_ at the window's start
+  bool le_ = false;                                // Lees-Edwards images
+  double next_tick_ = never;                       // [s] next shear_tick()
+  std::uint32_t tick_slot_ = 0;                    // its slot in the queue (= N)
 };
 
 }  // namespace granrheo::core

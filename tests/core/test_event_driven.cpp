@@ -282,3 +282,102 @@ TEST_CASE("Hard cases: grazing, exact contact, round-off overlaps, fast grains a
     CHECK(worst_overlap(p, box) < 1e-12);
   }
 }
+
+TEST_CASE("Lees-Edwards images: the queue against brute force, peculiar momentum kept",
+          "[core][event_driven][lees_edwards]") {
+  // Random polydisperse grains, the +z image sliding at U = 3 (grain speeds ~0.3) from an
+  // offset of 1.3: every event the queue gives is the earliest over all 27 image boxes, and
+  // sum m (v_x - gamma_dot z) stays constant (the total z momentum being zero).
+  const core::Box box({0, 0, 0}, {8.0, 7.0, 6.0}, {true, true, true});
+  core::Particles p = random_grains(box, 150, 5, 0);
+  Vec3 mean{};
+  double mass = 0.0;
+  for (std::size_t k = 0; k < p.size(); ++k) mean += p.mass[k] * p.velocity[k], mass += p.mass[k];
+  for (auto& v : p.velocity) v -= (1.0 / mass) * mean;
+  const double u = 3.0, rate = u / 6.0;
+  const auto rule = smooth(0.9);
+  core::EventDrivenEngine engine(p, box, rule, {.shear_velocity = u, .shear_offset = 1.3});
+  auto peculiar_momentum = [&] {
+    engine.synchronize();
+    double px = 0.0;
+    for (std::size_t k = 0; k < p.size(); ++k) px += p.mass[k] * (p.velocity[k].x - rate * p.position[k].z);
+    return px;
+  };
+  const double px0 = peculiar_momentum();
+  for (int round = 0; round < 60; ++round) {
+    const auto brute = engine.brute_force_next_event();
+    const auto queued = engine.queued_next_event();
+    INFO("round " << round << ": brute " << brute.time << " (" << brute.i << ", " << brute.j << "), queue "
+                  << queued.time << " (" << queued.i << ", " << queued.j << ")");
+    REQUIRE(queued.time == Approx(brute.time).epsilon(1e-9));
+    if (brute.j >= 0) CHECK(queued.j == brute.j);
+    for (int step = 0; step < 50; ++step) REQUIRE(engine.process_one());
+  }
+  const double px1 = peculiar_momentum();
+  CHECK(std::abs(px1 - px0) < 1e-10 * mass * u);
+  CHECK(engine.stats().collisions > 1000);
+  // No overlaps, measured with the Lees-Edwards images.
+  const double offset = engine.shear_offset();
+  double worst = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t j = i + 1; j < p.size(); ++j)
+      for (int m = -1; m <= 1; ++m) {
+        Vec3 d = p.position[i] - p.position[j] - Vec3{m * offset, 0.0, m * box.length(2)};
+        d.x -= box.length(0) * std::round(d.x / box.length(0));
+        d.y -= box.length(1) * std::round(d.y / box.length(1));
+        worst = std::max(worst, p.radius[i] + p.radius[j] - norm(d));
+      }
+  CHECK(worst < 1e-12);
+}
+
+TEST_CASE("Lees-Edwards shear of inelastic hard spheres: linear profile, heating = dissipation",
+          "[core][event_driven][lees_edwards]") {
+  // Uniform shear flow without walls (e = 0.9, smooth, phi = 0.2, 864 grains): the mean
+  // velocity follows gamma_dot z, and in the steady state the viscous heating -Pi_xz gamma_dot V
+  // equals the collisional dissipation sum J_n^2 (1 - e) / (2 m* (1 + e)).
+  core::HardSphereGas gas = core::make_hard_sphere_gas(6, 0.2);
+  core::Particles& p = gas.particles;
+  const core::Box& box = gas.box;
+  const double lz = box.length(2), rate = 0.5, e = 0.9;
+  for (auto& v : p.velocity) v *= 0.2;
+  const auto rule = smooth(e);
+  core::EventDrivenEngine engine(p, box, rule, {.record_collisions = true, .shear_velocity = rate * lz});
+  engine.advance_to(60.0 / rate);  // 60 strain of transient
+  engine.synchronize();
+  engine.take_collisions();
+  const int bins = 6, samples = 400;
+  std::vector<double> vx(bins, 0.0), count(bins, 0.0);
+  double kinetic_xz = 0.0, dissipated = 0.0, collisional_xz = 0.0;
+  const double window = 0.25 / rate;  // strain 0.25 between samples
+  for (int s = 0; s < samples; ++s) {
+    engine.advance_to(window);
+    engine.synchronize();
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      const double z = p.position[k].z - box.lo().z;
+      const int b = std::min(bins - 1, static_cast<int>(z / lz * bins));
+      vx[b] += p.velocity[k].x;
+      count[b] += 1.0;
+      kinetic_xz += p.mass[k] * (p.velocity[k].x - rate * (z - 0.5 * lz)) * p.velocity[k].z;
+    }
+    for (const core::CollisionRecord& c : engine.take_collisions()) {
+      collisional_xz += c.branch.z * c.impulse.x;  // (x_i - x_j)_z J_x: r (x) J, xz component
+      const double m_eff = 0.5 * p.mass[c.i];
+      const double jn = norm(c.impulse);
+      dissipated += jn * jn * (1.0 - e) / (2.0 * m_eff * (1.0 + e));
+    }
+  }
+  const double time = samples * window, volume = lz * box.length(0) * box.length(1);
+  // Profile: least-squares slope of the bin means against the bin centres.
+  double sz = 0, sv = 0, szz = 0, szv = 0, nb = 0;
+  for (int b = 0; b < bins; ++b) {
+    const double z = (b + 0.5) * lz / bins, v = vx[b] / count[b];
+    sz += z, sv += v, szz += z * z, szv += z * v, nb += 1;
+  }
+  const double slope = (nb * szv - sz * sv) / (nb * szz - sz * sz);
+  const double pi_xz = (kinetic_xz / samples + collisional_xz / time) / volume;
+  const double heating = -pi_xz * rate * volume, loss = dissipated / time;
+  INFO("slope " << slope << " (gamma_dot " << rate << "), heating " << heating << ", dissipation " << loss
+                << ", kinetic share " << (kinetic_xz / samples / volume) / pi_xz);
+  CHECK(slope == Approx(rate).epsilon(0.03));
+  CHECK(heating == Approx(loss).epsilon(0.03));
+}
