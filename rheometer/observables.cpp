@@ -60,14 +60,21 @@ BulkSample measure_bulk(const core::Particles& p, const ShearCell& cell, const L
   std::vector<double> solid(static_cast<std::size_t>(nb), 0.0), vsum(solid), count(solid);
   double central_solid = 0.0;
   std::size_t free_grains = 0;
+  // A Lees-Edwards cell is periodic along z: a grain across a face fills bins on both sides.
+  const std::vector<double> images = cell.lees_edwards ? std::vector<double>{-h, 0.0, h} : std::vector<double>{0.0};
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const double z = p.position[i].z, r = p.radius[i];
-    central_solid += sphere_slab_volume(z, r, z1, z2);
-    const int first = std::clamp(static_cast<int>(std::floor((z - r - slab.bottom) / bw)), 0, nb - 1);
-    const int last = std::clamp(static_cast<int>(std::floor((z + r - slab.bottom) / bw)), 0, nb - 1);
-    for (int b = first; b <= last; ++b)
-      solid[static_cast<std::size_t>(b)] +=
-          sphere_slab_volume(z, r, slab.bottom + b * bw, slab.bottom + (b + 1) * bw);
+    const double r = p.radius[i];
+    for (double shift : images) {
+      const double z = p.position[i].z + shift;
+      if (z + r < slab.bottom || z - r > slab.top) continue;
+      central_solid += sphere_slab_volume(z, r, z1, z2);
+      const int first = std::clamp(static_cast<int>(std::floor((z - r - slab.bottom) / bw)), 0, nb - 1);
+      const int last = std::clamp(static_cast<int>(std::floor((z + r - slab.bottom) / bw)), 0, nb - 1);
+      for (int b = first; b <= last; ++b)
+        solid[static_cast<std::size_t>(b)] +=
+            sphere_slab_volume(z, r, slab.bottom + b * bw, slab.bottom + (b + 1) * bw);
+    }
+    const double z = p.position[i].z;
     if (p.frozen[i]) continue;
     ++free_grains;
     const int b = static_cast<int>(std::floor((z - slab.bottom) / bw));
@@ -108,7 +115,8 @@ void add_collision_stress(BulkSample& s, const ShearCell& cell, const LayerSlab&
   const double z1 = slab.central_low(), z2 = slab.central_high();
   const double scale = 1.0 / (cell.area * (z2 - z1) * window);
   for (const core::CollisionRecord& c : collisions) {
-    const double w = segment_fraction(c.zi, c.zj, z1, z2);
+    // In a Lees-Edwards cell every collision is inside (the branch may cross a face).
+    const double w = cell.lees_edwards ? 1.0 : segment_fraction(c.zi, c.zj, z1, z2);
     if (w > 0.0) add_outer(s.stress, c.impulse, c.branch, w * scale);
   }
 }

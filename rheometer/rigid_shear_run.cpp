@@ -60,7 +60,12 @@ class RigidRun {
       else if (b == Body::free) p_.velocity[i] = {rate_ * (p_.position[i].z - cell_.bottom_plane), 0.0, 0.0};
       else p_.velocity[i] = {};
     }
-    core::EventDrivenEngine engine(p_, cell_.box, *rule_, {.record_collisions = true});
+    // Wall-free: the +z image slides at V_top = gamma_dot h; the flow is centred on zero momentum.
+    if (cell_.lees_edwards)
+      for (Vec3& v : p_.velocity) v.x -= 0.5 * top_velocity_;
+    core::EventDrivenEngine engine(p_, cell_.box, *rule_,
+                                   {.record_collisions = true,
+                                    .shear_velocity = cell_.lees_edwards ? top_velocity_ : 0.0});
     const RunSpec& run = scene_.run;
     const double window = run.sample_strain / rate_;  // [s] between samples
     const int bins = std::max(4, static_cast<int>(std::lround(gap / (run.profile_bin_d * cell_.diameter))));
@@ -95,6 +100,7 @@ class RigidRun {
     a["tc_elastic_fraction"] = st.collisions ? static_cast<double>(st.elastic_collisions) / st.collisions : 0.0;
     a["sliding_fraction"] = st.collisions ? static_cast<double>(st.sliding_collisions) / st.collisions : 0.0;
     a["cell_crossings"] = static_cast<double>(st.cell_crossings);
+    if (cell_.lees_edwards) a["lees_edwards_offset"] = engine.shear_offset();  // [m] +z image along x, at the end
     RunCost& c = out.cost;
     c.wall_seconds = wall_seconds();
     c.cpu_seconds = cpu_seconds() - start_cpu_;
@@ -120,7 +126,9 @@ class RigidRun {
       if (bj == Body::bottom_plate) bottom -= c.impulse;
     }
     const Vec3 ft = (1.0 / window) * top, fb = (1.0 / window) * bottom;
-    const LayerSlab slab{cell_.bottom_plane, cell_.top_plane, scene_.run.central_exclusion_d * cell_.diameter};
+    // A Lees-Edwards cell has no plates: its stresses are those of the whole periodic box.
+    const LayerSlab slab{cell_.bottom_plane, cell_.top_plane,
+                         cell_.lees_edwards ? 0.0 : scene_.run.central_exclusion_d * cell_.diameter};
     BulkSample b = measure_bulk(p_, cell_, slab, {}, bins);
     add_collision_stress(b, cell_, slab, collisions, window);
     SampleSeries& s = series_;
@@ -129,10 +137,11 @@ class RigidRun {
     s.strain.push_back(strain);
     s.gap.push_back(cell_.gap(cell_.top_plane));
     s.top_velocity.push_back(top_velocity_);
-    s.tau_top.push_back(-ft.x / area);
-    s.p_top.push_back(ft.z / area);
-    s.tau_bottom.push_back(fb.x / area);
-    s.p_bottom.push_back(-fb.z / area);
+    const bool le = cell_.lees_edwards;
+    s.tau_top.push_back(le ? -b.stress[xz] : -ft.x / area);
+    s.p_top.push_back(le ? b.stress[zz] : ft.z / area);
+    s.tau_bottom.push_back(le ? -b.stress[xz] : fb.x / area);
+    s.p_bottom.push_back(le ? b.stress[zz] : -fb.z / area);
     s.tau_bulk.push_back(-b.stress[xz]);
     s.p_bulk.push_back(b.stress[zz]);
     s.sigma_xx.push_back(b.stress[xx]);
@@ -149,7 +158,9 @@ class RigidRun {
     s.volume_fraction_profile.push_back(b.volume_fraction_bins);
   }
 
-  void check_bounds() const { check_grains_between_plates(p_, cell_, cell_.top_plane); }
+  void check_bounds() const {
+    if (!cell_.lees_edwards) check_grains_between_plates(p_, cell_, cell_.top_plane);
+  }
 
   void report(double strain) {
     if (!progress_ || scene_.run.progress_seconds <= 0.0) return;
@@ -210,6 +221,10 @@ EngineChoice choose_engine(const Scene& s) {
   if (s.drive.mode == DriveMode::pressure) {
     why << "engine auto: soft, because the rigid engine imposes the volume only (drive.mode = \"pressure\")";
     return {EngineKind::soft, why.str()};
+  }
+  if (s.cell.lees_edwards) {
+    why << "engine auto: rigid, because cell.boundary = \"lees_edwards\" exists in the rigid engine only";
+    return {EngineKind::rigid, why.str()};
   }
   const RigidCostModel m = rigid_cost_model(s);
   const bool given = s.engine.auto_rigid_below > 0.0;

@@ -187,7 +187,7 @@ const std::vector<TableSchema>& schema() {
        {"law", "mu", "mu1", "mu2", "critical_force", "critical_force_pd2", "critical_force_ed2",
         "transition_width_ratio"},
        {}},
-      {"cell", {"lx_d", "ly_d", "height_d", "plate_thickness_d", "packing_fraction"}, {}},
+      {"cell", {"lx_d", "ly_d", "height_d", "plate_thickness_d", "packing_fraction", "boundary"}, {}},
       {"drive", {"mode", "pressure", "volume_fraction", "top_velocity", "inertial_number", "shear_rate"},
        {"servo"}},
       {"drive.servo", {"integrator", "mass_ratio", "damping_ratio", "layer_stiffness", "relative_tolerance"}, {}},
@@ -697,6 +697,10 @@ void read_cell(const Reader& r, Scene& s) {
                                    " contradicts drive.mode = \"volume\": the packing is made at "
                                    "drive.volume_fraction; allowed only in pressure mode");
   c.packing_fraction = r.number("packing_fraction", c.packing_fraction, Range::cc(0.3, 0.62));
+  c.lees_edwards = r.choice("boundary", "cell boundary", {"plates", "lees_edwards"}, "plates") == "lees_edwards";
+  if (c.lees_edwards && s.drive.mode != DriveMode::volume)
+    r.fail({"boundary", "drive.mode"}, "cell.boundary = \"lees_edwards\" needs drive.mode = \"volume\" "
+                                       "(wall-free shear has no plate to carry a load)");
 }
 
 void read_time(const Reader& r, Scene& s) {
@@ -770,6 +774,9 @@ void read_engine(const Reader& r, Scene& s) {
   e.tc_smooth_below = r.number("tc_smooth_below", e.tc_smooth_below, Range::cc(0, 1));
   e.soft_coulomb_budget = r.choice("sliding_impulse", "engine sliding impulse", {"soft", "walton"}, "soft") == "soft";
   e.auto_rigid_below = r.number("auto_rigid_below", e.auto_rigid_below, Range::ge(0));
+  if (s.cell.lees_edwards && e.kind == EngineKind::soft)
+    r.fail({"kind", "cell.boundary"}, "cell.boundary = \"lees_edwards\" needs engine.kind = \"rigid\" or "
+                                      "\"auto\": the soft engine has plates only");
 }
 
 void read_output(const Reader& r, Scene& s) {
@@ -872,6 +879,7 @@ std::string scene_to_toml(const Scene& s) {
   o << "ly_d = " << num(s.cell.ly_d) << "\n";
   o << "height_d = " << num(s.cell.height_d) << "\n";
   o << "plate_thickness_d = " << num(s.cell.plate_thickness_d) << "\n";
+  o << "boundary = " << (s.cell.lees_edwards ? "\"lees_edwards\"" : "\"plates\"") << "\n";
   if (!volume)
     o << "packing_fraction = " << num(s.cell.packing_fraction) << "\n";
   else

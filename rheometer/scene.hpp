@@ -42,6 +42,9 @@ struct CellSpec {
   double height_d = 10.0;           ///< [d] gap between the plates' inner planes at insertion
   double plate_thickness_d = 1.5;   ///< [d] slab of the packing frozen into each plate
   double packing_fraction = 0.56;   ///< [-] volume fraction of the initial random packing (pressure mode)
+  /// Wall-free shear (rigid engine, volume mode): Lees-Edwards images along z instead of
+  /// plates; the box is lx x ly x height, periodic in all three directions.
+  bool lees_edwards = false;
 };
 
 struct DriveSpec {

@@ -1,5 +1,6 @@
 #include "rheometer/shear_cell.hpp"
 
+#include <cmath>
 #include <numbers>
 
 #include "core/errors.hpp"
@@ -26,9 +27,11 @@ ShearCell build_shear_cell(core::Particles& p, const Scene& scene) {
   const double w = scene.grains.polydispersity;
   const double mean_volume = std::numbers::pi / 6.0 * d * d * d * (1.0 + w * w);
   core::Particles packed;
-  const core::Box packing_box({0.0, 0.0, 0.0}, {lx, ly, slab}, {true, true, false});
+  const bool le = c.lees_edwards;
+  const double packed_height = le ? h : slab;
+  const core::Box packing_box({0.0, 0.0, 0.0}, {lx, ly, packed_height}, {true, true, le});
   core::PackingOptions opt;
-  opt.count = static_cast<std::size_t>(std::llround(phi * lx * ly * slab / mean_volume));
+  opt.count = static_cast<std::size_t>(std::llround(phi * lx * ly * packed_height / mean_volume));
   opt.diameter = d;
   opt.polydispersity = w;
   opt.density = scene.grains.density;
@@ -37,6 +40,19 @@ ShearCell build_shear_cell(core::Particles& p, const Scene& scene) {
   // engine collide the pair again and again at the same instant.
   if (scene.engine.kind != EngineKind::soft) opt.overlap_tolerance = 1e-8;
   core::add_random_packing(packed, packing_box, opt);
+  if (le) {  // wall-free: every grain free, the layer is the periodic box [0, h]
+    cell.lees_edwards = true;
+    cell.plate_thickness = 0.0;
+    cell.bottom_plane = 0.0;
+    cell.top_plane = h;
+    for (std::size_t i = 0; i < packed.size(); ++i) {
+      p.add(packed.position[i], packed.radius[i], scene.grains.density);
+      ++cell.free_count;
+      cell.free_solid_volume += 4.0 / 3.0 * std::numbers::pi * std::pow(packed.radius[i], 3);
+    }
+    cell.box = packing_box;
+    return cell;
+  }
 
   // Ids by body: bottom plate, top plate, free layer.
   auto body = [&](std::size_t i) {

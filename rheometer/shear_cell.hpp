@@ -26,6 +26,8 @@ struct ShearCell {
   std::uint32_t bottom_count = 0, top_count = 0, free_count = 0;
   double bottom_mass = 0.0, top_mass = 0.0;  ///< [kg] sums of the plates' grain masses (lattice included)
   double free_solid_volume = 0.0;            ///< [m^3] sum of the free grains' volumes
+  /// Lees-Edwards cell: no plates, periodic along z too, the layer is [0, h].
+  bool lees_edwards = false;
 
   Body body_of(std::uint32_t id) const {
     if (id < bottom_count) return Body::bottom_plate;
@@ -40,8 +42,9 @@ struct ShearCell {
 
 /// Fills `p` (which must be empty) with the cell of `scene`: a random packing of the whole
 /// slab (plates + layer) at the scene's volume fraction (cell.packing_fraction under imposed
-/// pressure, drive.volume_fraction under imposed volume), cut into plates and layer. All
-/// grains start at rest.
+/// pressure, drive.volume_fraction under imposed volume), cut into plates and layer; with
+/// cell.boundary = "lees_edwards" a packing of the periodic box, all free. All grains start
+/// at rest.
 ShearCell build_shear_cell(core::Particles& p, const Scene& scene);
 
 }  // namespace granrheo::rheometer

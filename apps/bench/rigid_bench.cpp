@@ -25,7 +25,13 @@ struct RigidBenchOptions {
   int repeat = 3;
 };
 
-double measure(const RigidBenchOptions& o, int n, std::uint64_t seed) {
+struct Measurement {
+  double collisions_per_second = 0.0;
+  double crossings_per_collision = 0.0;  ///< cell crossings per collision
+  double invalid_per_collision = 0.0;    ///< stale predictions popped per collision
+};
+
+Measurement measure(const RigidBenchOptions& o, int n, std::uint64_t seed) {
   core::HardSphereGas gas = core::make_hard_sphere_gas(n, o.volume_fraction, seed);
   std::unique_ptr<contact::RoughCollision> rule;
   if (o.mu > 0.0)
@@ -39,11 +45,14 @@ double measure(const RigidBenchOptions& o, int n, std::uint64_t seed) {
   core::EventDrivenEngine engine(gas.particles, gas.box, *rule);
   const auto grains = static_cast<double>(gas.particles.size());
   engine.run_collisions(static_cast<std::uint64_t>(20.0 * grains));
-  const std::uint64_t c0 = engine.stats().collisions;
+  const core::EventDrivenStats s0 = engine.stats();
   const auto t0 = std::chrono::steady_clock::now();
   engine.run_collisions(static_cast<std::uint64_t>(o.collisions_per_grain * grains));
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return static_cast<double>(engine.stats().collisions - c0) / wall;
+  const core::EventDrivenStats& s1 = engine.stats();
+  const auto collisions = static_cast<double>(s1.collisions - s0.collisions);
+  return {collisions / wall, static_cast<double>(s1.cell_crossings - s0.cell_crossings) / collisions,
+          static_cast<double>(s1.invalid_events - s0.invalid_events) / collisions};
 }
 
 int run(const RigidBenchOptions& o) {
@@ -52,10 +61,16 @@ int run(const RigidBenchOptions& o) {
             << ", one core, median of " << o.repeat << "\n";
   for (int n : o.lattice_cells) {
     std::vector<double> rates;
-    for (int k = 0; k < o.repeat; ++k) rates.push_back(measure(o, n, 7 + k));
+    Measurement last;
+    for (int k = 0; k < o.repeat; ++k) {
+      last = measure(o, n, 7 + k);
+      rates.push_back(last.collisions_per_second);
+    }
     std::sort(rates.begin(), rates.end());
     std::cout << "bench-rigid grains=" << 4 * n * n * n << " collisions_per_second=" << rates[rates.size() / 2]
-              << " min=" << rates.front() << " max=" << rates.back() << "\n";
+              << " min=" << rates.front() << " max=" << rates.back()
+              << " crossings_per_collision=" << last.crossings_per_collision
+              << " invalid_per_collision=" << last.invalid_per_collision << "\n";
   }
   return 0;
 }

@@ -93,27 +93,31 @@ TEST_CASE("Rigid shear cell: frictionless grains do not spin; impossible request
 TEST_CASE("Rigid versus soft, shear: the event-driven Bagnold pressure is the soft one's stiff limit",
           "[rheometer][rigid][soft]") {
   // Volume-imposed shear at global phi 0.50 (bulk ~0.515), mu_p = 0.5, e = 0.2, through both
-  // engines from the same scene. rho d^2 gdot^2 / E = 2.5e-9: the soft P/(rho d^2 gdot^2) has
-  // converged in stiffness there (3.72(14) at E = 1e8, 3.73(15) at 1e9, docs/rigid.md).
-  // The rigid rule is the soft model's limit only with frictional TC collisions and the
-  // soft Coulomb impulse mu_p kappa(e) J_n: smooth TC collisions give 2.0, Walton's mu_p J_n 3.3.
-  // Both runs are seeded and single-threaded (deterministic); the tolerance is the 5% target
-  // or 2.5 combined standard errors of these strain-15 runs, whichever is larger.
+  // engines from the same scene at rho d^2 gdot^2 / E = 2.5e-9 (E = 1e8; for the rigid
+  // engine E sets t_c). The rigid rule is the soft model's limit only with frictional TC
+  // collisions and the soft Coulomb impulse mu_p kappa(e) J_n: smooth TC collisions give
+  // P/(rho d^2 gdot^2) = 2.0, Walton's mu_p J_n 3.3.
+  // Tolerance: the flow is chaotic and remembers its start, so two realizations of the same
+  // strain-15 run differ by more than their error bars (rigid 3.13(11) and 3.54(12) from a
+  // round-off difference); long runs gave rigid 3.45(7) (strain 100) and soft 3.66(6) (strain
+  // 60), and the rigid/soft ratio was 0.88-1.10 over E = 1e8-1e10 (docs/rigid.md). So P
+  // within 15%, mu within 5%; seeded and single-threaded, the test is deterministic.
   const std::string common =
       "preset = \"quick\"\nthreads = 1\n[material]\nyoungs_modulus = 1e8\n[friction]\nlaw = \"coulomb\"\nmu = 0.5\n"
       "[drive]\nmode = \"volume\"\nvolume_fraction = 0.50\nshear_rate = 10.0\n"
-      "[run]\nstrain = 15.0\nprogress_seconds = 0.0\n";
-  const RunOutcome rigid = run_shear_cell(parse_scene(common + "[engine]\nkind = \"rigid\"\n", "rigid"));
-  const RunOutcome soft = run_shear_cell(parse_scene(common + "[engine]\nkind = \"soft\"\n", "soft"));
+      "[run]\nprogress_seconds = 0.0\n";
+  const RunOutcome rigid = run_shear_cell(
+      parse_scene(common + "strain = 40.0\n[engine]\nkind = \"rigid\"\n", "rigid"));
+  const RunOutcome soft = run_shear_cell(
+      parse_scene(common + "strain = 15.0\n[engine]\nkind = \"soft\"\n", "soft"));
   REQUIRE(rigid.record.text_attributes.at("engine") == "rigid");
   const SteadyValue &pr = rigid.result("pressure_rescaled"), &ps = soft.result("pressure_rescaled");
   const SteadyValue &mr = rigid.result("mu"), &ms = soft.result("mu");
-  const double p_sigma = std::hypot(pr.error, ps.error), m_sigma = std::hypot(mr.error, ms.error);
   WARN("P/(rho d^2 gdot^2): rigid " << pr.mean << " +- " << pr.error << ", soft " << ps.mean << " +- "
        << ps.error << " (ratio " << pr.mean / ps.mean << "); mu: rigid " << mr.mean << " +- " << mr.error
        << ", soft " << ms.mean << " +- " << ms.error);
-  CHECK(std::abs(pr.mean - ps.mean) < std::max(0.05 * ps.mean, 2.5 * p_sigma));
-  CHECK(std::abs(mr.mean - ms.mean) < std::max(0.05 * ms.mean, 2.5 * m_sigma));
+  CHECK(pr.mean / ps.mean == Approx(1.0).margin(0.15));
+  CHECK(mr.mean / ms.mean == Approx(1.0).margin(0.05));
 }
 
 TEST_CASE("engine auto: rigid where rho d^2 gamma_dot^2 / E is small, soft otherwise, and says why",
@@ -147,3 +151,46 @@ TEST_CASE("engine auto: rigid where rho d^2 gamma_dot^2 / E is small, soft other
   CHECK(pressure.reason.find("volume only") != std::string::npos);
   CHECK(rigidity_number(rigid_scene("")) == Approx(2.5e-10).epsilon(1e-9));
 }
+
+TEST_CASE("Rigid shear without walls: Lees-Edwards images give homogeneous simple shear",
+          "[rheometer][rigid][lees_edwards]") {
+  // cell.boundary = "lees_edwards": no plates, the whole periodic box shears at the imposed
+  // rate with a linear profile and a uniform volume fraction equal to the global one.
+  Scene s = rigid_scene("[friction]\nlaw = \"coulomb\"\nmu = 0.5\n[cell]\nboundary = \"lees_edwards\"\n");
+  const RunOutcome out = run_shear_cell(s);
+  CHECK(out.record.text_attributes.at("engine") == "rigid");
+  const double rate = 10.0;
+  INFO("P/(rho d^2 gdot^2) = " << out.result("pressure_rescaled").mean << ", mu = " << out.result("mu").mean
+                               << ", shear rate " << out.result("shear_rate").mean);
+  CHECK(out.result("shear_rate").mean == Approx(rate).epsilon(0.05));
+  CHECK(out.result("profile_r2").mean > 0.99);
+  CHECK(out.result("volume_fraction").mean == Approx(out.result("volume_fraction_global").mean).epsilon(1e-9));
+  CHECK(out.result("mu").mean > 0.4);
+  CHECK(out.result("mu").mean < 0.8);
+  CHECK(out.result("pressure_rescaled").mean > 1.0);
+  // No overlaps, measured across the sheared images (offset of the +z image at the end).
+  const Snapshot& f = out.record.final_state;
+  const auto& a = out.record.numeric_attributes;
+  const double lx = a.at("lx"), ly = a.at("ly"), lz = s.cell.height_d * s.grains.diameter;
+  const double offset = a.at("lees_edwards_offset");  // [m] of the +z image at the end
+  double worst = 0.0;
+  for (std::size_t i = 0; i < f.position.size(); ++i)
+    for (std::size_t j = i + 1; j < f.position.size(); ++j)
+      for (int m = -1; m <= 1; ++m) {
+        double dx = f.position[i][0] - f.position[j][0] - m * offset, dy = f.position[i][1] - f.position[j][1];
+        const double dz = f.position[i][2] - f.position[j][2] - m * lz;
+        dx -= lx * std::round(dx / lx);
+        dy -= ly * std::round(dy / ly);
+        worst = std::max(worst, f.radius[i] + f.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz));
+      }
+  CHECK(worst < 1e-9 * s.grains.diameter);
+  // Bad combinations are refused, naming the keys.
+  CHECK_THROWS_AS(parse_scene("[cell]\nboundary = \"walls\"\n", "bad"), InputError);
+  CHECK_THROWS_AS(parse_scene("[cell]\nboundary = \"lees_edwards\"\n", "bad"), InputError);  // pressure mode
+  CHECK_THROWS_AS(parse_scene("[drive]\nmode = \"volume\"\n[cell]\nboundary = \"lees_edwards\"\n"
+                              "[engine]\nkind = \"soft\"\n", "bad"), InputError);
+  Scene automatic = s;
+  automatic.engine.kind = EngineKind::automatic;
+  CHECK(choose_engine(automatic).kind == EngineKind::rigid);
+}
+
