@@ -9,6 +9,11 @@
 // Frozen grains (inv_mass 0, e.g. the shear cell's plates) move at their set velocity and
 // never change it; they do not predict collisions themselves but hand the collisions they
 // find on entering a cell to the free grain concerned.
+//
+// Lees-Edwards images (options.shear_velocity U): the box above is offset by D(t) = D0 + U t
+// along x and moves at +U; a grain in the top or bottom cell layer scans, across the face,
+// the x cells its images can reach before the next tick (D passing a multiple of the cell
+// width), and a grain leaving through a z face comes back offset and at -+U.
 #include <array>
 #include <cstdint>
 #include <limits>
