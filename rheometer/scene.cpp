@@ -187,7 +187,7 @@ const std::vector<TableSchema>& schema() {
        {"law", "mu", "mu1", "mu2", "critical_force", "critical_force_pd2", "critical_force_ed2",
         "transition_width_ratio"},
        {}},
-      {"cell", {"lx_d", "ly_d", "height_d", "plate_thickness_d", "packing_fraction", "boundary"}, {}},
+      {"cell", {"lx_d", "ly_d", "height_d", "plate_thickness_d", "packing_fraction", "boundary", "packing_overlap_d"}, {}},
       {"drive", {"mode", "pressure", "volume_fraction", "top_velocity", "inertial_number", "shear_rate"},
        {"servo"}},
       {"drive.servo", {"integrator", "mass_ratio", "damping_ratio", "layer_stiffness", "relative_tolerance"}, {}},
@@ -697,6 +697,7 @@ void read_cell(const Reader& r, Scene& s) {
                                    " contradicts drive.mode = \"volume\": the packing is made at "
                                    "drive.volume_fraction; allowed only in pressure mode");
   c.packing_fraction = r.number("packing_fraction", c.packing_fraction, Range::cc(0.3, 0.62));
+  if (r.has("packing_overlap_d")) c.packing_overlap_d = r.number("packing_overlap_d", 0.0, Range::cc(1e-12, 0.1));
   c.lees_edwards = r.choice("boundary", "cell boundary", {"plates", "lees_edwards"}, "plates") == "lees_edwards";
   if (c.lees_edwards && s.drive.mode != DriveMode::volume)
     r.fail({"boundary", "drive.mode"}, "cell.boundary = \"lees_edwards\" needs drive.mode = \"volume\" "
@@ -774,6 +775,10 @@ void read_engine(const Reader& r, Scene& s) {
   e.tc_smooth_below = r.number("tc_smooth_below", e.tc_smooth_below, Range::cc(0, 1));
   e.soft_coulomb_budget = r.choice("sliding_impulse", "engine sliding impulse", {"soft", "walton"}, "soft") == "soft";
   e.auto_rigid_below = r.number("auto_rigid_below", e.auto_rigid_below, Range::ge(0));
+  if (e.kind != EngineKind::soft && s.cell.packing_overlap_d > 1e-8)
+    r.fail({"kind", "cell.packing_overlap_d"},
+           "cell.packing_overlap_d = " + format_double(s.cell.packing_overlap_d) +
+               " is out of range with engine.kind = \"" + kind + "\": allowed <= 1e-8 (hard spheres must start apart)");
   if (s.cell.lees_edwards && e.kind == EngineKind::soft)
     r.fail({"kind", "cell.boundary"}, "cell.boundary = \"lees_edwards\" needs engine.kind = \"rigid\" or "
                                       "\"auto\": the soft engine has plates only");
@@ -880,6 +885,8 @@ std::string scene_to_toml(const Scene& s) {
   o << "height_d = " << num(s.cell.height_d) << "\n";
   o << "plate_thickness_d = " << num(s.cell.plate_thickness_d) << "\n";
   o << "boundary = " << (s.cell.lees_edwards ? "\"lees_edwards\"" : "\"plates\"") << "\n";
+  if (s.cell.packing_overlap_d > 0.0) o << "packing_overlap_d = " << num(s.cell.packing_overlap_d) << "\n";
+  else o << "# packing_overlap_d: by engine (1e-3 soft, 1e-8 rigid)\n";
   if (!volume)
     o << "packing_fraction = " << num(s.cell.packing_fraction) << "\n";
   else

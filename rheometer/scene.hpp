@@ -45,6 +45,9 @@ struct CellSpec {
   /// Wall-free shear (rigid engine, volume mode): Lees-Edwards images along z instead of
   /// plates; the box is lx x ly x height, periodic in all three directions.
   bool lees_edwards = false;
+  /// [d] largest overlap the initial packing keeps; < 0: by engine (1e-3 soft, 1e-8 rigid,
+  /// which needs hard spheres apart). Equal values give both engines the same plates.
+  double packing_overlap_d = -1.0;
 };
 
 struct DriveSpec {

@@ -39,6 +39,7 @@ ShearCell build_shear_cell(core::Particles& p, const Scene& scene) {
   // Hard spheres must start apart: an overlap left by the packing would make the rigid
   // engine collide the pair again and again at the same instant.
   if (scene.engine.kind != EngineKind::soft) opt.overlap_tolerance = 1e-8;
+  if (c.packing_overlap_d > 0.0) opt.overlap_tolerance = c.packing_overlap_d;
   core::add_random_packing(packed, packing_box, opt);
   if (le) {  // wall-free: every grain free, the layer is the periodic box [0, h]
     cell.lees_edwards = true;

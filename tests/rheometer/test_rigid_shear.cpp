@@ -88,6 +88,9 @@ TEST_CASE("Rigid shear cell: frictionless grains do not spin; impossible request
   CHECK_THROWS_AS(parse_scene("[engine]\nsliding_impulse = \"mean\"\n", "bad"), InputError);
   CHECK_THROWS_AS(parse_scene("[engine]\ntc_smooth_below = 2\n", "bad"), InputError);
   CHECK_THROWS_AS(parse_scene("[engine]\ntc_friction = 1\n", "bad"), InputError);
+  CHECK_THROWS_AS(parse_scene("[cell]\npacking_overlap_d = 0.5\n", "bad"), InputError);
+  CHECK_THROWS_AS(parse_scene("[cell]\npacking_overlap_d = 1e-3\n[engine]\nkind = \"rigid\"\n", "bad"), InputError);
+  CHECK(parse_scene("[cell]\npacking_overlap_d = 1e-8\n", "soft, hard-sphere packing").cell.packing_overlap_d == 1e-8);
 }
 
 TEST_CASE("Rigid versus soft, shear: the event-driven Bagnold pressure is the soft one's stiff limit",
