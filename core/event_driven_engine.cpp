@@ -138,8 +138,10 @@ void EventDrivenEngine::restart() {
   for (std::uint32_t i = 0; i < n; ++i) predict(i);
 }
 
-double EventDrivenEngine::pair_time(const Vec3& xi, const Vec3& vi, double ri, std::uint32_t j,
-                                     const Vec3& shift, const Vec3& vshift) const {
+// Inlined into the cell walk: as a call it took half of the time (perf, 108000 grains).
+[[gnu::always_inline]] inline double EventDrivenEngine::pair_time(const Vec3& xi, const Vec3& vi, double ri,
+                                                                  std::uint32_t j, const Vec3& shift,
+                                                                  const Vec3& vshift) const {
   const GrainState& g = state_[j];
   const Vec3 dv = vi - (g.v + vshift);
   const Vec3 dr = xi - (g.x + (now_ - g.t) * g.v + shift);
