@@ -15,6 +15,7 @@
 #include "contact/friction_laws.hpp"
 #include "contact/material.hpp"
 #include "contact/model_choice.hpp"
+#include "contact/walton_options.hpp"
 #include "core/collision_rule.hpp"
 
 namespace granrheo::contact {
@@ -40,16 +41,6 @@ struct RoughCollisionParams {
   /// [-] kappa: Coulomb sliding transfers mu_p kappa J_n. 1: Walton's rule; kappa(e) of
   /// coulomb_budget_factor(): the rigid limit of the soft model's bound mu_p |F_ne + F_nd|.
   double coulomb_budget = 1.0;
-};
-
-/// The scene's choices for the rigid rule (SPEC §7, docs/rigid.md).
-struct WaltonOptions {
-  double tangential_restitution = 0.0;  ///< [-] beta0
-  bool tc_model = true;
-  bool tc_keeps_friction = true;
-  double tc_smooth_fraction = 1e-3;
-  /// true: kappa = coulomb_budget_factor(e), as the soft model slides; false: kappa = 1.
-  bool soft_coulomb_budget = true;
 };
 
 class RoughCollision final : public core::CollisionRule {

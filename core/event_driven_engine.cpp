@@ -60,7 +60,7 @@ Vec3 EventDrivenEngine::nearest_image(Vec3 d, Vec3& vshift) const {
 void EventDrivenEngine::sheared_row(int cx, int m, int& first, int& count) const {
   // The image m of a grain at x is at x + m D(t); D runs from D(now) to D(next tick).
   const double w = cell_width_[0], d0 = offset_at(now_);
-  const double d1 = d0 + options_.shear_velocity * (std::min(next_tick_, now_ + 1e300) - now_);
+  const double d1 = d0 + options_.shear_velocity * (next_tick_ - now_);  // next_tick_ is set whenever le_
   const double dmin = std::min(d0, d1), dmax = std::max(d0, d1);
   const double lo = (cx - 1) * w - (m > 0 ? dmax : -dmin);  // relative to box_.lo().x
   const double hi = (cx + 2) * w - (m > 0 ? dmin : -dmax);

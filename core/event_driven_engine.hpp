@@ -58,7 +58,7 @@ struct EventDrivenStats {
   std::uint64_t invalid_events = 0;   ///< popped events whose partner had collided since
   std::uint64_t elastic_collisions = 0;  ///< made elastic by the TC model
   std::uint64_t sliding_collisions = 0;
-  double energy_lost = 0.0;           ///< [J] kinetic energy dissipated by collisions
+  double energy_lost = 0.0;           ///< [J] lab-frame kinetic energy lost in collisions (with Lees-Edwards images it includes their work)
 };
 
 class EventDrivenEngine {

@@ -61,11 +61,12 @@ BulkSample measure_bulk(const core::Particles& p, const ShearCell& cell, const L
   double central_solid = 0.0;
   std::size_t free_grains = 0;
   // A Lees-Edwards cell is periodic along z: a grain across a face fills bins on both sides.
-  const std::vector<double> images = cell.lees_edwards ? std::vector<double>{-h, 0.0, h} : std::vector<double>{0.0};
+  const double images[3] = {0.0, -h, h};
+  const int image_count = cell.lees_edwards ? 3 : 1;
   for (std::size_t i = 0; i < p.size(); ++i) {
     const double r = p.radius[i];
-    for (double shift : images) {
-      const double z = p.position[i].z + shift;
+    for (int k = 0; k < image_count; ++k) {
+      const double z = p.position[i].z + images[k];
       if (z + r < slab.bottom || z - r > slab.top) continue;
       central_solid += sphere_slab_volume(z, r, z1, z2);
       const int first = std::clamp(static_cast<int>(std::floor((z - r - slab.bottom) / bw)), 0, nb - 1);

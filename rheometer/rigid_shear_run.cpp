@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <ctime>
 #include <memory>
 #include <sstream>
 
@@ -20,34 +19,15 @@ using core::Vec3;
 
 namespace {
 
-contact::WaltonOptions walton_options(const EngineSpec& e) {
-  return {.tangential_restitution = e.tangential_restitution, .tc_model = e.tc_model,
-          .tc_keeps_friction = e.tc_keeps_friction, .tc_smooth_fraction = e.tc_smooth_below, .soft_coulomb_budget = e.soft_coulomb_budget};
-}
-
-double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
-
-// [1/s] the imposed shear rate V_top / h of a volume-imposed scene at gap h [m].
-double imposed_shear_rate(const Scene& s, double gap) {
-  const DriveSpec& dr = s.drive;
-  switch (dr.rate) {
-    case RateControl::inertial_number:
-      return dr.rate_value * std::sqrt(dr.pressure / s.grains.density) / s.grains.diameter;
-    case RateControl::shear_rate: return dr.rate_value;
-    case RateControl::top_velocity: return dr.rate_value / gap;
-  }
-  return 0.0;
-}
-
 class RigidRun {
  public:
   RigidRun(const Scene& scene, const std::function<void(const RunProgress&)>& progress)
       : scene_(scene), progress_(progress) {
     cell_ = build_shear_cell(p_, scene_);
     rule_ = std::make_unique<contact::RoughCollision>(
-        contact::make_rough_collision(scene_material(scene_), scene_friction(scene_), walton_options(scene_.engine)));
+        contact::make_rough_collision(scene_material(scene_), scene_friction(scene_), scene_.engine.collision));
     start_wall_ = std::chrono::steady_clock::now();
-    start_cpu_ = cpu_seconds();
+    start_cpu_ = process_cpu_seconds();
   }
 
   RunOutcome run() {
@@ -86,7 +66,7 @@ class RigidRun {
           << cell_.global_volume_fraction(cell_.top_plane) << ")";
       if (rule_->params().tc_keeps_friction)
         msg << "; TC-elastic collisions were frictional: raise engine.tc_smooth_below ("
-            << scene_.engine.tc_smooth_below << " of t_c) or set engine.tc_friction = false";
+            << scene_.engine.collision.tc_smooth_fraction << " of t_c) or set engine.tc_friction = false";
       throw SimulationError(msg.str());
     }
     RunOutcome out = steady_outcome({scene_, cell_, series_, cell_.top_plane, top_velocity_,
@@ -103,7 +83,7 @@ class RigidRun {
     if (cell_.lees_edwards) a["lees_edwards_offset"] = engine.shear_offset();  // [m] +z image along x, at the end
     RunCost& c = out.cost;
     c.wall_seconds = wall_seconds();
-    c.cpu_seconds = cpu_seconds() - start_cpu_;
+    c.cpu_seconds = process_cpu_seconds() - start_cpu_;
     c.steps = st.collisions;  // events play the part of steps
     c.shear_steps = st.collisions;
     c.grains = p_.size();

@@ -769,11 +769,12 @@ void read_engine(const Reader& r, Scene& s) {
   auto& e = s.engine;
   const std::string kind = r.choice("kind", "engine", {"soft", "rigid", "auto"}, "soft");
   e.kind = kind == "rigid" ? EngineKind::rigid : kind == "auto" ? EngineKind::automatic : EngineKind::soft;
-  e.tangential_restitution = r.number("tangential_restitution", e.tangential_restitution, Range::cc(-1, 1));
-  e.tc_model = r.boolean("tc_model", e.tc_model);
-  e.tc_keeps_friction = r.boolean("tc_friction", e.tc_keeps_friction);
-  e.tc_smooth_below = r.number("tc_smooth_below", e.tc_smooth_below, Range::cc(0, 1));
-  e.soft_coulomb_budget = r.choice("sliding_impulse", "engine sliding impulse", {"soft", "walton"}, "soft") == "soft";
+  contact::WaltonOptions& w = e.collision;
+  w.tangential_restitution = r.number("tangential_restitution", w.tangential_restitution, Range::cc(-1, 1));
+  w.tc_model = r.boolean("tc_model", w.tc_model);
+  w.tc_keeps_friction = r.boolean("tc_friction", w.tc_keeps_friction);
+  w.tc_smooth_fraction = r.number("tc_smooth_below", w.tc_smooth_fraction, Range::cc(0, 1));
+  w.soft_coulomb_budget = r.choice("sliding_impulse", "engine sliding impulse", {"soft", "walton"}, "soft") == "soft";
   e.auto_rigid_below = r.number("auto_rigid_below", e.auto_rigid_below, Range::ge(0));
   if (e.kind != EngineKind::soft && s.cell.packing_overlap_d > 1e-8)
     r.fail({"kind", "cell.packing_overlap_d"},
@@ -926,11 +927,11 @@ std::string scene_to_toml(const Scene& s) {
   o << "kind = "
     << (s.engine.kind == EngineKind::rigid ? "\"rigid\"" : s.engine.kind == EngineKind::automatic ? "\"auto\"" : "\"soft\"")
     << "\n";
-  o << "tangential_restitution = " << num(s.engine.tangential_restitution) << "  # beta0, rigid engine\n";
-  o << "tc_model = " << yes(s.engine.tc_model) << "\n";
-  o << "tc_friction = " << yes(s.engine.tc_keeps_friction) << "\n";
-  o << "tc_smooth_below = " << num(s.engine.tc_smooth_below) << "  # of t_c\n";
-  o << "sliding_impulse = " << (s.engine.soft_coulomb_budget ? "\"soft\"" : "\"walton\"")
+  o << "tangential_restitution = " << num(s.engine.collision.tangential_restitution) << "  # beta0, rigid engine\n";
+  o << "tc_model = " << yes(s.engine.collision.tc_model) << "\n";
+  o << "tc_friction = " << yes(s.engine.collision.tc_keeps_friction) << "\n";
+  o << "tc_smooth_below = " << num(s.engine.collision.tc_smooth_fraction) << "  # of t_c\n";
+  o << "sliding_impulse = " << (s.engine.collision.soft_coulomb_budget ? "\"soft\"" : "\"walton\"")
     << "  # mu_p kappa(e) J_n as the soft bound, or mu_p J_n\n";
   o << "auto_rigid_below = " << num(s.engine.auto_rigid_below) << "  # rho d^2 gamma_dot^2 / E; 0: the measured crossover\n";
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "contact/material.hpp"
+#include "contact/walton_options.hpp"
 
 namespace granrheo::rheometer {
 
@@ -91,21 +92,7 @@ enum class EngineKind { soft, rigid, automatic };
 
 struct EngineSpec {
   EngineKind kind = EngineKind::soft;
-  /// [-] beta0 of Walton's rule (rigid engine): the tangential contact velocity of a sticking
-  /// collision is reversed to -beta0 g_t; -1 smooth, 0 no tangential rebound, 1 perfectly rough.
-  double tangential_restitution = 0.0;
-  /// Rigid engine: a collision within the Hertz contact time t_c of either grain's previous
-  /// one is elastic (TC model), which prevents inelastic collapse.
-  bool tc_model = true;
-  /// Rigid engine: TC-elastic collisions keep their tangential (Walton) impulse, as the soft
-  /// grains' enduring contacts keep their friction.
-  bool tc_keeps_friction = true;
-  /// [-] Rigid engine, with tc_keeps_friction: TC collisions within this fraction of t_c of
-  /// either grain's previous one stay smooth (collapse of rough grains in wedges).
-  double tc_smooth_below = 1e-3;
-  /// Rigid engine: Coulomb sliding transfers mu_p kappa(e) J_n, the rigid limit of the soft
-  /// bound mu_p |F_ne + F_nd| (`sliding_impulse = "soft"`), or mu_p J_n (`"walton"`).
-  bool soft_coulomb_budget = true;
+  contact::WaltonOptions collision;  ///< the rigid engine's collision rule
   /// [-] `auto` takes the rigid engine when rho d^2 gamma_dot^2 / E is below this; 0: below
   /// the measured cost crossover at the scene's phi (rigid_cost_model()).
   double auto_rigid_below = 0.0;

@@ -58,6 +58,19 @@ double scene_time_step(const Scene& s) {
   return s.time.time_step > 0.0 ? s.time.time_step : m.time_step(r_min, s.time.dt_fraction);
 }
 
+double imposed_shear_rate(const Scene& s, double gap) {
+  const DriveSpec& dr = s.drive;
+  switch (dr.rate) {
+    case RateControl::inertial_number:
+      return dr.rate_value * std::sqrt(dr.pressure / s.grains.density) / s.grains.diameter;
+    case RateControl::shear_rate: return dr.rate_value;
+    case RateControl::top_velocity: return dr.rate_value / gap;
+  }
+  return 0.0;
+}
+
+double process_cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
 Snapshot grain_snapshot(const core::Particles& p, const ShearCell& cell, double time, double strain,
                         bool with_spin) {
   Snapshot snap;
@@ -151,8 +164,6 @@ void add_cost_attributes(RunOutcome& out) {
 
 namespace {
 
-double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
-
 // The run of one scene with one contact model (the variant is visited once, outside).
 template <class Model>
 class ShearRun {
@@ -172,7 +183,7 @@ class ShearRun {
     plates_.refresh(p_, engine_.neighbor_list().pairs(), engine_.list_builds());
     top_force_now_ = plates_.force(p_, Body::top_plate);
     start_wall_ = std::chrono::steady_clock::now();
-    start_cpu_ = cpu_seconds();
+    start_cpu_ = process_cpu_seconds();
   }
 
   RunOutcome run() {
@@ -300,16 +311,7 @@ class ShearRun {
 
   double global_phi() const { return cell_.global_volume_fraction(top_plane_); }
 
-  double target_shear_rate() const {
-    const DriveSpec& dr = scene_.drive;
-    switch (dr.rate) {
-      case RateControl::inertial_number:
-        return dr.rate_value * std::sqrt(pressure() / scene_.grains.density) / cell_.diameter;
-      case RateControl::shear_rate: return dr.rate_value;
-      case RateControl::top_velocity: return dr.rate_value / gap();
-    }
-    return 0.0;
-  }
+  double target_shear_rate() const { return imposed_shear_rate(scene_, gap()); }
 
   void start_shear() {
     top_velocity_ = target_shear_rate() * gap();
@@ -501,7 +503,7 @@ class ShearRun {
 
     RunCost& c = out.cost;
     c.wall_seconds = wall_seconds();
-    c.cpu_seconds = cpu_seconds() - start_cpu_;
+    c.cpu_seconds = process_cpu_seconds() - start_cpu_;
     c.steps = steps_;
     c.grains = p_.size();
     c.particle_steps_per_second = static_cast<double>(steps_) * p_.size() / c.wall_seconds;
@@ -564,17 +566,11 @@ auto with_shear_run(const Scene& scene, const std::function<void(const RunProgre
 
 RunOutcome run_shear_cell(const Scene& scene, const std::function<void(const RunProgress&)>& progress) {
   const EngineChoice choice = choose_engine(scene);
-  if (choice.kind == EngineKind::rigid) {
-    RunOutcome out = run_rigid_shear_cell(scene, progress);
-    out.record.text_attributes["engine_choice"] = choice.reason;
-    return out;
-  }
-  if (scene.engine.kind == EngineKind::automatic) {
-    RunOutcome out = with_shear_run(scene, progress, [](auto& run) { return run.run(); });
-    out.record.text_attributes["engine_choice"] = choice.reason;
-    return out;
-  }
-  return with_shear_run(scene, progress, [](auto& run) { return run.run(); });
+  RunOutcome out = choice.kind == EngineKind::rigid
+                       ? run_rigid_shear_cell(scene, progress)
+                       : with_shear_run(scene, progress, [](auto& run) { return run.run(); });
+  if (scene.engine.kind == EngineKind::automatic) out.record.text_attributes["engine_choice"] = choice.reason;
+  return out;
 }
 
 void prepare_shear_cell(const Scene& scene, const std::function<void(const ShearStart&)>& use) {

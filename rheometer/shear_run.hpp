@@ -72,6 +72,12 @@ struct ShearStart {
   double time_step;     ///< [s]
 };
 
+/// [1/s] the shear rate a scene imposes at gap h [m]: drive.rate_value as a shear rate, a top
+/// velocity / h, or an inertial number at drive.pressure (I sqrt(P/rho) / d).
+double imposed_shear_rate(const Scene& scene, double gap);
+/// [s] CPU time of the process (all threads).
+double process_cpu_seconds();
+
 /// The grains as a snapshot (positions, velocities, optionally spins, radii, ids, bodies).
 Snapshot grain_snapshot(const core::Particles& p, const ShearCell& cell, double time, double strain,
                         bool with_spin);
