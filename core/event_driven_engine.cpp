@@ -14,15 +14,19 @@ EventDrivenEngine::EventDrivenEngine(Particles& p, const Box& box, const Collisi
     : p_(p), box_(box), rule_(rule), options_(options), rotates_(rule.rotates()) {
   double largest = 0.0;
   for (double r : p_.radius) largest = std::max(largest, 2.0 * r);
-  const double width = std::max(options_.min_cell_width, largest);
+  if (!(options_.shell > 0.0) || !std::isfinite(options_.shell))
+    throw InputError("event-driven engine: neighbour-list shell = " + std::to_string(options_.shell) +
+                     " largest diameters; allowed a finite value > 0");
+  shell_ = options_.shell * largest;
+  const double width = std::max(options_.min_cell_width, largest + shell_);
   for (int k = 0; k < 3; ++k) {
     const double len = box_.length(k);
     cells_[k] = std::max(1, static_cast<int>(std::floor(len / width * (1.0 - 1e-12))));
     if (box_.periodic(k) && cells_[k] < 3) {
       std::ostringstream msg;
       msg << "event-driven engine: the periodic box is " << len / largest
-          << " largest diameters wide along axis " << "xyz"[k]
-          << "; allowed at least 3 cells of one largest diameter (3 d)";
+          << " largest diameters wide along axis " << "xyz"[k] << "; allowed at least 3 cells of one "
+          << "largest diameter plus the neighbour shell (" << 3.0 * (1.0 + options_.shell) << " d)";
       throw InputError(msg.str());
     }
     cell_width_[k] = len / cells_[k];
@@ -35,6 +39,10 @@ EventDrivenEngine::EventDrivenEngine(Particles& p, const Box& box, const Collisi
     for (std::uint8_t f : p_.frozen)
       if (f) throw InputError("event-driven engine: frozen grains are not allowed with Lees-Edwards images");
   }
+  for (int a = -2; a <= 2; ++a)
+    for (int b = -1; b <= 1; ++b)
+      for (int m = -1; m <= 1; ++m)
+        image_shift_[image_code(a, b, m)] = {a * box_.length(0), b * box_.length(1), m * box_.length(2)};
   restart();
 }
 
@@ -43,6 +51,17 @@ double EventDrivenEngine::offset_at(double t) const {
   double d = std::fmod(options_.shear_offset + options_.shear_velocity * (origin_ + t), lx);
   if (d < 0.0) d += lx;
   return d;
+}
+
+void EventDrivenEngine::update_image_shifts() {
+  const double d = sheared_offset();
+  for (int a = -2; a <= 2; ++a)
+    for (int b = -1; b <= 1; ++b)
+      for (int m : {-1, 1}) {
+        const std::uint32_t code = image_code(a, b, m);
+        image_shift_[code].x = a * box_.length(0) + m * d;
+        image_velocity_[code].x = m * options_.shear_velocity;
+      }
 }
 
 Vec3 EventDrivenEngine::nearest_image(Vec3 d, Vec3& vshift) const {
@@ -54,12 +73,12 @@ Vec3 EventDrivenEngine::nearest_image(Vec3 d, Vec3& vshift) const {
     d.x -= box_.length(0) * std::round(d.x / box_.length(0));  // the offset may add a box length
     vshift.x = m * options_.shear_velocity;
   }
-  return box_.minimum_image(d);
+  return box_.minimum_image_any(d);
 }
 
 void EventDrivenEngine::sheared_row(int cx, int m, int& first, int& count) const {
-  // The image m of a grain at x is at x + m D(t); D runs from D(now) to D(next tick).
-  const double w = cell_width_[0], d0 = offset_at(now_);
+  // The image m of a centre at x is at x + m D(t); D runs from D(now) to D(next tick).
+  const double w = cell_width_[0], d0 = sheared_offset();
   const double d1 = d0 + options_.shear_velocity * (next_tick_ - now_);  // next_tick_ is set whenever le_
   const double dmin = std::min(d0, d1), dmax = std::max(d0, d1);
   const double lo = (cx - 1) * w - (m > 0 ? dmax : -dmin);  // relative to box_.lo().x
@@ -70,8 +89,10 @@ void EventDrivenEngine::sheared_row(int cx, int m, int& first, int& count) const
 
 void EventDrivenEngine::schedule_tick() {
   if (!le_) return;
+  tick_time_ = now_;
+  tick_offset_ = offset_at(now_);
   const double w = cell_width_[0], u = options_.shear_velocity;
-  const double r = std::fmod(offset_at(now_), w);
+  const double r = std::fmod(tick_offset_, w);
   double dt = u > 0.0 ? (w - r) / u : (r > 0.0 ? r : w) / -u;
   if (!(dt > 1e-9 * w / std::abs(u))) dt += w / std::abs(u);  // at a tick, by round-off
   next_tick_ = now_ + dt;
@@ -79,15 +100,18 @@ void EventDrivenEngine::schedule_tick() {
 }
 
 void EventDrivenEngine::shear_tick() {
-  schedule_tick();  // first: the rescans look ahead to the next tick
+  schedule_tick();  // first: the lists look ahead to the next tick
+  scratch_.clear();
   for (int layer : {0, cells_[2] - 1})
     for (int cy = 0; cy < cells_[1]; ++cy)
       for (int cx = 0; cx < cells_[0]; ++cx)
-        for (std::int32_t j = head_[cell_index({cx, cy, layer})]; j >= 0; j = next_[static_cast<std::size_t>(j)]) {
-          const auto u = static_cast<std::uint32_t>(j);
-          rescan(u);
-          schedule(u);
-        }
+        for (std::uint32_t c = cell_index({cx, cy, layer}), k = 0; k < cell_size_[c]; ++k)
+          scratch_.push_back(cell_slots_[c * cell_capacity_ + k].grain);
+  for (std::uint32_t i : scratch_) {  // the centres stay: only the images across the face change
+    relist(i);
+    rescan(i);
+    schedule(i);
+  }
 }
 
 int EventDrivenEngine::cell_coordinate(double x, int axis) const {
@@ -97,48 +121,219 @@ int EventDrivenEngine::cell_coordinate(double x, int axis) const {
 
 void EventDrivenEngine::insert(std::uint32_t i) {
   const std::uint32_t c = cell_index(cell_of_[i]);
-  next_[i] = head_[c];
-  prev_[i] = -1;
-  if (head_[c] >= 0) prev_[static_cast<std::size_t>(head_[c])] = static_cast<std::int32_t>(i);
-  head_[c] = static_cast<std::int32_t>(i);
+  if (cell_size_[c] == cell_capacity_) grow_cells();
+  slot_of_[i] = cell_size_[c]++;
+  cell_slots_[c * cell_capacity_ + slot_of_[i]] = {centre_[i], listed_radius_[i], i};
 }
 
 void EventDrivenEngine::remove(std::uint32_t i) {
-  const std::uint32_t c = cell_index(cell_of_[i]);
-  if (prev_[i] >= 0) next_[static_cast<std::size_t>(prev_[i])] = next_[i];
-  else head_[c] = next_[i];
-  if (next_[i] >= 0) prev_[static_cast<std::size_t>(next_[i])] = prev_[i];
+  const std::uint32_t c = cell_index(cell_of_[i]), last = --cell_size_[c];
+  if (slot_of_[i] == last) return;
+  const CellSlot moved = cell_slots_[c * cell_capacity_ + last];
+  cell_slots_[c * cell_capacity_ + slot_of_[i]] = moved;
+  slot_of_[moved.grain] = slot_of_[i];
+}
+
+void EventDrivenEngine::grow_cells() {
+  const std::size_t cells = cell_size_.size(), wider = std::max<std::size_t>(8, 2 * cell_capacity_);
+  std::vector<CellSlot> moved(cells * wider);
+  for (std::size_t c = 0; c < cells; ++c)
+    std::copy_n(cell_slots_.begin() + static_cast<std::ptrdiff_t>(c * cell_capacity_), cell_size_[c],
+                moved.begin() + static_cast<std::ptrdiff_t>(c * wider));
+  cell_slots_.swap(moved);
+  cell_capacity_ = wider;
+}
+
+bool EventDrivenEngine::wrap_into_box(std::uint32_t i) {
+  GrainState& g = state_[i];
+  bool sheared = false;
+  if (le_) {
+    // Through a z face the grain comes back as the image of the box below (or above), offset
+    // by -+D along x and moving -+U: a velocity change like a collision's.
+    const double lz = box_.length(2);
+    const double m = std::floor((g.x.z - box_.lo().z) / lz);
+    if (m != 0.0) {
+      g.x.z -= m * lz;
+      if (g.x.z >= box_.hi().z) g.x.z = box_.lo().z;
+      image_[i][2] += static_cast<int>(m);
+      g.x.x -= m * offset_at(now_);
+      g.v.x -= m * options_.shear_velocity;
+      sheared = true;
+    }
+  }
+  box_.wrap(g.x, image_[i]);
+  return sheared;
+}
+
+void EventDrivenEngine::grow_lists() {
+  const std::size_t n = p_.size(), wider = std::max<std::size_t>(16, 2 * capacity_);
+  if (wider > std::numeric_limits<std::uint16_t>::max())
+    throw SimulationError("event-driven engine: more than 65535 neighbours in one grain's list; "
+                          "lower the neighbour shell or the size ratio");
+  std::vector<Neighbour> moved(n * wider);
+  for (std::size_t i = 0; i < n; ++i)
+    std::copy_n(neighbours_.begin() + static_cast<std::ptrdiff_t>(i * capacity_), neighbour_count_[i],
+                moved.begin() + static_cast<std::ptrdiff_t>(i * wider));
+  neighbours_.swap(moved);
+  capacity_ = wider;
+}
+
+void EventDrivenEngine::add_neighbour(std::uint32_t i, std::uint32_t j, std::uint8_t code) {
+  if (neighbour_count_[i] == capacity_ || neighbour_count_[j] == capacity_) grow_lists();
+  const std::uint32_t qi = neighbour_count_[i]++, qj = neighbour_count_[j]++;
+  neighbours_[i * capacity_ + qi] = {j, static_cast<std::uint16_t>(qj), code};
+  neighbours_[j * capacity_ + qj] = {i, static_cast<std::uint16_t>(qi), mirror(code)};
+}
+
+template <class Visit>
+void EventDrivenEngine::for_each_listable(std::uint32_t i, Visit&& visit) const {
+  const std::array<int, 3>& c = cell_of_[i];
+  const bool frozen_i = p_.frozen[i] != 0;
+  const Vec3 ci = centre_[i];
+  const double ri = listed_radius_[i];
+  // A neighbour cell across a periodic face holds images shifted by one box length.
+  int index[3][3], wrap[3][3];
+  for (int k = 0; k < 3; ++k)
+    for (int o = -1; o <= 1; ++o) {
+      int cc = c[k] + o, w = 0;
+      if (cc < 0 || cc >= cells_[k]) {
+        if (!box_.periodic(k)) {
+          cc = -1;
+        } else {
+          w = cc < 0 ? -1 : 1;
+          cc = (cc + cells_[k]) % cells_[k];
+        }
+      }
+      index[k][o + 1] = cc;
+      wrap[k][o + 1] = w;
+    }
+  auto visit_cell = [&](int cx, int cy, int cz, int a, int b, int m, double d0, double d1) {
+    const std::uint8_t code = image_code(a, b, m);
+    const Vec3 shift{a * box_.length(0), b * box_.length(1), m * box_.length(2)};
+    const std::uint32_t cell = cell_index({cx, cy, cz});
+    const CellSlot* slot = &cell_slots_[cell * cell_capacity_];
+    for (std::uint32_t k = 0; k < cell_size_[cell]; ++k) {
+      const CellSlot& cu = slot[k];
+      const std::uint32_t u = cu.grain;
+      if (u == i || (frozen_i && p_.frozen[u])) continue;
+      Vec3 d = ci - (cu.x + shift);
+      // Across a Lees-Edwards face the image's x runs over d0..d1 (m D): the closest it gets.
+      if (m != 0) {
+        const double x0 = d.x - m * d0, x1 = d.x - m * d1;
+        d.x = (x0 > 0.0) == (x1 > 0.0) ? std::min(std::abs(x0), std::abs(x1)) : 0.0;
+      }
+      const double reach = ri + cu.radius + shell_;
+      if (norm2(d) < reach * reach) visit(u, code);
+    }
+  };
+  double d0 = 0.0, d1 = 0.0;
+  if (le_) {
+    d0 = sheared_offset();
+    d1 = d0 + options_.shear_velocity * (next_tick_ - now_);
+  }
+  for (int dz = -1; dz <= 1; ++dz) {
+    const int cz = index[2][dz + 1];
+    if (cz < 0) continue;
+    const int m = le_ ? wrap[2][dz + 1] : 0;
+    for (int dy = -1; dy <= 1; ++dy) {
+      const int cy = index[1][dy + 1];
+      if (cy < 0) continue;
+      if (m != 0) {
+        // A row across a Lees-Edwards face: the x cells whose images can come within reach
+        // before the next tick.
+        int first = 0, count = 0;
+        sheared_row(c[0], m, first, count);
+        for (int k = first; k < first + count; ++k) {
+          const int a = static_cast<int>(std::floor(static_cast<double>(k) / cells_[0]));
+          visit_cell(k - a * cells_[0], cy, cz, a, wrap[1][dy + 1], m, d0, d1);
+        }
+        continue;
+      }
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int cx = index[0][dx + 1];
+        if (cx < 0) continue;
+        visit_cell(cx, cy, cz, wrap[0][dx + 1], wrap[1][dy + 1], le_ ? 0 : wrap[2][dz + 1], 0.0, 0.0);
+      }
+    }
+  }
+}
+
+void EventDrivenEngine::drop_entry(std::uint32_t j, std::uint32_t q) {
+  const std::uint32_t last = --neighbour_count_[j];
+  if (q == last) return;
+  const Neighbour moved = neighbours_[j * capacity_ + last];
+  neighbours_[j * capacity_ + q] = moved;
+  neighbours_[moved.j * capacity_ + moved.back].back = static_cast<std::uint16_t>(q);
+}
+
+void EventDrivenEngine::relist(std::uint32_t i) {
+  // Take i out of its partners' lists (entries read afresh: dropping one may move another
+  // that points back here), then list it again.
+  for (std::uint32_t k = 0; k < neighbour_count_[i]; ++k) {
+    const Neighbour& e = neighbours_[i * capacity_ + k];
+    drop_entry(e.j, e.back);
+  }
+  neighbour_count_[i] = 0;
+  for_each_listable(i, [&](std::uint32_t j, std::uint8_t code) { add_neighbour(i, j, code); });
+}
+
+void EventDrivenEngine::rebuild_list(std::uint32_t i) {
+  ++stats_.list_rebuilds;
+  bring_to_now(i);
+  if (wrap_into_box(i)) ++count_[i];  // predictions with i's old velocity are stale
+  remove(i);
+  centre_[i] = state_[i].x;
+  for (int k = 0; k < 3; ++k) cell_of_[i][k] = cell_coordinate(centre_[i][k], k);
+  insert(i);
+  relist(i);
+}
+
+void EventDrivenEngine::build_all_lists() {
+  std::fill(neighbour_count_.begin(), neighbour_count_.end(), 0u);
+  for (std::uint32_t i = 0; i < p_.size(); ++i)
+    for_each_listable(i, [&](std::uint32_t j, std::uint8_t code) {
+      if (j > i) add_neighbour(i, j, code);
+    });
 }
 
 void EventDrivenEngine::restart() {
   const std::size_t n = p_.size();
-  head_.assign(static_cast<std::size_t>(cells_[0]) * cells_[1] * cells_[2], -1);
-  next_.assign(n, -1);
-  prev_.assign(n, -1);
+  cell_size_.assign(static_cast<std::size_t>(cells_[0]) * cells_[1] * cells_[2], 0u);
+  if (cell_capacity_ == 0) cell_capacity_ = 8;
+  cell_slots_.resize(cell_size_.size() * cell_capacity_);
+  slot_of_.resize(n);
+  listed_radius_.resize(n);
   cell_of_.resize(n);
   state_.resize(n);
+  centre_.resize(n);
+  image_ = p_.image;
   candidate_.assign(n, Candidate{});
-  crossing_time_.assign(n, never);
-  crossing_face_.assign(n, -1);
+  exit_time_.assign(n, never);
   count_.resize(n, 0);
   last_collision_.resize(n, -never);
   window_count_ = count_;
   window_start_ = stats_.collisions;
   window_time_ = elapsed();
-  for (std::uint32_t i = 0; i < n; ++i) {
-    box_.wrap(p_.position[i], p_.image[i]);
-    state_[i] = {p_.position[i], now_, p_.velocity[i], p_.radius[i]};
-    for (int k = 0; k < 3; ++k) cell_of_[i][k] = cell_coordinate(p_.position[i][k], k);
-    insert(i);
-  }
   queue_.reset(n + 1);  // slot n: the Lees-Edwards tick
   tick_slot_ = static_cast<std::uint32_t>(n);
   next_tick_ = never;
   schedule_tick();
-  for (std::uint32_t i = 0; i < n; ++i) predict(i);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    state_[i] = {p_.position[i], now_, p_.velocity[i], p_.radius[i]};
+    wrap_into_box(i);
+    centre_[i] = state_[i].x;
+    listed_radius_[i] = std::nextafter(static_cast<float>(p_.radius[i]), std::numeric_limits<float>::infinity());
+    for (int k = 0; k < 3; ++k) cell_of_[i][k] = cell_coordinate(centre_[i][k], k);
+    insert(i);
+  }
+  if (capacity_ == 0) capacity_ = 16;
+  neighbours_.resize(n * capacity_);
+  neighbour_count_.assign(n, 0);
+  build_all_lists();
+  for (std::uint32_t i = 0; i < n; ++i) predict(i);  // free grains list their frozen partners
 }
 
-// Inlined into the cell walk: as a call it took half of the time (perf, 108000 grains).
+// Inlined into the list walk: as a call it took half of the time (perf, 108000 grains).
 [[gnu::always_inline]] inline double EventDrivenEngine::pair_time(const Vec3& xi, const Vec3& vi, double ri,
                                                                   std::uint32_t j, const Vec3& shift,
                                                                   const Vec3& vshift) const {
@@ -155,205 +350,70 @@ void EventDrivenEngine::restart() {
   return now_ + c / (-b + std::sqrt(disc));  // the smaller root, without cancellation
 }
 
-double EventDrivenEngine::pair_time(std::uint32_t i, std::uint32_t j) const {
-  const Vec3 xi = position_at(i, now_);
-  Vec3 vshift;
-  const Vec3 shift = xi - position_at(j, now_) - nearest_image(xi - position_at(j, now_), vshift);
-  return pair_time(xi, state_[i].v, state_[i].r, j, shift, vshift);
-}
-
-void EventDrivenEngine::scan(std::uint32_t i, int entered, Candidate& best) const {
-  const std::array<int, 3>& c = cell_of_[i];
-  int from[3] = {-1, -1, -1}, to[3] = {1, 1, 1};
-  if (entered >= 0) {
-    const int axis = entered / 2, dir = (entered % 2) ? 1 : -1;
-    from[axis] = to[axis] = dir;
-  }
-  const bool frozen_i = p_.frozen[i] != 0;
-  const Vec3 xi = position_at(i, now_), vi = state_[i].v;
-  const double ri = state_[i].r;
-  // A neighbour cell across a periodic face holds images shifted by one box length.
-  int index[3][3];
-  double shift[3][3];
-  for (int k = 0; k < 3; ++k)
-    for (int o = from[k]; o <= to[k]; ++o) {
-      int cc = c[k] + o;
-      double sh = 0.0;
-      if (cc < 0 || cc >= cells_[k]) {
-        if (!box_.periodic(k)) {
-          cc = -1;
-        } else {
-          sh = cc < 0 ? -box_.length(k) : box_.length(k);
-          cc = (cc + cells_[k]) % cells_[k];
-        }
-      }
-      index[k][o + 1] = cc;
-      shift[k][o + 1] = sh;
-    }
-  auto scan_cell = [&](int cx, int cy, int cz, const Vec3& sh, const Vec3& vsh) {
-    for (std::int32_t j = head_[cell_index({cx, cy, cz})]; j >= 0; j = next_[static_cast<std::size_t>(j)]) {
-      const auto u = static_cast<std::uint32_t>(j);
-      if (u == i || (frozen_i && p_.frozen[u])) continue;
-      const double t = pair_time(xi, vi, ri, u, sh, vsh);
-      if (t < best.time) best = {t, u, count_[u]};
-    }
-  };
-  for (int dz = from[2]; dz <= to[2]; ++dz) {
-    const int cz = index[2][dz + 1];
-    if (cz < 0) continue;
-    // A row across a Lees-Edwards face: its image m = +-1 is offset by m D along x and moves
-    // at m U; the x cells that can meet grain i before the next tick (the caller scans all 27).
-    const int m = le_ ? (c[2] + dz >= cells_[2] ? 1 : c[2] + dz < 0 ? -1 : 0) : 0;
-    for (int dy = from[1]; dy <= to[1]; ++dy) {
-      const int cy = index[1][dy + 1];
-      if (cy < 0) continue;
-      if (m != 0) {
-        int first = 0, count = 0;
-        sheared_row(c[0], m, first, count);
-        const double d = offset_at(now_);
-        for (int k = first; k < first + count; ++k) {
-          const int wrap = static_cast<int>(std::floor(static_cast<double>(k) / cells_[0]));
-          const int cx = k - wrap * cells_[0];
-          scan_cell(cx, cy, cz, {wrap * box_.length(0) + m * d, shift[1][dy + 1], shift[2][dz + 1]},
-                    {m * options_.shear_velocity, 0.0, 0.0});
-        }
-        continue;
-      }
-      for (int dx = from[0]; dx <= to[0]; ++dx) {
-        const int cx = index[0][dx + 1];
-        if (cx < 0) continue;
-        scan_cell(cx, cy, cz, {shift[0][dx + 1], shift[1][dy + 1], shift[2][dz + 1]}, {});
-      }
-    }
-  }
-}
-
-void EventDrivenEngine::predict_crossing(std::uint32_t i) {
-  double best = never;
-  int face = -1;
-  for (int k = 0; k < 3; ++k) {
-    const double v = state_[i].v[k];
-    const int c = cell_of_[i][k];
-    double boundary;
-    if (v > 0.0) {
-      if (!box_.periodic(k) && c == cells_[k] - 1) continue;
-      boundary = box_.lo()[k] + (c + 1) * cell_width_[k];
-    } else if (v < 0.0) {
-      if (!box_.periodic(k) && c == 0) continue;
-      boundary = box_.lo()[k] + c * cell_width_[k];
-    } else {
-      continue;
-    }
-    const double t = state_[i].t + std::max(0.0, (boundary - state_[i].x[k]) / v);
-    if (t < best) {
-      best = t;
-      face = 2 * k + (v > 0.0 ? 1 : 0);
-    }
-  }
-  crossing_time_[i] = std::max(best, now_);
-  crossing_face_[i] = static_cast<std::int8_t>(face);
+double EventDrivenEngine::exit_time(std::uint32_t i) const {
+  const GrainState& g = state_[i];
+  const Vec3 d = g.x - centre_[i];
+  const double v2 = dot(g.v, g.v);
+  if (!(v2 > 0.0)) return never;
+  const double h = 0.5 * shell_, b = dot(d, g.v);
+  const double c = std::min(0.0, dot(d, d) - h * h);  // inside (or on) the sphere
+  return g.t + (-b + std::sqrt(b * b - v2 * c)) / v2;
 }
 
 void EventDrivenEngine::rescan(std::uint32_t i) {
-  candidate_[i] = Candidate{};
-  scan(i, -1, candidate_[i]);
+  Candidate best;
+  bring_to_now(i);
+  const Vec3 xi = state_[i].x, vi = state_[i].v;
+  const double ri = state_[i].r;
+  const Neighbour* list = &neighbours_[i * capacity_];
+  const std::uint32_t n = neighbour_count_[i];
+  if (le_) {
+    update_image_shifts();
+    for (std::uint32_t k = 0; k < n; ++k) {
+      const Neighbour e = list[k];
+      const double t = pair_time(xi, vi, ri, e.j, image_shift_[e.image], image_velocity_[e.image]);
+      if (t < best.time) best = {t, e.j, count_[e.j]};
+    }
+  } else {
+    const Vec3 still{};
+    for (std::uint32_t k = 0; k < n; ++k) {
+      const Neighbour e = list[k];
+      const double t = pair_time(xi, vi, ri, e.j, image_shift_[e.image], still);
+      if (t < best.time) best = {t, e.j, count_[e.j]};
+    }
+  }
+  candidate_[i] = best;
 }
 
 void EventDrivenEngine::predict(std::uint32_t i) {
-  candidate_[i] = Candidate{};
-  if (!p_.frozen[i]) scan(i, -1, candidate_[i]);
-  predict_crossing(i);
+  if (p_.frozen[i]) candidate_[i] = Candidate{};
+  else rescan(i);
+  exit_time_[i] = std::max(exit_time(i), now_);
   schedule(i);
 }
 
-void EventDrivenEngine::offer_frozen_collisions(std::uint32_t f, int entered) {
-  // The same layer scan, but each collision goes to the free grain's own slot.
-  const std::array<int, 3>& c = cell_of_[f];
-  const int axis = entered / 2, dir = (entered % 2) ? 1 : -1;
-  for (int a = -1; a <= 1; ++a)
-    for (int b = -1; b <= 1; ++b) {
-      std::array<int, 3> o{};
-      o[axis] = dir;
-      o[(axis + 1) % 3] = a;
-      o[(axis + 2) % 3] = b;
-      std::array<int, 3> cc{};
-      bool inside = true;
-      for (int k = 0; k < 3; ++k) {
-        cc[k] = c[k] + o[k];
-        if (cc[k] < 0 || cc[k] >= cells_[k]) {
-          if (!box_.periodic(k)) inside = false;
-          cc[k] = (cc[k] + cells_[k]) % cells_[k];
-        }
-      }
-      if (!inside) continue;
-      for (std::int32_t j = head_[cell_index(cc)]; j >= 0; j = next_[static_cast<std::size_t>(j)]) {
-        const auto u = static_cast<std::uint32_t>(j);
-        if (p_.frozen[u]) continue;
-        const double t = pair_time(f, u);
-        if (t < candidate_[u].time) {
-          candidate_[u] = {t, f, count_[f]};
-          schedule(u);
-        }
-      }
+void EventDrivenEngine::offer_frozen_collisions(std::uint32_t f) {
+  bring_to_now(f);
+  if (le_) update_image_shifts();  // (frozen grains are not allowed with Lees-Edwards; kept general)
+  const Neighbour* list = &neighbours_[f * capacity_];
+  for (std::uint32_t k = 0; k < neighbour_count_[f]; ++k) {
+    const Neighbour e = list[k];
+    if (p_.frozen[e.j]) continue;
+    // The free grain's view: f's image as seen from e.j is the mirror image.
+    const std::uint32_t back = mirror(e.image);
+    const double t = pair_time(position_at(e.j, now_), state_[e.j].v, state_[e.j].r, f, image_shift_[back],
+                               image_velocity_[back]);
+    if (t < candidate_[e.j].time) {
+      candidate_[e.j] = {t, f, count_[f]};
+      schedule(e.j);
     }
+  }
 }
 
-void EventDrivenEngine::cross_cell_face(std::uint32_t i) {
-  ++stats_.cell_crossings;
-  bring_to_now(i);
-  const int face = crossing_face_[i], axis = face / 2;
-  const bool up = face % 2;
-  remove(i);
-  int& c = cell_of_[i][axis];
-  const double lo = box_.lo()[axis];
-  double& x = state_[i].x[axis];
-  int wrapped = 0;  // +1: left through the top face, -1: through the bottom
-  if (up) {
-    ++c;
-    x = lo + c * cell_width_[axis];
-    if (c == cells_[axis]) {  // periodic face: the image on the other side
-      c = 0;
-      x = lo;
-      ++p_.image[i][axis];
-      wrapped = 1;
-    }
-  } else {
-    x = lo + c * cell_width_[axis];
-    --c;
-    if (c < 0) {
-      c = cells_[axis] - 1;
-      x = box_.hi()[axis];
-      --p_.image[i][axis];
-      wrapped = -1;
-    }
-  }
-  const bool sheared = le_ && axis == 2 && wrapped != 0;
-  if (sheared) {
-    // Lees-Edwards: the grain comes back as the image of the box below (or above), offset by
-    // -+D along x and moving -+U: a velocity change like a collision's.
-    GrainState& g = state_[i];
-    g.x.x -= wrapped * offset_at(now_);
-    g.v.x -= wrapped * options_.shear_velocity;
-    const double lx = box_.length(0);
-    const double k = std::floor((g.x.x - box_.lo().x) / lx);
-    g.x.x -= k * lx;
-    p_.image[i][0] += static_cast<int>(k);
-    cell_of_[i][0] = cell_coordinate(g.x.x, 0);
-    ++count_[i];
-  }
-  insert(i);
-  if (sheared || (le_ && in_boundary_layer(i))) {
-    predict(i);
-    return;
-  }
-  if (p_.frozen[i]) {
-    offer_frozen_collisions(i, face);
-  } else {
-    if (candidate_[i].time < never && fresh(candidate_[i])) scan(i, face, candidate_[i]);
-    else rescan(i);
-  }
-  predict_crossing(i);
-  schedule(i);
+void EventDrivenEngine::list_event(std::uint32_t i) {
+  rebuild_list(i);
+  predict(i);
+  if (p_.frozen[i]) offer_frozen_collisions(i);
 }
 
 void EventDrivenEngine::collide(std::uint32_t i, std::uint32_t j) {
@@ -455,8 +515,8 @@ bool EventDrivenEngine::process_next(double limit) {
     shear_tick();
     return true;
   }
-  if (crossing_time_[i] <= candidate_[i].time) {
-    cross_cell_face(i);
+  if (exit_time_[i] <= candidate_[i].time) {
+    list_event(i);
     return true;
   }
   const Candidate c = candidate_[i];
@@ -487,14 +547,22 @@ void EventDrivenEngine::synchronize() {
   for (std::uint32_t i = 0; i < n; ++i) {
     bring_to_now(i);
     state_[i].t = 0.0;
+    // Particles gets the grain mapped into the box; the engine keeps it in its list's frame.
+    const GrainState kept = state_[i];
+    const std::array<int, 3> kept_image = image_[i];
+    wrap_into_box(i);
     p_.position[i] = state_[i].x;
     p_.velocity[i] = state_[i].v;
+    p_.image[i] = image_[i];
+    state_[i] = kept;
+    image_[i] = kept_image;
     if (candidate_[i].time < never) candidate_[i].time -= now_;
-    if (crossing_time_[i] < never) crossing_time_[i] -= now_;
+    if (exit_time_[i] < never) exit_time_[i] -= now_;
     last_collision_[i] -= now_;
   }
   queue_.shift(now_);
   if (next_tick_ < never) next_tick_ -= now_;
+  tick_time_ -= now_;
   origin_ += now_;
   now_ = 0.0;
 }
@@ -509,13 +577,13 @@ EventDrivenEngine::NextEvent EventDrivenEngine::brute_force_next_event() const {
   NextEvent best;
   const std::size_t n = p_.size();
   for (std::uint32_t i = 0; i < n; ++i) {
-    // Crossing: recomputed from the position and the cell, independently of the queue.
-    for (int k = 0; k < 3; ++k) {
-      const double v = state_[i].v[k];
-      const int c = cell_of_[i][k];
-      if (v == 0.0 || (!box_.periodic(k) && ((v > 0.0 && c == cells_[k] - 1) || (v < 0.0 && c == 0)))) continue;
-      const double boundary = box_.lo()[k] + (v > 0.0 ? c + 1 : c) * cell_width_[k];
-      const double t = std::max(now_, state_[i].t + (boundary - state_[i].x[k]) / v);
+    // List event: leaving the sphere of radius s/2 about the list centre, solved here from
+    // the grain's position now.
+    const Vec3 d = position_at(i, now_) - centre_[i], v = state_[i].v;
+    const double v2 = dot(v, v), h = 0.5 * shell_;
+    if (v2 > 0.0) {
+      const double b = dot(d, v), c = std::min(0.0, dot(d, d) - h * h);
+      const double t = now_ + (-b + std::sqrt(b * b - v2 * c)) / v2;
       if (t < best.time) best = {t, i, -1};
     }
     const Vec3 xi = position_at(i, now_);
@@ -551,7 +619,7 @@ EventDrivenEngine::NextEvent EventDrivenEngine::queued_next_event() {
       shear_tick();
       continue;
     }
-    if (crossing_time_[i] <= candidate_[i].time) return {t, i, -1};
+    if (exit_time_[i] <= candidate_[i].time) return {t, i, -1};
     const Candidate c = candidate_[i];
     if (fresh(c)) return {t, std::min<std::int64_t>(i, c.partner), std::max<std::int64_t>(i, c.partner)};
     now_ = t;  // lazy invalidation: re-predict and look again

@@ -1,19 +1,26 @@
 #pragma once
 // Event-driven molecular dynamics of hard spheres (SPEC §7): ballistic motion between
 // instantaneous binary collisions whose times are found exactly (the root of a quadratic),
-// a cell list whose cells are at least one largest diameter wide with cell-crossing events,
 // one earliest event per grain in an indexed heap (EventQueue) with lazy invalidation by
 // collision counters, and delayed states: a grain's position is stored at its own time and
 // advanced only when it has an event. The collision law is a CollisionRule strategy.
 //
+// Neighbour lists with a shell s: each grain has a list centre (its position when the list
+// was built) and lists the grains whose centres lie within r_i + r_j + s of it; while every
+// grain stays within s/2 of its centre, only listed pairs can collide. Leaving that sphere is
+// the grain's list event: it is re-centred and its list rebuilt from a cell list of centres
+// (cells at least one largest diameter plus s wide). Lists are symmetric, and each entry
+// keeps the periodic image of the partner, so the pair test needs no minimum image.
+//
 // Frozen grains (inv_mass 0, e.g. the shear cell's plates) move at their set velocity and
 // never change it; they do not predict collisions themselves but hand the collisions they
-// find on entering a cell to the free grain concerned.
+// find on rebuilding their list to the free grain concerned.
 //
 // Lees-Edwards images (options.shear_velocity U): the box above is offset by D(t) = D0 + U t
-// along x and moves at +U; a grain in the top or bottom cell layer scans, across the face,
-// the x cells its images can reach before the next tick (D passing a multiple of the cell
-// width), and a grain leaving through a z face comes back offset and at -+U.
+// along x and moves at +U; a grain whose centre is in the top or bottom cell layer lists,
+// across the face, the images its sphere can meet before the next tick (D passing a multiple
+// of the cell width, when the lists of both layers are rebuilt), and a grain that has left
+// through a z face comes back offset and at -+U when its list is rebuilt.
 #include <array>
 #include <cstdint>
 #include <limits>
@@ -28,8 +35,11 @@
 namespace granrheo::core {
 
 struct EventDrivenOptions {
-  /// [m] smallest cell width; 0: the largest diameter (the least allowed).
+  /// [m] smallest cell width; 0: the largest diameter plus the shell (the least allowed).
   double min_cell_width = 0.0;
+  /// Neighbour-list shell s in largest diameters (> 0): a wider shell lists more partners
+  /// per collision test, a thinner one rebuilds lists more often.
+  double shell = 0.4;
   /// Inelastic collapse: within a window of max(1000, 50 N) collisions, one grain taking
   /// more than this fraction of them (and 100 times its fair share), or the window lasting
   /// less than 1e-9 of the free-flight time d/v_rms per collision, stops the run.
@@ -54,7 +64,7 @@ struct CollisionRecord {
 
 struct EventDrivenStats {
   std::uint64_t collisions = 0;
-  std::uint64_t cell_crossings = 0;
+  std::uint64_t list_rebuilds = 0;    ///< grains that left their list sphere and were listed again
   std::uint64_t invalid_events = 0;   ///< popped events whose partner had collided since
   std::uint64_t elastic_collisions = 0;  ///< made elastic by the TC model
   std::uint64_t sliding_collisions = 0;
@@ -67,7 +77,7 @@ class EventDrivenEngine {
 
   /// Grains must not overlap by more than round-off (an overlapping pair that approaches
   /// collides at once and separates). Throws InputError for a box narrower than 3 cells
-  /// along a periodic axis.
+  /// (of one largest diameter plus the shell) along a periodic axis.
   EventDrivenEngine(Particles& p, const Box& box, const CollisionRule& rule,
                     EventDrivenOptions options = {});
 
@@ -76,7 +86,7 @@ class EventDrivenEngine {
   void advance_to(double t);
   /// Processes the next `n` collisions (for tests and benchmarks).
   void run_collisions(std::uint64_t n);
-  /// Processes the next event (collision, cell crossing or invalid prediction); false if
+  /// Processes the next event (collision, list rebuild or invalid prediction); false if
   /// there is none.
   bool process_one() { return process_next(never); }
   /// Moves every grain to the current time, re-bases the clock (afterwards time() = 0 and
@@ -103,8 +113,8 @@ class EventDrivenEngine {
   /// Collisions recorded since the last take (record_collisions on).
   std::vector<CollisionRecord> take_collisions();
 
-  /// The earliest event found by testing every pair and every cell face (for tests):
-  /// {time, i, j} with j = -1 for a cell crossing of i.
+  /// The earliest event found by testing every pair over all image boxes and every grain's
+  /// list sphere (for tests): {time, i, j} with j = -1 for a list rebuild of i.
   struct NextEvent {
     double time = never;
     std::int64_t i = -1, j = -1;
@@ -128,6 +138,26 @@ class EventDrivenEngine {
     double r = 0.0;  // [m] radius
   };
 
+  /// A listed partner and its image: periodic shifts a, b, m in {-2..2} x {-1..1} x {-1..1}
+  /// box lengths along x, y, z (m also the Lees-Edwards offset m D).
+  struct Neighbour {
+    std::uint32_t j = 0;
+    std::uint16_t back = 0;  // where j lists this grain
+    std::uint8_t image = 0;  // image_code(a, b, m)
+  };
+  /// A grain's list centre as its cell stores it: what the cell walk of a list rebuild
+  /// reads, contiguous for each cell.
+  struct CellSlot {
+    Vec3 x;                    // [m] list centre
+    float radius = 0.0f;       // [m] rounded up
+    std::uint32_t grain = 0;
+  };
+  static constexpr int image_codes = 45;
+  static std::uint8_t image_code(int a, int b, int m) {
+    return static_cast<std::uint8_t>(((a + 2) * 3 + (b + 1)) * 3 + (m + 1));
+  }
+  static std::uint8_t mirror(std::uint8_t code) { return static_cast<std::uint8_t>(image_codes - 1 - code); }
+
   Vec3 position_at(std::uint32_t i, double t) const { return state_[i].x + (t - state_[i].t) * state_[i].v; }
   void bring_to_now(std::uint32_t i) {
     state_[i].x += (now_ - state_[i].t) * state_[i].v;
@@ -136,41 +166,58 @@ class EventDrivenEngine {
   /// Absolute collision time [s] of a grain at xi (now) moving at vi with grain j, whose
   /// image is shifted by `shift` [m] and moves `vshift` [m/s] faster (Lees-Edwards); never if none.
   double pair_time(const Vec3& xi, const Vec3& vi, double ri, std::uint32_t j, const Vec3& shift,
-                   const Vec3& vshift = {}) const;
+                   const Vec3& vshift) const;
   /// x_i - x_j to the nearest image of j now, and that image's extra velocity.
   Vec3 nearest_image(Vec3 d, Vec3& vshift) const;
   /// [m] Lees-Edwards offset at engine time t, in [0, L_x).
   double offset_at(double t) const;
+  /// [m] the offset now, continued from its value at the last tick (not wrapped back into
+  /// [0, L_x) before the next tick, so that the images listed since stay where they are).
+  double sheared_offset() const { return tick_offset_ + options_.shear_velocity * (now_ - tick_time_); }
+  /// The image shifts [m] and extra velocities [m/s] of every image code now.
+  void update_image_shifts();
   /// Cells of a row across a Lees-Edwards face (image m = +-1) that can hold partners of a
   /// grain in x-cell cx until the next tick: first cell (unwrapped) and count.
   void sheared_row(int cx, int m, int& first, int& count) const;
-  bool in_boundary_layer(std::uint32_t i) const { return cell_of_[i][2] == 0 || cell_of_[i][2] == cells_[2] - 1; }
   /// Every time the offset passes a multiple of the x cell width the grains of the two
-  /// boundary layers see new cells across the face: rescan them.
+  /// boundary layers can meet new images across the face: list them again.
   void shear_tick();
   void schedule_tick();
-  double pair_time(std::uint32_t i, std::uint32_t j) const;  // minimum image
   int cell_coordinate(double x, int axis) const;
   std::uint32_t cell_index(const std::array<int, 3>& c) const {
     return static_cast<std::uint32_t>((c[2] * cells_[1] + c[1]) * cells_[0] + c[0]);
   }
-  void insert(std::uint32_t i);
+  void insert(std::uint32_t i);  // into the cell of its list centre
   void remove(std::uint32_t i);
-  /// Scans the cells of i's neighbourhood (all 27, or only the layer entered through face
-  /// `entered`: axis*2 + (1 if upward)) for i's earliest collision.
-  void scan(std::uint32_t i, int entered, Candidate& best) const;
-  void predict_crossing(std::uint32_t i);
-  void predict(std::uint32_t i);  // full: collisions and crossing
-  void rescan(std::uint32_t i);   // collisions only, all 27 cells
+  void grow_cells();
+  /// Maps grain i (brought to now) into the box along periodic axes, with the Lees-Edwards
+  /// offset and velocity across z; true if its velocity changed (Lees-Edwards).
+  bool wrap_into_box(std::uint32_t i);
+  void add_neighbour(std::uint32_t i, std::uint32_t j, std::uint8_t code);
+  /// Removes entry q of grain j's list (the last entry takes its place).
+  void drop_entry(std::uint32_t j, std::uint32_t q);
+  void grow_lists();
+  /// Calls visit(j, code) for every grain whose centre is within reach of i's (i's list).
+  template <class Visit>
+  void for_each_listable(std::uint32_t i, Visit&& visit) const;
+  /// Lists grain i again about its centre (and updates its partners' lists).
+  void relist(std::uint32_t i);
+  /// Re-centres grain i at its position now and lists it again.
+  void rebuild_list(std::uint32_t i);
+  void build_all_lists();
+  /// [s] when grain i leaves the sphere of radius s/2 about its list centre.
+  double exit_time(std::uint32_t i) const;
+  void predict(std::uint32_t i);  // collisions over the list and the list exit
+  void rescan(std::uint32_t i);   // collisions over the list
   /// The candidate's partner has not collided since the prediction.
   bool fresh(const Candidate& c) const { return count_[c.partner] == c.partner_count; }
   void schedule(std::uint32_t i) {
-    queue_.update(i, std::min(candidate_[i].time, crossing_time_[i]));
+    queue_.update(i, std::min(candidate_[i].time, exit_time_[i]));
   }
-  /// A frozen grain entering a cell offers its collisions to the free grains there.
-  void offer_frozen_collisions(std::uint32_t f, int entered);
+  /// A frozen grain offers the collisions with its listed free grains to them.
+  void offer_frozen_collisions(std::uint32_t f);
   bool process_next(double limit);
-  void cross_cell_face(std::uint32_t i);
+  void list_event(std::uint32_t i);
   void collide(std::uint32_t i, std::uint32_t j);
   void check_collapse();
 
@@ -179,17 +226,28 @@ class EventDrivenEngine {
   const CollisionRule& rule_;
   EventDrivenOptions options_;
   bool rotates_ = false;
+  double shell_ = 0.0;                             // [m] s
   std::array<int, 3> cells_{};
   Vec3 cell_width_{};
-  std::vector<std::int32_t> head_;                 // first grain of each cell, -1 empty
-  std::vector<std::int32_t> next_, prev_;          // doubly linked cell lists
-  std::vector<std::array<int, 3>> cell_of_;
+  std::size_t cell_capacity_ = 0;                  // slots per cell
+  std::vector<CellSlot> cell_slots_;               // cell c's grains at [c cell_capacity_, ...)
+  std::vector<std::uint32_t> cell_size_;
+  std::vector<std::uint32_t> slot_of_;             // each grain's place in its cell
+  std::vector<std::array<int, 3>> cell_of_;        // cell of each list centre
   std::vector<GrainState> state_;
+  std::vector<Vec3> centre_;                       // [m] list centres
+  std::vector<float> listed_radius_;               // [m] radii rounded up (to list conservatively)
+  std::vector<std::array<int, 3>> image_;          // periodic images crossed (Particles::image)
+  std::size_t capacity_ = 0;                       // list entries per grain
+  std::vector<Neighbour> neighbours_;              // grain i's list at [i capacity_, ...)
+  std::vector<std::uint32_t> neighbour_count_;
+  std::array<Vec3, image_codes> image_shift_{};    // [m] by image code, now
+  std::array<Vec3, image_codes> image_velocity_{}; // [m/s] by image code (Lees-Edwards)
   std::vector<Candidate> candidate_;
-  std::vector<double> crossing_time_;
-  std::vector<std::int8_t> crossing_face_;         // axis*2 + (1 upward), -1 none
+  std::vector<double> exit_time_;                  // [s] list event of each grain
   std::vector<std::uint32_t> count_;               // collisions of each grain
   std::vector<double> last_collision_;             // [s] engine time of the previous collision
+  std::vector<std::uint32_t> scratch_;             // grains listed again at a tick
   EventQueue queue_;
   double now_ = 0.0, origin_ = 0.0;
   EventDrivenStats stats_;
@@ -199,6 +257,7 @@ class EventDrivenEngine {
   std::vector<std::uint32_t> window_count_;        // count_ at the window's start
   bool le_ = false;                                // Lees-Edwards images
   double next_tick_ = never;                       // [s] next shear_tick()
+  double tick_time_ = 0.0, tick_offset_ = 0.0;     // [s], [m] the last tick and its offset
   std::uint32_t tick_slot_ = 0;                    // its slot in the queue (= N)
 };
 

@@ -79,7 +79,7 @@ class RigidRun {
     a["collisions_per_grain_per_strain"] = static_cast<double>(st.collisions) * 2.0 / cell_.free_count / strain;
     a["tc_elastic_fraction"] = st.collisions ? static_cast<double>(st.elastic_collisions) / st.collisions : 0.0;
     a["sliding_fraction"] = st.collisions ? static_cast<double>(st.sliding_collisions) / st.collisions : 0.0;
-    a["cell_crossings"] = static_cast<double>(st.cell_crossings);
+    a["list_rebuilds"] = static_cast<double>(st.list_rebuilds);
     if (cell_.lees_edwards) a["lees_edwards_offset"] = engine.shear_offset();  // [m] +z image along x, at the end
     RunCost& c = out.cost;
     c.wall_seconds = wall_seconds();

@@ -22,12 +22,13 @@ struct RigidBenchOptions {
   double restitution = 1.0;
   double mu = 0.0;                         // 0: smooth spheres; > 0: Walton's rule with rotation
   double tangential_restitution = 0.0;
+  double shell = core::EventDrivenOptions{}.shell;  // [largest diameters] neighbour-list shell
   int repeat = 3;
 };
 
 struct Measurement {
   double collisions_per_second = 0.0;
-  double crossings_per_collision = 0.0;  ///< cell crossings per collision
+  double rebuilds_per_collision = 0.0;   ///< neighbour-list rebuilds per collision
   double invalid_per_collision = 0.0;    ///< stale predictions popped per collision
 };
 
@@ -42,7 +43,7 @@ Measurement measure(const RigidBenchOptions& o, int n, std::uint64_t seed) {
     rule = std::make_unique<contact::RoughCollision>(
         contact::RoughCollisionParams{.restitution = o.restitution, .tangential_restitution = -1.0},
         contact::SmoothSurface{});
-  core::EventDrivenEngine engine(gas.particles, gas.box, *rule);
+  core::EventDrivenEngine engine(gas.particles, gas.box, *rule, {.shell = o.shell});
   const auto grains = static_cast<double>(gas.particles.size());
   engine.run_collisions(static_cast<std::uint64_t>(20.0 * grains));
   const core::EventDrivenStats s0 = engine.stats();
@@ -51,7 +52,7 @@ Measurement measure(const RigidBenchOptions& o, int n, std::uint64_t seed) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const core::EventDrivenStats& s1 = engine.stats();
   const auto collisions = static_cast<double>(s1.collisions - s0.collisions);
-  return {collisions / wall, static_cast<double>(s1.cell_crossings - s0.cell_crossings) / collisions,
+  return {collisions / wall, static_cast<double>(s1.list_rebuilds - s0.list_rebuilds) / collisions,
           static_cast<double>(s1.invalid_events - s0.invalid_events) / collisions};
 }
 
@@ -69,7 +70,7 @@ int run(const RigidBenchOptions& o) {
     std::sort(rates.begin(), rates.end());
     std::cout << "bench-rigid grains=" << 4 * n * n * n << " collisions_per_second=" << rates[rates.size() / 2]
               << " min=" << rates.front() << " max=" << rates.back()
-              << " crossings_per_collision=" << last.crossings_per_collision
+              << " rebuilds_per_collision=" << last.rebuilds_per_collision
               << " invalid_per_collision=" << last.invalid_per_collision << "\n";
   }
   return 0;
@@ -87,6 +88,7 @@ void add_rigid_bench_command(CLI::App& app) {
   cmd->add_option("--restitution", opt->restitution, "[-] e")->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--mu", opt->mu, "[-] Coulomb friction (0: smooth spheres)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--tangential-restitution", opt->tangential_restitution, "[-] beta0")->check(CLI::Range(-1.0, 1.0));
+  cmd->add_option("--shell", opt->shell, "[largest diameters] neighbour-list shell")->check(CLI::Range(0.01, 2.0));
   cmd->add_option("--repeat", opt->repeat, "measurements per size (median reported)")->check(CLI::Range(1, 100));
   cmd->callback([opt]() { throw CLI::RuntimeError(run(*opt)); });
 }

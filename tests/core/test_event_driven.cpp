@@ -45,7 +45,7 @@ core::Particles random_grains(const core::Box& box, int count, std::uint64_t see
 
 }  // namespace
 
-TEST_CASE("The event queue gives the brute-force next event, with cell crossings",
+TEST_CASE("The event queue gives the brute-force next event, with list rebuilds",
           "[core][event_driven][queue]") {
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     const core::Box box({0, 0, 0}, {6.0, 7.0, 5.5}, {true, true, true});
@@ -53,7 +53,7 @@ TEST_CASE("The event queue gives the brute-force next event, with cell crossings
     contact::RoughCollision rule({.restitution = 0.7, .tangential_restitution = 0.3},
                                  contact::CoulombFriction(0.4));
     core::EventDrivenEngine engine(p, box, rule);
-    int collisions = 0, crossings = 0;
+    int collisions = 0, rebuilds = 0;
     for (int event = 0; event < 3000; ++event) {
       const auto brute = engine.brute_force_next_event();
       const auto queued = engine.queued_next_event();
@@ -61,12 +61,12 @@ TEST_CASE("The event queue gives the brute-force next event, with cell crossings
                    << ", " << brute.j << "), queue " << queued.time << " (" << queued.i << ", "
                    << queued.j << ")");
       REQUIRE(queued.time == Approx(brute.time).epsilon(1e-9).margin(1e-12));
-      // Ties (two crossings at once) may come in either order; a collision must match.
+      // Ties (two list events at once) may come in either order; a collision must match.
       if (brute.j >= 0 && std::abs(queued.time - brute.time) > 1e-9) {
         REQUIRE(queued.i == brute.i);
         REQUIRE(queued.j == brute.j);
       }
-      (queued.j >= 0 ? collisions : crossings)++;
+      (queued.j >= 0 ? collisions : rebuilds)++;
       // Delayed states: a grain outside the event keeps its stored state exactly.
       std::vector<Vec3> before, velocity;
       std::vector<double> time;
@@ -86,7 +86,7 @@ TEST_CASE("The event queue gives the brute-force next event, with cell crossings
       }
     }
     CHECK(collisions > 300);
-    CHECK(crossings > 300);
+    CHECK(rebuilds > 300);
   }
 }
 
@@ -277,7 +277,7 @@ TEST_CASE("Hard cases: grazing, exact contact, round-off overlaps, fast grains a
         CHECK(p.position[k][a] <= 10.0);
       }
     }
-    CHECK(engine.stats().cell_crossings > 1000);
+    CHECK(engine.stats().list_rebuilds > 1000);
     CHECK(e == Approx(energy).epsilon(1e-10));
     CHECK(worst_overlap(p, box) < 1e-12);
   }
@@ -304,14 +304,14 @@ TEST_CASE("Lees-Edwards images: the queue against brute force, peculiar momentum
     return px;
   };
   const double px0 = peculiar_momentum();
-  for (int round = 0; round < 60; ++round) {
+  for (int round = 0; round < 200; ++round) {
     const auto brute = engine.brute_force_next_event();
     const auto queued = engine.queued_next_event();
     INFO("round " << round << ": brute " << brute.time << " (" << brute.i << ", " << brute.j << "), queue "
                   << queued.time << " (" << queued.i << ", " << queued.j << ")");
     REQUIRE(queued.time == Approx(brute.time).epsilon(1e-9));
     if (brute.j >= 0) CHECK(queued.j == brute.j);
-    for (int step = 0; step < 50; ++step) REQUIRE(engine.process_one());
+    for (int step = 0; step < 30; ++step) REQUIRE(engine.process_one());
   }
   const double px1 = peculiar_momentum();
   CHECK(std::abs(px1 - px0) < 1e-10 * mass * u);
