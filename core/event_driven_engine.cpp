@@ -505,6 +505,22 @@ void EventDrivenEngine::check_collapse() {
   window_count_ = count_;
 }
 
+void EventDrivenEngine::prefetch_next() const {
+  // The next event's grain is known now: start loading what its event will read.
+  const std::uint32_t i = queue_.top();
+  if (i == tick_slot_) return;
+  __builtin_prefetch(&state_[i]);
+  __builtin_prefetch(&candidate_[i]);
+  __builtin_prefetch(&exit_time_[i]);
+  __builtin_prefetch(&neighbours_[i * capacity_]);
+  __builtin_prefetch(&neighbours_[i * capacity_] + 8);
+  const std::uint32_t j = candidate_[i].partner;
+  __builtin_prefetch(&state_[j]);
+  __builtin_prefetch(&count_[j]);
+  __builtin_prefetch(&neighbours_[j * capacity_]);
+  __builtin_prefetch(&neighbours_[j * capacity_] + 8);
+}
+
 bool EventDrivenEngine::process_next(double limit) {
   if (queue_.empty()) return false;
   const double t = queue_.top_key();
@@ -513,20 +529,16 @@ bool EventDrivenEngine::process_next(double limit) {
   now_ = t;
   if (i == tick_slot_) {
     shear_tick();
-    return true;
-  }
-  if (exit_time_[i] <= candidate_[i].time) {
+  } else if (exit_time_[i] <= candidate_[i].time) {
     list_event(i);
-    return true;
-  }
-  const Candidate c = candidate_[i];
-  if (fresh(c)) {
+  } else if (const Candidate c = candidate_[i]; fresh(c)) {
     collide(i, c.partner);
   } else {
     ++stats_.invalid_events;
     rescan(i);
     schedule(i);
   }
+  prefetch_next();
   return true;
 }
 

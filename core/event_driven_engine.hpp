@@ -217,6 +217,7 @@ class EventDrivenEngine {
   /// A frozen grain offers the collisions with its listed free grains to them.
   void offer_frozen_collisions(std::uint32_t f);
   bool process_next(double limit);
+  void prefetch_next() const;
   void list_event(std::uint32_t i);
   void collide(std::uint32_t i, std::uint32_t j);
   void check_collapse();
