@@ -207,30 +207,46 @@ void EventDrivenEngine::for_each_listable(std::uint32_t i, Visit&& visit) const 
       index[k][o + 1] = cc;
       wrap[k][o + 1] = w;
     }
-  auto visit_cell = [&](int cx, int cy, int cz, int a, int b, int m, double d0, double d1) {
+  // Distance from the centre to the faces of its cell (the nearest point of a neighbour
+  // cell along each axis): a cell farther than the largest reach holds no partner.
+  double gap2[3][3];
+  for (int k = 0; k < 3; ++k) {
+    const double lo = box_.lo()[k] + c[k] * cell_width_[k];
+    const double below = std::max(0.0, ci[k] - lo), above = std::max(0.0, lo + cell_width_[k] - ci[k]);
+    gap2[k][0] = below * below;
+    gap2[k][1] = 0.0;
+    gap2[k][2] = above * above;
+  }
+  const double farthest2 = largest_reach_ * largest_reach_;
+  auto visit_cell = [&](std::uint32_t cell, int a, int b, int m) {
     const std::uint8_t code = image_code(a, b, m);
-    const Vec3 shift{a * box_.length(0), b * box_.length(1), m * box_.length(2)};
-    const std::uint32_t cell = cell_index({cx, cy, cz});
+    const Vec3 x = ci - Vec3{a * box_.length(0), b * box_.length(1), m * box_.length(2)};
     const CellSlot* slot = &cell_slots_[cell * cell_capacity_];
-    for (std::uint32_t k = 0; k < cell_size_[cell]; ++k) {
+    const std::uint32_t count = cell_size_[cell];
+    for (std::uint32_t k = 0; k < count; ++k) {
       const CellSlot& cu = slot[k];
-      const std::uint32_t u = cu.grain;
-      if (u == i || (frozen_i && p_.frozen[u])) continue;
-      Vec3 d = ci - (cu.x + shift);
-      // Across a Lees-Edwards face the image's x runs over d0..d1 (m D): the closest it gets.
-      if (m != 0) {
-        const double x0 = d.x - m * d0, x1 = d.x - m * d1;
-        d.x = (x0 > 0.0) == (x1 > 0.0) ? std::min(std::abs(x0), std::abs(x1)) : 0.0;
-      }
       const double reach = ri + cu.radius + shell_;
-      if (norm2(d) < reach * reach) visit(u, code);
+      if (norm2(x - cu.x) < reach * reach && cu.grain != i && !(frozen_i && p_.frozen[cu.grain]))
+        visit(cu.grain, code);
     }
   };
-  double d0 = 0.0, d1 = 0.0;
-  if (le_) {
-    d0 = sheared_offset();
-    d1 = d0 + options_.shear_velocity * (next_tick_ - now_);
-  }
+  // Across a Lees-Edwards face the image's x runs over m d0 .. m d1 before the next tick:
+  // its closest approach over that sweep.
+  auto visit_sheared_cell = [&](std::uint32_t cell, int a, int b, int m, double d0, double d1) {
+    const std::uint8_t code = image_code(a, b, m);
+    const Vec3 shift{a * box_.length(0), b * box_.length(1), m * box_.length(2)};
+    const CellSlot* slot = &cell_slots_[cell * cell_capacity_];
+    const std::uint32_t count = cell_size_[cell];
+    for (std::uint32_t k = 0; k < count; ++k) {
+      const CellSlot& cu = slot[k];
+      if (cu.grain == i) continue;
+      Vec3 d = ci - (cu.x + shift);
+      const double x0 = d.x - m * d0, x1 = d.x - m * d1;
+      d.x = (x0 > 0.0) == (x1 > 0.0) ? std::min(std::abs(x0), std::abs(x1)) : 0.0;
+      const double reach = ri + cu.radius + shell_;
+      if (norm2(d) < reach * reach) visit(cu.grain, code);
+    }
+  };
   for (int dz = -1; dz <= 1; ++dz) {
     const int cz = index[2][dz + 1];
     if (cz < 0) continue;
@@ -241,18 +257,21 @@ void EventDrivenEngine::for_each_listable(std::uint32_t i, Visit&& visit) const 
       if (m != 0) {
         // A row across a Lees-Edwards face: the x cells whose images can come within reach
         // before the next tick.
+        const double d0 = sheared_offset(), d1 = d0 + options_.shear_velocity * (next_tick_ - now_);
         int first = 0, count = 0;
         sheared_row(c[0], m, first, count);
         for (int k = first; k < first + count; ++k) {
           const int a = static_cast<int>(std::floor(static_cast<double>(k) / cells_[0]));
-          visit_cell(k - a * cells_[0], cy, cz, a, wrap[1][dy + 1], m, d0, d1);
+          visit_sheared_cell(cell_index({k - a * cells_[0], cy, cz}), a, wrap[1][dy + 1], m, d0, d1);
         }
         continue;
       }
+      const double row2 = gap2[1][dy + 1] + gap2[2][dz + 1];
+      if (!(row2 < farthest2)) continue;
       for (int dx = -1; dx <= 1; ++dx) {
         const int cx = index[0][dx + 1];
-        if (cx < 0) continue;
-        visit_cell(cx, cy, cz, wrap[0][dx + 1], wrap[1][dy + 1], le_ ? 0 : wrap[2][dz + 1], 0.0, 0.0);
+        if (cx < 0 || !(row2 + gap2[0][dx + 1] < farthest2)) continue;
+        visit_cell(cell_index({cx, cy, cz}), wrap[0][dx + 1], wrap[1][dy + 1], le_ ? 0 : wrap[2][dz + 1]);
       }
     }
   }
@@ -326,6 +345,9 @@ void EventDrivenEngine::restart() {
     for (int k = 0; k < 3; ++k) cell_of_[i][k] = cell_coordinate(centre_[i][k], k);
     insert(i);
   }
+  float largest = 0.0f;
+  for (float r : listed_radius_) largest = std::max(largest, r);
+  largest_reach_ = 2.0 * largest + shell_;
   if (capacity_ == 0) capacity_ = 16;
   neighbours_.resize(n * capacity_);
   neighbour_count_.assign(n, 0);
@@ -336,7 +358,7 @@ void EventDrivenEngine::restart() {
 // Inlined into the list walk: as a call it took half of the time (perf, 108000 grains).
 [[gnu::always_inline]] inline double EventDrivenEngine::pair_time(const Vec3& xi, const Vec3& vi, double ri,
                                                                   std::uint32_t j, const Vec3& shift,
-                                                                  const Vec3& vshift) const {
+                                                                  const Vec3& vshift, double within) const {
   const GrainState& g = state_[j];
   const Vec3 dv = vi - (g.v + vshift);
   const Vec3 dr = xi - (g.x + (now_ - g.t) * g.v + shift);
@@ -345,6 +367,7 @@ void EventDrivenEngine::restart() {
   const double sigma = ri + g.r;
   const double c = dot(dr, dr) - sigma * sigma;
   if (c <= 0.0) return now_;  // touching or overlapping by round-off, and approaching
+  if (c >= -2.0 * b * within) return never;  // t >= c / (-2 b): not within `within`
   const double disc = b * b - dot(dv, dv) * c;
   if (disc <= 0.0) return never;
   return now_ + c / (-b + std::sqrt(disc));  // the smaller root, without cancellation
@@ -361,7 +384,9 @@ double EventDrivenEngine::exit_time(std::uint32_t i) const {
 }
 
 void EventDrivenEngine::rescan(std::uint32_t i) {
-  Candidate best;
+  // Only collisions before the list event count (a later one is found again after it).
+  double best = exit_time_[i];
+  std::uint32_t partner = 0;
   bring_to_now(i);
   const Vec3 xi = state_[i].x, vi = state_[i].v;
   const double ri = state_[i].r;
@@ -371,24 +396,24 @@ void EventDrivenEngine::rescan(std::uint32_t i) {
     update_image_shifts();
     for (std::uint32_t k = 0; k < n; ++k) {
       const Neighbour e = list[k];
-      const double t = pair_time(xi, vi, ri, e.j, image_shift_[e.image], image_velocity_[e.image]);
-      if (t < best.time) best = {t, e.j, count_[e.j]};
+      const double t = pair_time(xi, vi, ri, e.j, image_shift_[e.image], image_velocity_[e.image], best - now_);
+      if (t < best) best = t, partner = e.j;
     }
   } else {
     const Vec3 still{};
     for (std::uint32_t k = 0; k < n; ++k) {
       const Neighbour e = list[k];
-      const double t = pair_time(xi, vi, ri, e.j, image_shift_[e.image], still);
-      if (t < best.time) best = {t, e.j, count_[e.j]};
+      const double t = pair_time(xi, vi, ri, e.j, image_shift_[e.image], still, best - now_);
+      if (t < best) best = t, partner = e.j;
     }
   }
-  candidate_[i] = best;
+  candidate_[i] = best < exit_time_[i] ? Candidate{best, partner, count_[partner]} : Candidate{};
 }
 
 void EventDrivenEngine::predict(std::uint32_t i) {
+  exit_time_[i] = std::max(exit_time(i), now_);
   if (p_.frozen[i]) candidate_[i] = Candidate{};
   else rescan(i);
-  exit_time_[i] = std::max(exit_time(i), now_);
   schedule(i);
 }
 
@@ -402,7 +427,7 @@ void EventDrivenEngine::offer_frozen_collisions(std::uint32_t f) {
     // The free grain's view: f's image as seen from e.j is the mirror image.
     const std::uint32_t back = mirror(e.image);
     const double t = pair_time(position_at(e.j, now_), state_[e.j].v, state_[e.j].r, f, image_shift_[back],
-                               image_velocity_[back]);
+                               image_velocity_[back], never);
     if (t < candidate_[e.j].time) {
       candidate_[e.j] = {t, f, count_[f]};
       schedule(e.j);
@@ -611,7 +636,7 @@ EventDrivenEngine::NextEvent EventDrivenEngine::brute_force_next_event() const {
             const double ox = a * box_.length(0) + (le_ ? m * offset_at(now_) : 0.0);
             const Vec3 shift{ox, b * box_.length(1), m * box_.length(2)};
             const Vec3 vshift{le_ ? m * options_.shear_velocity : 0.0, 0.0, 0.0};
-            const double t = pair_time(xi, state_[i].v, state_[i].r, j, shift, vshift);
+            const double t = pair_time(xi, state_[i].v, state_[i].r, j, shift, vshift, never);
             if (t < best.time) best = {t, i, j};
           }
         }

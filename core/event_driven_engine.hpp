@@ -164,9 +164,10 @@ class EventDrivenEngine {
     state_[i].t = now_;
   }
   /// Absolute collision time [s] of a grain at xi (now) moving at vi with grain j, whose
-  /// image is shifted by `shift` [m] and moves `vshift` [m/s] faster (Lees-Edwards); never if none.
+  /// image is shifted by `shift` [m] and moves `vshift` [m/s] faster (Lees-Edwards); never if
+  /// none or not within `within` [s] from now (rejected without the square root).
   double pair_time(const Vec3& xi, const Vec3& vi, double ri, std::uint32_t j, const Vec3& shift,
-                   const Vec3& vshift) const;
+                   const Vec3& vshift, double within) const;
   /// x_i - x_j to the nearest image of j now, and that image's extra velocity.
   Vec3 nearest_image(Vec3 d, Vec3& vshift) const;
   /// [m] Lees-Edwards offset at engine time t, in [0, L_x).
@@ -228,6 +229,7 @@ class EventDrivenEngine {
   EventDrivenOptions options_;
   bool rotates_ = false;
   double shell_ = 0.0;                             // [m] s
+  double largest_reach_ = 0.0;                     // [m] 2 r_max + s: the farthest listed centre
   std::array<int, 3> cells_{};
   Vec3 cell_width_{};
   std::size_t cell_capacity_ = 0;                  // slots per cell

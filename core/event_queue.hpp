@@ -1,6 +1,9 @@
 #pragma once
-// Indexed binary min-heap of one event time per grain (the per-grain earliest event of the
+// Indexed 4-ary min-heap of one event time per grain (the per-grain earliest event of the
 // event-driven engine): O(log N) update of any grain's key, O(1) look at the earliest.
+// Keys are stored in heap order beside their grain, so a sift step reads one node's four
+// children from one or two cache lines: half the levels of a binary heap and no indirection
+// (the heap's lower levels miss the cache for large N).
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -15,61 +18,67 @@ class EventQueue {
   void reset(std::size_t n) {
     heap_.resize(n);
     slot_.resize(n);
-    key_.assign(n, never);
-    for (std::size_t k = 0; k < n; ++k) heap_[k] = slot_[k] = static_cast<std::uint32_t>(k);
+    for (std::size_t k = 0; k < n; ++k) {
+      heap_[k] = {never, static_cast<std::uint32_t>(k)};
+      slot_[k] = static_cast<std::uint32_t>(k);
+    }
   }
   std::size_t size() const { return heap_.size(); }
   bool empty() const { return heap_.empty(); }
-  std::uint32_t top() const { return heap_[0]; }
-  double top_key() const { return key_[heap_[0]]; }
-  double key(std::uint32_t i) const { return key_[i]; }
+  std::uint32_t top() const { return heap_[0].grain; }
+  double top_key() const { return heap_[0].key; }
+  double key(std::uint32_t i) const { return heap_[slot_[i]].key; }
 
   /// Sets grain i's key [s] and restores the heap order.
   void update(std::uint32_t i, double t) {
-    const double old = key_[i];
-    key_[i] = t;
-    if (t < old) sift_up(slot_[i]);
-    else sift_down(slot_[i]);
+    const std::uint32_t pos = slot_[i];
+    const double old = heap_[pos].key;
+    if (t < old) sift_up(pos, {t, i});
+    else sift_down(pos, {t, i});
   }
   /// Subtracts dt from every key (the order is unchanged).
   void shift(double dt) {
-    for (double& k : key_) k -= dt;
+    for (Node& n : heap_) n.key -= dt;
   }
 
  private:
-  void place(std::uint32_t pos, std::uint32_t grain) {
-    heap_[pos] = grain;
-    slot_[grain] = pos;
+  struct Node {
+    double key;           // [s]
+    std::uint32_t grain;
+  };
+  static constexpr std::uint32_t arity = 4;
+
+  void place(std::uint32_t pos, const Node& n) {
+    heap_[pos] = n;
+    slot_[n.grain] = pos;
   }
-  void sift_up(std::uint32_t pos) {
-    const std::uint32_t g = heap_[pos];
-    const double t = key_[g];
+  void sift_up(std::uint32_t pos, const Node& n) {
     while (pos > 0) {
-      const std::uint32_t parent = (pos - 1) / 2;
-      if (!(t < key_[heap_[parent]])) break;
+      const std::uint32_t parent = (pos - 1) / arity;
+      if (!(n.key < heap_[parent].key)) break;
       place(pos, heap_[parent]);
       pos = parent;
     }
-    place(pos, g);
+    place(pos, n);
   }
-  void sift_down(std::uint32_t pos) {
-    const std::uint32_t n = static_cast<std::uint32_t>(heap_.size());
-    const std::uint32_t g = heap_[pos];
-    const double t = key_[g];
+  void sift_down(std::uint32_t pos, const Node& n) {
+    const auto size = static_cast<std::uint32_t>(heap_.size());
     for (;;) {
-      std::uint32_t child = 2 * pos + 1;
-      if (child >= n) break;
-      if (child + 1 < n && key_[heap_[child + 1]] < key_[heap_[child]]) ++child;
-      if (!(key_[heap_[child]] < t)) break;
-      place(pos, heap_[child]);
-      pos = child;
+      const std::uint32_t first = arity * pos + 1;
+      if (first >= size) break;
+      const std::uint32_t last = first + arity < size ? first + arity : size;
+      std::uint32_t least = first;
+      for (std::uint32_t c = first + 1; c < last; ++c)
+        if (heap_[c].key < heap_[least].key) least = c;
+      if (!(heap_[least].key < n.key)) break;
+      place(pos, heap_[least]);
+      pos = least;
     }
-    place(pos, g);
+    place(pos, n);
   }
 
-  std::vector<std::uint32_t> heap_;  // heap order of grains
+  std::vector<Node> heap_;           // heap order
   std::vector<std::uint32_t> slot_;  // position of each grain in heap_
-  std::vector<double> key_;          // [s] each grain's event time
 };
 
 }  // namespace granrheo::core
