@@ -31,6 +31,9 @@ EventDrivenEngine::EventDrivenEngine(Particles& p, const Box& box, const Collisi
     }
     cell_width_[k] = len / cells_[k];
   }
+  if (p_.size() >= max_grains)
+    throw InputError("event-driven engine: " + std::to_string(p_.size()) + " grains; allowed fewer than " +
+                     std::to_string(max_grains));
   le_ = options_.shear_velocity != 0.0;
   if (le_) {
     if (!box_.periodic(0) || !box_.periodic(2))
@@ -166,23 +169,29 @@ bool EventDrivenEngine::wrap_into_box(std::uint32_t i) {
 }
 
 void EventDrivenEngine::grow_lists() {
-  const std::size_t n = p_.size(), wider = std::max<std::size_t>(16, 2 * capacity_);
+  const std::size_t n = p_.size(), wider = std::max<std::size_t>(16, capacity_ + 8);
   if (wider > std::numeric_limits<std::uint16_t>::max())
     throw SimulationError("event-driven engine: more than 65535 neighbours in one grain's list; "
                           "lower the neighbour shell or the size ratio");
   std::vector<Neighbour> moved(n * wider);
-  for (std::size_t i = 0; i < n; ++i)
-    std::copy_n(neighbours_.begin() + static_cast<std::ptrdiff_t>(i * capacity_), neighbour_count_[i],
-                moved.begin() + static_cast<std::ptrdiff_t>(i * wider));
+  std::vector<std::uint16_t> moved_back(n * wider);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto from = static_cast<std::ptrdiff_t>(i * capacity_), to = static_cast<std::ptrdiff_t>(i * wider);
+    std::copy_n(neighbours_.begin() + from, neighbour_count_[i], moved.begin() + to);
+    std::copy_n(back_.begin() + from, neighbour_count_[i], moved_back.begin() + to);
+  }
   neighbours_.swap(moved);
+  back_.swap(moved_back);
   capacity_ = wider;
 }
 
 void EventDrivenEngine::add_neighbour(std::uint32_t i, std::uint32_t j, std::uint8_t code) {
   if (neighbour_count_[i] == capacity_ || neighbour_count_[j] == capacity_) grow_lists();
   const std::uint32_t qi = neighbour_count_[i]++, qj = neighbour_count_[j]++;
-  neighbours_[i * capacity_ + qi] = {j, static_cast<std::uint16_t>(qj), code};
-  neighbours_[j * capacity_ + qj] = {i, static_cast<std::uint16_t>(qi), mirror(code)};
+  neighbours_[i * capacity_ + qi] = Neighbour::of(j, code);
+  back_[i * capacity_ + qi] = static_cast<std::uint16_t>(qj);
+  neighbours_[j * capacity_ + qj] = Neighbour::of(i, mirror(code));
+  back_[j * capacity_ + qj] = static_cast<std::uint16_t>(qi);
 }
 
 template <class Visit>
@@ -281,17 +290,17 @@ void EventDrivenEngine::drop_entry(std::uint32_t j, std::uint32_t q) {
   const std::uint32_t last = --neighbour_count_[j];
   if (q == last) return;
   const Neighbour moved = neighbours_[j * capacity_ + last];
+  const std::uint16_t moved_back = back_[j * capacity_ + last];
   neighbours_[j * capacity_ + q] = moved;
-  neighbours_[moved.j * capacity_ + moved.back].back = static_cast<std::uint16_t>(q);
+  back_[j * capacity_ + q] = moved_back;
+  back_[moved.j() * capacity_ + moved_back] = static_cast<std::uint16_t>(q);
 }
 
 void EventDrivenEngine::relist(std::uint32_t i) {
-  // Take i out of its partners' lists (entries read afresh: dropping one may move another
-  // that points back here), then list it again.
-  for (std::uint32_t k = 0; k < neighbour_count_[i]; ++k) {
-    const Neighbour& e = neighbours_[i * capacity_ + k];
-    drop_entry(e.j, e.back);
-  }
+  // Take i out of its partners' lists (back_ read afresh: dropping one entry may move
+  // another that points back here), then list it again.
+  for (std::uint32_t k = 0; k < neighbour_count_[i]; ++k)
+    drop_entry(neighbours_[i * capacity_ + k].j(), back_[i * capacity_ + k]);
   neighbour_count_[i] = 0;
   for_each_listable(i, [&](std::uint32_t j, std::uint8_t code) { add_neighbour(i, j, code); });
 }
@@ -350,6 +359,7 @@ void EventDrivenEngine::restart() {
   largest_reach_ = 2.0 * largest + shell_;
   if (capacity_ == 0) capacity_ = 16;
   neighbours_.resize(n * capacity_);
+  back_.resize(n * capacity_);
   neighbour_count_.assign(n, 0);
   build_all_lists();
   for (std::uint32_t i = 0; i < n; ++i) predict(i);  // free grains list their frozen partners
@@ -396,15 +406,15 @@ void EventDrivenEngine::rescan(std::uint32_t i) {
     update_image_shifts();
     for (std::uint32_t k = 0; k < n; ++k) {
       const Neighbour e = list[k];
-      const double t = pair_time(xi, vi, ri, e.j, image_shift_[e.image], image_velocity_[e.image], best - now_);
-      if (t < best) best = t, partner = e.j;
+      const double t = pair_time(xi, vi, ri, e.j(), image_shift_[e.image()], image_velocity_[e.image()], best - now_);
+      if (t < best) best = t, partner = e.j();
     }
   } else {
     const Vec3 still{};
     for (std::uint32_t k = 0; k < n; ++k) {
       const Neighbour e = list[k];
-      const double t = pair_time(xi, vi, ri, e.j, image_shift_[e.image], still, best - now_);
-      if (t < best) best = t, partner = e.j;
+      const double t = pair_time(xi, vi, ri, e.j(), image_shift_[e.image()], still, best - now_);
+      if (t < best) best = t, partner = e.j();
     }
   }
   candidate_[i] = best < exit_time_[i] ? Candidate{best, partner, count_[partner]} : Candidate{};
@@ -422,15 +432,15 @@ void EventDrivenEngine::offer_frozen_collisions(std::uint32_t f) {
   if (le_) update_image_shifts();  // (frozen grains are not allowed with Lees-Edwards; kept general)
   const Neighbour* list = &neighbours_[f * capacity_];
   for (std::uint32_t k = 0; k < neighbour_count_[f]; ++k) {
-    const Neighbour e = list[k];
-    if (p_.frozen[e.j]) continue;
-    // The free grain's view: f's image as seen from e.j is the mirror image.
-    const std::uint32_t back = mirror(e.image);
-    const double t = pair_time(position_at(e.j, now_), state_[e.j].v, state_[e.j].r, f, image_shift_[back],
+    const std::uint32_t j = list[k].j();
+    if (p_.frozen[j]) continue;
+    // The free grain's view: f's image as seen from j is the mirror image.
+    const std::uint8_t back = mirror(static_cast<std::uint8_t>(list[k].image()));
+    const double t = pair_time(position_at(j, now_), state_[j].v, state_[j].r, f, image_shift_[back],
                                image_velocity_[back], never);
-    if (t < candidate_[e.j].time) {
-      candidate_[e.j] = {t, f, count_[f]};
-      schedule(e.j);
+    if (t < candidate_[j].time) {
+      candidate_[j] = {t, f, count_[f]};
+      schedule(j);
     }
   }
 }
@@ -539,6 +549,22 @@ void EventDrivenEngine::prefetch_next() const {
   __builtin_prefetch(&exit_time_[i]);
   __builtin_prefetch(&neighbours_[i * capacity_]);
   __builtin_prefetch(&neighbours_[i * capacity_] + 8);
+  if (exit_time_[i] <= candidate_[i].time) {
+    // A list event: the cells about the new centre and the partners' entries it leaves.
+    const Vec3 x = position_at(i, exit_time_[i]);
+    std::array<int, 3> c{};
+    for (int k = 0; k < 3; ++k) c[k] = cell_coordinate(x[k], k);
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const std::array<int, 3> o{c[0] + dx, c[1] + dy, c[2] + dz};
+          if (o[0] >= 0 && o[0] < cells_[0] && o[1] >= 0 && o[1] < cells_[1] && o[2] >= 0 && o[2] < cells_[2])
+            __builtin_prefetch(&cell_slots_[cell_index(o) * cell_capacity_]);
+        }
+    for (std::uint32_t k = 0; k < neighbour_count_[i]; ++k)
+      __builtin_prefetch(&neighbours_[neighbours_[i * capacity_ + k].j() * capacity_ + back_[i * capacity_ + k]]);
+    return;
+  }
   const std::uint32_t j = candidate_[i].partner;
   __builtin_prefetch(&state_[j]);
   __builtin_prefetch(&count_[j]);

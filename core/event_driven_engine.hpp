@@ -141,10 +141,12 @@ class EventDrivenEngine {
   /// A listed partner and its image: periodic shifts a, b, m in {-2..2} x {-1..1} x {-1..1}
   /// box lengths along x, y, z (m also the Lees-Edwards offset m D).
   struct Neighbour {
-    std::uint32_t j = 0;
-    std::uint16_t back = 0;  // where j lists this grain
-    std::uint8_t image = 0;  // image_code(a, b, m)
+    std::uint32_t packed = 0;  // j << 6 | image_code(a, b, m): a list is read whole at every prediction
+    std::uint32_t j() const { return packed >> 6; }
+    std::uint32_t image() const { return packed & 63u; }
+    static Neighbour of(std::uint32_t j, std::uint8_t code) { return {j << 6 | code}; }
   };
+  static constexpr std::size_t max_grains = std::size_t{1} << 26;
   /// A grain's list centre as its cell stores it: what the cell walk of a list rebuild
   /// reads, contiguous for each cell.
   struct CellSlot {
@@ -243,6 +245,7 @@ class EventDrivenEngine {
   std::vector<std::array<int, 3>> image_;          // periodic images crossed (Particles::image)
   std::size_t capacity_ = 0;                       // list entries per grain
   std::vector<Neighbour> neighbours_;              // grain i's list at [i capacity_, ...)
+  std::vector<std::uint16_t> back_;                // for each entry, where its partner lists this grain
   std::vector<std::uint32_t> neighbour_count_;
   std::array<Vec3, image_codes> image_shift_{};    // [m] by image code, now
   std::array<Vec3, image_codes> image_velocity_{}; // [m/s] by image code (Lees-Edwards)
