@@ -132,17 +132,17 @@ TEST_CASE("engine auto: rigid where rho d^2 gamma_dot^2 / E is small, soft other
   CHECK(stiff.reason.find("2.5e-10") != std::string::npos);
   s.material.youngs_modulus = 1e5;  // 2.5e-6
   CHECK(choose_engine(s).kind == EngineKind::soft);
-  // The measured crossover: 4.7e-7 at global phi 0.50, 7e-9 at 0.55, where the rigid engine
+  // The measured crossover: 1.6e-6 at global phi 0.50, 4.4e-8 at 0.55, where the rigid engine
   // pays ~2500 collisions per grain and strain; soft cost ∝ k^(-1/2).
   const RigidCostModel at50 = rigid_cost_model(s);
-  CHECK(at50.crossover == Approx(4.7e-7).epsilon(0.02));
+  CHECK(at50.crossover == Approx(1.6e-6).epsilon(0.02));
   s.drive.volume_fraction = 0.55;
-  CHECK(rigid_cost_model(s).crossover == Approx(7.0e-9).epsilon(0.02));
-  s.material.youngs_modulus = 1e7;  // k = 2.5e-8: rigid at 0.50, soft at 0.55
+  CHECK(rigid_cost_model(s).crossover == Approx(4.39e-8).epsilon(0.02));
+  s.material.youngs_modulus = 2e6;  // k = 1.25e-7: rigid at 0.50, soft at 0.55
   CHECK(choose_engine(s).kind == EngineKind::soft);
   s.drive.volume_fraction = 0.50;
   CHECK(choose_engine(s).kind == EngineKind::rigid);
-  CHECK(rigid_cost_model(s).soft_per_grain_strain == Approx(1.1e-7 / std::sqrt(2.5e-8)).epsilon(1e-9));
+  CHECK(rigid_cost_model(s).soft_per_grain_strain == Approx(1.1e-7 / std::sqrt(1.25e-7)).epsilon(1e-9));
   s.engine.auto_rigid_below = 1e-8;  // a given threshold wins, and is named
   const EngineChoice given = choose_engine(s);
   CHECK(given.kind == EngineKind::soft);
