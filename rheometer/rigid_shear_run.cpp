@@ -216,6 +216,10 @@ EngineChoice choose_engine(const Scene& s) {
       << (given ? " (engine.auto_rigid_below)" : " (the measured crossover at this phi, docs/rigid.md)")
       << "; expected CPU per grain and unit strain: soft ~" << m.soft_per_grain_strain << " s, rigid ~"
       << m.rigid_per_grain_strain << " s";
+  // The price of the cheaper engine, measured with identical packings (docs/rigid.md).
+  if (rigid)
+    why << "; mind that the rigid P/(rho d^2 gamma_dot^2) was measured 9% (global phi 0.50) and 33% (0.55) "
+           "below the soft engine's at the same E, mu within 3% (the TC model's elastic recollisions)";
   return {rigid ? EngineKind::rigid : EngineKind::soft, why.str()};
 }
 

@@ -130,6 +130,7 @@ TEST_CASE("engine auto: rigid where rho d^2 gamma_dot^2 / E is small, soft other
   const EngineChoice stiff = choose_engine(s);  // 2500 * 1e-6 * 100 / 1e9 = 2.5e-10
   CHECK(stiff.kind == EngineKind::rigid);
   CHECK(stiff.reason.find("2.5e-10") != std::string::npos);
+  CHECK(stiff.reason.find("below the soft engine's") != std::string::npos);  // what rigid costs in accuracy
   s.material.youngs_modulus = 1e5;  // 2.5e-6
   CHECK(choose_engine(s).kind == EngineKind::soft);
   // The measured crossover: 1.6e-6 at global phi 0.50, 4.4e-8 at 0.55, where the rigid engine
