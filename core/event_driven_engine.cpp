@@ -79,10 +79,9 @@ Vec3 EventDrivenEngine::nearest_image(Vec3 d, Vec3& vshift) const {
   return box_.minimum_image_any(d);
 }
 
-void EventDrivenEngine::sheared_row(int cx, int m, int& first, int& count) const {
-  // The image m of a centre at x is at x + m D(t); D runs from D(now) to D(next tick).
-  const double w = cell_width_[0], d0 = sheared_offset();
-  const double d1 = d0 + options_.shear_velocity * (next_tick_ - now_);  // next_tick_ is set whenever le_
+void EventDrivenEngine::sheared_row(int cx, int m, double d0, double d1, int& first, int& count) const {
+  // The image m of a centre at x is at x + m D(t); D runs from d0 = D(now) to d1 = D(next tick).
+  const double w = cell_width_[0];
   const double dmin = std::min(d0, d1), dmax = std::max(d0, d1);
   const double lo = (cx - 1) * w - (m > 0 ? dmax : -dmin);  // relative to box_.lo().x
   const double hi = (cx + 2) * w - (m > 0 ? dmin : -dmax);
@@ -268,7 +267,7 @@ void EventDrivenEngine::for_each_listable(std::uint32_t i, Visit&& visit) const 
         // before the next tick.
         const double d0 = sheared_offset(), d1 = d0 + options_.shear_velocity * (next_tick_ - now_);
         int first = 0, count = 0;
-        sheared_row(c[0], m, first, count);
+        sheared_row(c[0], m, d0, d1, first, count);
         for (int k = first; k < first + count; ++k) {
           const int a = static_cast<int>(std::floor(static_cast<double>(k) / cells_[0]));
           visit_sheared_cell(cell_index({k - a * cells_[0], cy, cz}), a, wrap[1][dy + 1], m, d0, d1);
@@ -402,20 +401,11 @@ void EventDrivenEngine::rescan(std::uint32_t i) {
   const double ri = state_[i].r;
   const Neighbour* list = &neighbours_[i * capacity_];
   const std::uint32_t n = neighbour_count_[i];
-  if (le_) {
-    update_image_shifts();
-    for (std::uint32_t k = 0; k < n; ++k) {
-      const Neighbour e = list[k];
-      const double t = pair_time(xi, vi, ri, e.j(), image_shift_[e.image()], image_velocity_[e.image()], best - now_);
-      if (t < best) best = t, partner = e.j();
-    }
-  } else {
-    const Vec3 still{};
-    for (std::uint32_t k = 0; k < n; ++k) {
-      const Neighbour e = list[k];
-      const double t = pair_time(xi, vi, ri, e.j(), image_shift_[e.image()], still, best - now_);
-      if (t < best) best = t, partner = e.j();
-    }
+  if (le_) update_image_shifts();  // (without Lees-Edwards the shifts are fixed, the image velocities 0)
+  for (std::uint32_t k = 0; k < n; ++k) {
+    const Neighbour e = list[k];
+    const double t = pair_time(xi, vi, ri, e.j(), image_shift_[e.image()], image_velocity_[e.image()], best - now_);
+    if (t < best) best = t, partner = e.j();
   }
   candidate_[i] = best < exit_time_[i] ? Candidate{best, partner, count_[partner]} : Candidate{};
 }
@@ -428,8 +418,7 @@ void EventDrivenEngine::predict(std::uint32_t i) {
 }
 
 void EventDrivenEngine::offer_frozen_collisions(std::uint32_t f) {
-  bring_to_now(f);
-  if (le_) update_image_shifts();  // (frozen grains are not allowed with Lees-Edwards; kept general)
+  bring_to_now(f);  // (no frozen grains with Lees-Edwards: the image shifts are fixed)
   const Neighbour* list = &neighbours_[f * capacity_];
   for (std::uint32_t k = 0; k < neighbour_count_[f]; ++k) {
     const std::uint32_t j = list[k].j();

@@ -180,8 +180,9 @@ class EventDrivenEngine {
   /// The image shifts [m] and extra velocities [m/s] of every image code now.
   void update_image_shifts();
   /// Cells of a row across a Lees-Edwards face (image m = +-1) that can hold partners of a
-  /// grain in x-cell cx until the next tick: first cell (unwrapped) and count.
-  void sheared_row(int cx, int m, int& first, int& count) const;
+  /// grain in x-cell cx while the offset sweeps d0..d1 [m] (now to the next tick): first cell
+  /// (unwrapped) and count.
+  void sheared_row(int cx, int m, double d0, double d1, int& first, int& count) const;
   /// Every time the offset passes a multiple of the x cell width the grains of the two
   /// boundary layers can meet new images across the face: list them again.
   void shear_tick();
