@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "core/errors.hpp"
-#include "core/neighbor_list.hpp"
+#include "core/overlap_relaxation.hpp"
 
 namespace granrheo::core {
 
@@ -19,57 +19,6 @@ double sphere_volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r
 void clamp_to_faces(Vec3& x, double r, const Box& box) {
   for (int k = 0; k < 3; ++k)
     if (!box.periodic(k)) x[k] = std::clamp(x[k], box.lo()[k] + r, box.hi()[k] - r);
-}
-
-// Gauss-Seidel overlap removal among the grains [first, n) at radius scale s (others fixed);
-// returns the largest remaining overlap [m].
-double relax(Particles& p, const Box& box, std::size_t first, double scale, double tol,
-             int max_sweeps, double skin) {
-  const std::size_t n = p.size();
-  std::vector<double> full_radius(p.radius);
-  for (std::size_t i = first; i < n; ++i) p.radius[i] = full_radius[i] * scale;
-  PairList list;
-  CellList cells;
-  std::vector<Vec3> reference;
-  auto rebuild = [&]() {
-    for (std::size_t i = first; i < n; ++i) box.wrap(p.position[i], p.image[i]);
-    list.build(p, box, skin, cells);
-    reference = p.position;
-  };
-  rebuild();
-  double worst = 0.0;
-  for (int sweep = 0; sweep < max_sweeps; ++sweep) {
-    worst = 0.0;
-    double moved2 = 0.0;
-    const auto& start = list.row_start();
-    const auto& nbr = list.neighbour();
-    for (std::size_t i = 0; i < n; ++i) {
-      for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
-        const std::size_t j = nbr[k];
-        if (i < first && j < first) continue;
-        const Vec3 d = box.minimum_image(p.position[i] - p.position[j]);
-        const double r = norm(d);
-        const double overlap = p.radius[i] + p.radius[j] - r;
-        if (overlap <= 0.0) continue;
-        worst = std::max(worst, overlap);
-        const Vec3 u = r > 0.0 ? (1.0 / r) * d : Vec3{1.0, 0.0, 0.0};
-        // Push slightly beyond contact so that the sweep converges in few passes.
-        const double push = 1.02 * overlap;
-        const bool mi = i >= first, mj = j >= first;
-        const double wi = mi && mj ? 0.5 : (mi ? 1.0 : 0.0), wj = mi && mj ? 0.5 : (mj ? 1.0 : 0.0);
-        p.position[i] += (wi * push) * u;
-        p.position[j] -= (wj * push) * u;
-        clamp_to_faces(p.position[i], p.radius[i], box);
-        clamp_to_faces(p.position[j], p.radius[j], box);
-        moved2 = std::max({moved2, norm2(p.position[i] - reference[i]),
-                           norm2(p.position[j] - reference[j])});
-      }
-    }
-    if (worst <= tol) break;
-    if (moved2 > 0.25 * skin * skin) rebuild();
-  }
-  for (std::size_t i = first; i < n; ++i) p.radius[i] = full_radius[i];
-  return worst;
 }
 
 }  // namespace
@@ -101,13 +50,14 @@ void add_random_packing(Particles& p, const Box& box, const PackingOptions& opt)
   const double tol = opt.overlap_tolerance * opt.diameter;
   const double s0 = std::min(1.0, std::cbrt(0.2 / phi));
   const int stages = s0 < 1.0 ? 40 : 1;
-  const double skin = 0.2 * opt.diameter;
+  OverlapRelaxation relaxation(p, box, first, 0.2 * opt.diameter);
   double worst = 0.0;
   for (int stage = 1; stage <= stages; ++stage) {
     const double s = s0 + (1.0 - s0) * stage / stages;
     const bool last = stage == stages;
-    worst = relax(p, box, first, s, last ? tol : 0.01 * opt.diameter, last ? 20000 : 500, skin);
+    worst = relaxation.relax(s, last ? tol : 0.01 * opt.diameter, last ? 20000 : 500).worst_overlap;
   }
+  relaxation.store(p);
   for (std::size_t i = first; i < p.size(); ++i) p.image[i] = {0, 0, 0};  // a fresh start
   if (worst > tol) {
     std::ostringstream msg;

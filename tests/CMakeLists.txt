@@ -10,7 +10,7 @@ function(granrheo_test_binary name)
 endfunction()
 
 granrheo_test_binary(test_core main.cpp core/test_box_and_lists.cpp core/test_engine.cpp
-                     core/test_event_driven.cpp core/test_event_queue.cpp)
+                     core/test_event_driven.cpp core/test_event_queue.cpp core/test_packing.cpp)
 granrheo_test_binary(test_contact main.cpp contact/test_laws.cpp contact/test_collisions.cpp
                      contact/test_table_friction.cpp contact/test_rough_collision.cpp)
 granrheo_test_binary(test_meanfield main.cpp meanfield/test_coulombian_laws.cpp

@@ -53,7 +53,7 @@ void write_input(const std::string& path, const rheometer::ShearStart& s, const 
         << "# Plane shear between rough plates of frozen grains (SPEC §3), "
         << (scene.drive.mode == DriveMode::pressure ? "imposed pressure" : "imposed volume")
         << ", Coulomb friction mu_p = " << mu << ".\n"
-        << "# Run: lmp -in shear.in   (optional: -var steps N)\n"
+        << "# Run: lmp -in shear.in   (optional: -var steps N -var skin X)\n"
         << "# Output: shear_series.txt, time averages of the plate stresses over each sample:\n"
         << "#   tau_top = -F_x/A and P_top = F_z/A of the grains' force on the top plate,\n"
         << "#   tau_bottom = F_x/A, P_bottom = -F_z/A on the bottom plate, z of the top plate.\n"
@@ -74,7 +74,10 @@ void write_input(const std::string& path, const rheometer::ShearStart& s, const 
       out << "pair_coeff      * * hertz/material " << scene.material.youngs_modulus << ' ' << e_input
           << ' ' << scene.material.poisson_ratio << " tangential mindlin NULL "
           << scene.material.tangential_damping_ratio << ' ' << mu << " damping tsuji\n";
-    out << "neighbor        " << scene.time.skin_d * scene.grains.diameter << " bin\n"
+    out << "variable        skin index " << scene.time.skin_d * scene.grains.diameter
+        << "    # [m] Verlet skin (-var skin X to change)\n"
+        << "newton          on\n"
+        << "neighbor        ${skin} bin\n"
         << "neigh_modify    delay 0 every 1 check yes exclude type 2 2 exclude type 3 3 exclude type 2 3\n\n"
         << "fix             move_flow flow nve/sphere\n"
         << "fix             move_plates plates nve\n"
@@ -117,7 +120,7 @@ int export_lammps(const ExportOptions& o) {
     write_data(data, s, scene);
     write_input(input, s, scene);
     std::cout << std::setprecision(6) << "wrote " << input << " and " << data << ": "
-              << s.particles.size() << " grains, gap " << (s.top_plane - s.cell.bottom_plane) / s.cell.diameter
+              << s.particles.size() << " grains, d = " << s.cell.diameter << " m, gap " << (s.top_plane - s.cell.bottom_plane) / s.cell.diameter
               << " d, V_top = " << s.top_velocity << " m/s, dt = " << s.time_step << " s\n";
   });
   return 0;

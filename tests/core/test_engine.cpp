@@ -83,9 +83,10 @@ TEST_CASE("Energy is conserved for elastic frictionless grains", "[core][engine]
   Material m;
   m.restitution = 1.0;
   const FrictionlessModel model = make_frictionless_model(m);
-  // Half the SPEC step: the drift falls as ~dt^3 (2.5e-4 at dt, 3.9e-5 at dt/2, 1.6e-6 at
-  // dt/4 for this packing), the non-smooth onset of Hertz contacts being its source.
-  core::SoftSphereEngine engine(b.particles, b.box, model, options(0.5 * b.dt));
+  // A quarter of the SPEC step: the drift falls as ~dt^3, the non-smooth onset of Hertz
+  // contacts being its source, and depends on the packing (one packing: 2.5e-4 at dt, 3.9e-5
+  // at dt/2, 1.6e-6 at dt/4; another 1.1e-4 at dt/2), so dt/4 keeps it well below 1e-4.
+  core::SoftSphereEngine engine(b.particles, b.box, model, options(0.25 * b.dt));
   auto energy = [&] { return engine.particles().kinetic_energy() + engine.elastic_energy(); };
   // Velocity-Verlet is symplectic: the energy error oscillates (O(dt^2) while grains are in
   // contact) without drifting. Drift = change of the energy averaged over 10^4-step windows.
