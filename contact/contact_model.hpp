@@ -3,6 +3,7 @@
 // a small value type; absent physics (NoTangential) is skipped at compile time, so a
 // frictionless model carries no history and asks for no rotation update. evaluate() takes
 // one contact (T = double) or one contact per lane of a SIMD pack.
+#include <limits>
 #include <type_traits>
 
 #include "contact/hertz_mindlin.hpp"
@@ -36,7 +37,12 @@ struct ContactModel {
   GRANRHEO_INLINE BasicPairForce<T> evaluate(const BasicPairInput<T>& in, HistoryT<T>& history) const {
     const auto& n = in.normal;
     const T& delta = in.overlap;
-    const T a = Normal::contact_radius(effective_radius(in), delta);
+    // One reciprocal square root gives a = sqrt(R* delta) and 1/a; R* delta is kept above the
+    // smallest normal double, since a pair at contact within round-off may have delta = 0.
+    constexpr double tiny = std::numeric_limits<double>::min();
+    const T r_delta = simd::select(effective_radius(in) * delta > tiny, effective_radius(in) * delta, T(tiny));
+    const T inv_a = simd::rsqrt(r_delta);
+    const T a = r_delta * inv_a;
     const T k = normal.secant_stiffness(a);
     const T eta_n = damping.coefficient(in.effective_mass, k);
     BasicPairForce<T> out;
@@ -53,7 +59,7 @@ struct ContactModel {
       const T vn = core::dot(vrel, n);
       const auto vt = vrel - vn * n;
       out.normal_force = k * delta - eta_n * vn;
-      const auto ft = tangential.force(n, vt, a, eta_n, out.normal_force, history);
+      const auto ft = tangential.force(n, vt, a, inv_a, eta_n, out.normal_force, history);
       out.force = out.normal_force * n + ft;
       const auto nxft = core::cross(n, ft);
       out.torque_i = -arm_i * nxft;

@@ -24,6 +24,7 @@ struct HertzNormal {
     using std::sqrt;
     return sqrt(r_eff * delta);
   }
+
   /// [N/m] secant stiffness F_ne / delta = (4/3) E* a.
   template <class T>
   GRANRHEO_INLINE T secant_stiffness(const T& a) const { return (4.0 / 3.0 * effective_modulus) * a; }
@@ -82,16 +83,19 @@ struct MindlinTangential {
   /// v_t [m/s], the contact radius a [m], eta_n [kg/s] and the total normal force [N].
   /// Updates the spring: rotate into the tangent plane keeping its length, add v_t dt,
   /// slide if the trial force exceeds the Coulomb limit.
+  /// inv_a: 1/a [1/m], for the slip reset (xi = -(F_t + eta_t v_t) / k_t).
   template <class T>
-  GRANRHEO_INLINE BasicVec3<T> force(const BasicVec3<T>& n, const BasicVec3<T>& vt, const T& a, const T& eta_n,
-                     const T& fn, BasicTangentialSpring<T>& s) const {
+  GRANRHEO_INLINE BasicVec3<T> force(const BasicVec3<T>& n, const BasicVec3<T>& vt, const T& a,
+                                     const T& inv_a, const T& eta_n, const T& fn,
+                                     BasicTangentialSpring<T>& s) const {
     using std::abs;
-    using std::sqrt;
     BasicVec3<T>& xi = s.xi;
     const T len2 = core::norm2(xi);
     xi -= core::dot(xi, n) * n;
     const T now2 = core::norm2(xi);
-    const T scale = simd::select(now2 > 0.0, sqrt(len2 / simd::select(now2 > 0.0, now2, T(1.0))), T(1.0));
+    // |xi| kept through the rotation: sqrt(len2 / now2) = len2 / sqrt(len2 now2).
+    const auto rotated = now2 > 0.0;
+    const T scale = simd::select(rotated, len2 * simd::rsqrt(simd::select(rotated, len2 * now2, T(1.0))), T(1.0));
     xi *= scale;
     xi += time_step * vt;
     const T kt = (8.0 * effective_shear_modulus) * a;
@@ -101,9 +105,9 @@ struct MindlinTangential {
     const T limit = law.mu(fn_abs) * fn_abs;
     const T ft2 = core::norm2(ft);
     const auto slides = ft2 > limit * limit;
-    const T factor = simd::select(slides, limit / sqrt(simd::select(slides, ft2, T(1.0))), T(1.0));
+    const T factor = simd::select(slides, limit * simd::rsqrt(simd::select(slides, ft2, T(1.0))), T(1.0));
     ft *= factor;
-    const BasicVec3<T> xi_slip = (-1.0 / kt) * (ft + eta_t * vt);
+    const BasicVec3<T> xi_slip = ((-0.125 / effective_shear_modulus) * inv_a) * (ft + eta_t * vt);
     xi = {simd::select(slides, xi_slip.x, xi.x), simd::select(slides, xi_slip.y, xi.y),
           simd::select(slides, xi_slip.z, xi.z)};
     return ft;

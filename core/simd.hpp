@@ -21,6 +21,9 @@ GRANRHEO_INLINE Pack select(const Pack::mask_type& m, const Pack& a, Pack b) {
   return b;
 }
 
+/// 1/sqrt(x) for x > 0.
+GRANRHEO_INLINE double rsqrt(double x) { return 1.0 / std::sqrt(x); }
+
 }  // namespace granrheo::simd
 
 #if defined(__AVX512F__) && defined(__AVX512VL__)
@@ -55,6 +58,24 @@ GRANRHEO_INLINE void scatter(double* base, const std::uint32_t* idx, int stride,
   }
 #endif
   for (int l = 0; l < width; ++l) base[static_cast<std::size_t>(stride) * idx[l]] = value[l];
+}
+
+/// 1/sqrt(x) for x > 0, lane by lane: the hardware estimate (relative error < 2^-14) refined
+/// by two Newton steps y <- y (3 - x y^2) / 2 (error ~ 3 eps^2 each: below 1e-15 after two),
+/// instead of a square root and a division (several times the latency and throughput).
+GRANRHEO_INLINE Pack rsqrt(const Pack& x) {
+#ifdef GRANRHEO_AVX512
+  if constexpr (width == 8) {
+    const __m512d v = static_cast<__m512d>(x);
+    const __m512d half_v = _mm512_mul_pd(v, _mm512_set1_pd(0.5));
+    const __m512d three_halves = _mm512_set1_pd(1.5);
+    __m512d y = _mm512_rsqrt14_pd(v);
+    for (int k = 0; k < 2; ++k)
+      y = _mm512_mul_pd(y, _mm512_fnmadd_pd(half_v, _mm512_mul_pd(y, y), three_halves));
+    return Pack(y);
+  }
+#endif
+  return 1.0 / stdx::sqrt(x);
 }
 
 /// Bit l set where a[l] < b[l].

@@ -259,6 +259,8 @@ class SoftSphereEngine {
       const std::uint32_t* bj = b.j + c;
       BasicPairInput<Pack> in;
       const Pack r2(b.distance2 + c, aligned);
+      // r correctly rounded, as in the scalar path: the overlap R_i + R_j - r cancels, so an
+      // ulp of r is a relative 1e-12 of a small overlap.
       const Pack r = std::experimental::sqrt(r2);
       const Pack inv_r = 1.0 / r;
       in.distance = r;

@@ -85,7 +85,7 @@ TEST_CASE("Mindlin spring sticks below mu Fn and slides at |Ft| = mu Fn", "[cont
   const Vec3 vt{1e-2, 0, 0};  // constant sliding velocity, no damping in the check below
   bool slipped = false;
   for (int k = 1; k < 2000; ++k) {
-    const Vec3 ft = t.force(n, vt, a, 0.0, fn, s);
+    const Vec3 ft = t.force(n, vt, a, 1.0 / a, 0.0, fn, s);
     const double stick = kt * k * dt * 1e-2;  // spring force if it had stuck throughout
     if (stick <= 0.5 * fn) {
       CHECK(std::abs(ft.x + stick) <= 1e-12 * stick);  // F_t = -k_t xi
@@ -100,7 +100,7 @@ TEST_CASE("Mindlin spring sticks below mu Fn and slides at |Ft| = mu Fn", "[cont
   // The spring is rotated into a new tangent plane keeping its length.
   TangentialSpring r{{1e-6, 0, 0}};
   const Vec3 tilted{std::sin(0.1), 0, std::cos(0.1)};
-  t.force(tilted, {}, a, 0.0, 1e9, r);
+  t.force(tilted, {}, a, 1.0 / a, 0.0, 1e9, r);
   CHECK(std::abs(dot(r.xi, tilted)) < 1e-20);
   CHECK(norm(r.xi) == Approx(1e-6).epsilon(1e-12));
 }

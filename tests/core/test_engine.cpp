@@ -148,7 +148,12 @@ TEST_CASE("Contact history survives list rebuilds and spatial re-sorting", "[cor
   // Each force evaluation re-projects the spring onto the tangent plane, which changes it at
   // round-off level only (the grains are at rest).
   std::size_t same = 0;
-  for (const auto& [key, xi] : before) same += norm(after.at(key) - xi) <= 1e-13 * norm(xi);
+  double worst_spring = 0.0;
+  for (const auto& [key, xi] : before) {
+    same += norm(after.at(key) - xi) <= 1e-13 * norm(xi);
+    if (norm(xi) > 0.0) worst_spring = std::max(worst_spring, norm(after.at(key) - xi) / norm(xi));
+  }
+  INFO("largest relative change of a spring: " << worst_spring);
   CHECK(same == before.size());
   const auto f_after = forces();
   double worst = 0.0, scale = 0.0;
@@ -156,6 +161,7 @@ TEST_CASE("Contact history survives list rebuilds and spatial re-sorting", "[cor
     worst = std::max(worst, norm(f_after[i] - f_before[i]));
     scale = std::max(scale, norm(f_before[i]));
   }
+  INFO("largest change of a force " << worst << " N, largest force " << scale << " N");
   CHECK(worst <= 1e-13 * scale);  // only the summation order changed
 }
 
