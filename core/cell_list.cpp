@@ -59,4 +59,47 @@ int CellList::neighbour_cells(int c, std::array<int, 27>& out) const {
   return m;
 }
 
+int CellList::neighbour_runs(int c, std::array<std::array<std::uint32_t, 2>, 18>& out) const {
+  const int nx = dims_[0], cx = c % nx, cy = (c / nx) % dims_[1], cz = c / (nx * dims_[1]);
+  // Distinct rows (y, z) about the cell.
+  int ys[3], zs[3], ny = 0, nz = 0;
+  auto collect = [&](int centre, int k, int* values, int& count) {
+    for (int o = -1; o <= 1; ++o) {
+      int v = centre + o;
+      if (box_.periodic(k)) v = (v + dims_[k]) % dims_[k];
+      else if (v < 0 || v >= dims_[k]) continue;
+      if (std::find(values, values + count, v) == values + count) values[count++] = v;
+    }
+  };
+  collect(cy, 1, ys, ny);
+  collect(cz, 2, zs, nz);
+  // Cells x-1 .. x+1 of a row as ranges of x cells [lo, hi).
+  int ranges[2][2], nranges = 0;
+  if (nx <= 2) {
+    ranges[nranges][0] = 0, ranges[nranges++][1] = nx;
+  } else {
+    const int lo = cx - 1, hi = cx + 2;
+    if (lo >= 0 && hi <= nx) {
+      ranges[nranges][0] = lo, ranges[nranges++][1] = hi;
+    } else if (lo < 0) {
+      ranges[nranges][0] = 0, ranges[nranges++][1] = hi;
+      if (box_.periodic(0)) ranges[nranges][0] = nx - 1, ranges[nranges++][1] = nx;
+    } else {
+      ranges[nranges][0] = lo, ranges[nranges++][1] = nx;
+      if (box_.periodic(0)) ranges[nranges][0] = 0, ranges[nranges++][1] = 1;
+    }
+  }
+  int m = 0;
+  for (int a = 0; a < nz; ++a)
+    for (int b = 0; b < ny; ++b) {
+      const int row = (zs[a] * dims_[1] + ys[b]) * nx;
+      for (int r = 0; r < nranges; ++r) {
+        const std::uint32_t begin = start_[static_cast<std::size_t>(row + ranges[r][0])];
+        const std::uint32_t end = start_[static_cast<std::size_t>(row + ranges[r][1])];
+        if (end > begin) out[static_cast<std::size_t>(m++)] = {begin, end};
+      }
+    }
+  return m;
+}
+
 }  // namespace granrheo::core

@@ -2,7 +2,10 @@
 
 #include <omp.h>
 
+#include <limits>
 #include <sstream>
+
+#include "core/simd.hpp"
 
 #include "core/errors.hpp"
 
@@ -24,41 +27,72 @@ void PairList::build(const Particles& p, const Box& box, double skin, CellList& 
   }
   cells.build(p.position, box, cutoff);
 
-  row_start_.assign(n + 1, 0);
-  const auto& start = cells.start();
+  // A copy of the grains in cell order (structure of arrays, index and freedom as doubles),
+  // so that the candidates of three cells along x are one contiguous run tested a SIMD pack
+  // at a time; padded by one pack that no test accepts.
+  constexpr int W = simd::width;
   const auto& sorted = cells.sorted();
+  const double far = std::numeric_limits<double>::infinity();
+  for (auto* v : {&bx_, &by_, &bz_, &br_, &bi_, &bfree_}) v->resize(n + W);
+  bj_.resize(n + W);
+#pragma omp parallel for schedule(static)
+  for (std::size_t s = 0; s < n + W; ++s) {
+    if (s < n) {
+      const std::uint32_t j = sorted[s];
+      bx_[s] = p.position[j].x, by_[s] = p.position[j].y, bz_[s] = p.position[j].z;
+      br_[s] = p.radius[j], bi_[s] = static_cast<double>(j), bfree_[s] = p.frozen[j] ? 0.0 : 1.0;
+      bj_[s] = j;
+    } else {
+      bx_[s] = by_[s] = bz_[s] = far, br_[s] = 0.0, bi_[s] = -1.0, bfree_[s] = 0.0, bj_[s] = 0;
+    }
+  }
+
+  row_start_.assign(n + 1, 0);
   // One pass: each thread fills the rows of its contiguous block into a local buffer, then
   // the buffers are concatenated in order.
   const int nthreads = omp_get_max_threads();
   local_.resize(static_cast<std::size_t>(nthreads));
 #pragma omp parallel num_threads(nthreads)
   {
+    using simd::Pack;
+    const auto aligned = std::experimental::element_aligned;
     const int t = omp_get_thread_num();
     const std::size_t first = n * t / nthreads, last = n * (t + 1) / nthreads;
     std::vector<std::uint32_t>& out = local_[static_cast<std::size_t>(t)];
-    out.clear();
-    std::array<int, 27> adj;
-    int m = 0, cached_cell = -1;
+    std::size_t used = 0;
+    out.resize(std::max<std::size_t>(out.size(), 64));
+    // Runs [begin, end) of binned grains in the cells about the current one: for each of the
+    // up to 9 (y, z) rows, the cells cx-1 .. cx+1 (one or two runs with the periodic wrap).
+    std::array<std::array<std::uint32_t, 2>, 18> runs;
+    int nruns = 0, cached_cell = -1;
     for (std::size_t i = first; i < last; ++i) {
       const int c = cells.cell_of(p.position[i]);
-      if (c != cached_cell) {  // grains are sorted by cell, so this is mostly reused
-        m = cells.neighbour_cells(c, adj);
+      if (c != cached_cell) {
+        nruns = cells.neighbour_runs(c, runs);
         cached_cell = c;
       }
-      const std::size_t row_begin = out.size();
-      const Vec3 xi = p.position[i];
-      const double ri = p.radius[i] + skin;
+      const std::size_t row_begin = used;
+      const BasicVec3<Pack> xi{Pack(p.position[i].x), Pack(p.position[i].y), Pack(p.position[i].z)};
+      const Pack ri(p.radius[i] + skin), index_i(static_cast<double>(i));
       const bool frozen_i = p.frozen[i];
-      for (int a = 0; a < m; ++a) {
-        for (std::uint32_t s = start[adj[a]]; s < start[adj[a] + 1]; ++s) {
-          const std::uint32_t j = sorted[s];
-          if (j <= i || (frozen_i && p.frozen[j])) continue;
-          const double rc = ri + p.radius[j];
-          if (norm2(box.minimum_image(xi - p.position[j])) < rc * rc) out.push_back(j);
+      for (int r = 0; r < nruns; ++r) {
+        const std::uint32_t begin = runs[static_cast<std::size_t>(r)][0], end = runs[static_cast<std::size_t>(r)][1];
+        for (std::uint32_t s = begin; s < end; s += W) {
+          const BasicVec3<Pack> d = box.minimum_image(BasicVec3<Pack>{
+              xi.x - Pack(bx_.data() + s, aligned), xi.y - Pack(by_.data() + s, aligned),
+              xi.z - Pack(bz_.data() + s, aligned)});
+          const Pack rc = ri + Pack(br_.data() + s, aligned);
+          unsigned bits = simd::less_bits(norm2(d), rc * rc) & simd::less_bits(index_i, Pack(bi_.data() + s, aligned));
+          if (frozen_i) bits &= simd::less_bits(Pack(0.5), Pack(bfree_.data() + s, aligned));
+          const std::uint32_t left = end - s;
+          if (left < static_cast<std::uint32_t>(W)) bits &= (1u << left) - 1u;
+          if (!bits) continue;
+          if (used + W > out.size()) out.resize(2 * out.size());
+          used += static_cast<std::size_t>(simd::compress_store(out.data() + used, bits, bj_.data() + s));
         }
       }
-      std::sort(out.begin() + static_cast<std::ptrdiff_t>(row_begin), out.end());
-      row_start_[i + 1] = static_cast<std::uint32_t>(out.size() - row_begin);
+      std::sort(out.begin() + static_cast<std::ptrdiff_t>(row_begin), out.begin() + static_cast<std::ptrdiff_t>(used));
+      row_start_[i + 1] = static_cast<std::uint32_t>(used - row_begin);
     }
 #pragma omp barrier
 #pragma omp single
@@ -67,7 +101,7 @@ void PairList::build(const Particles& p, const Box& box, double skin, CellList& 
       neighbour_.resize(row_start_[n]);
       owner_.resize(row_start_[n]);
     }
-    std::copy(out.begin(), out.end(), neighbour_.begin() + row_start_[first]);
+    std::copy(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(used), neighbour_.begin() + row_start_[first]);
     for (std::size_t i = first; i < last; ++i)
       std::fill(owner_.begin() + row_start_[i], owner_.begin() + row_start_[i + 1],
                 static_cast<std::uint32_t>(i));
