@@ -2,6 +2,8 @@
 // Verlet half neighbour list (each pair once, j > i, rows sorted by j) in CSR form, built
 // from a cell list with a skin, plus per-pair contact history that survives rebuilds,
 // periodic wrapping and spatial re-sorting.
+#include <omp.h>
+
 #include <algorithm>
 #include <cstdint>
 #include <tuple>
@@ -65,8 +67,10 @@ class NeighborList {
   void rebuild(Particles& p, const Box& box, bool resort);
 
   std::size_t bytes() const {
-    return list_.bytes() + cells_.bytes() + history_.capacity() * sizeof(History) +
-           reference_.capacity() * sizeof(Vec3);
+    std::size_t b = list_.bytes() + cells_.bytes() + history_.capacity() * sizeof(History) +
+                    reference_.capacity() * sizeof(Vec3);
+    for (const auto& a : active_) b += a.capacity() * sizeof(ActiveContact);
+    return b;
   }
 
  private:
@@ -75,21 +79,36 @@ class NeighborList {
   CellList cells_;
   std::vector<History> history_;
   std::vector<Vec3> reference_;
+  struct ActiveContact {
+    std::uint32_t i, j;
+    History history;
+  };
+  std::vector<std::vector<ActiveContact>> active_;  // per thread, reused between rebuilds
   std::size_t builds_ = 0;
 };
 
 template <class History>
 void NeighborList<History>::rebuild(Particles& p, const Box& box, bool resort) {
-  for (std::size_t i = 0; i < p.size(); ++i) box.wrap(p.position[i], p.image[i]);
-
-  // Active contacts, keyed by grain index before any re-sort.
-  std::vector<std::tuple<std::uint32_t, std::uint32_t, History>> active;
-  if constexpr (has_history) {
-    const auto& start = list_.row_start();
-    const auto& nbr = list_.neighbour();
-    for (std::uint32_t i = 0; i + 1 < start.size(); ++i)
-      for (std::uint32_t k = start[i]; k < start[i + 1]; ++k)
-        if (history_[k].active()) active.emplace_back(i, nbr[k], history_[k]);
+  const std::size_t n = p.size();
+  const int nthreads = omp_get_max_threads();
+  // Rows of thread t: [n t / T, n (t+1) / T), here and in PairList::build.
+  auto block = [&](int t) { return n * static_cast<std::size_t>(t) / static_cast<std::size_t>(nthreads); };
+  active_.resize(static_cast<std::size_t>(nthreads));
+#pragma omp parallel num_threads(nthreads)
+  {
+    const int t = omp_get_thread_num();
+    for (std::size_t i = block(t); i < block(t + 1); ++i) box.wrap(p.position[i], p.image[i]);
+    // Active contacts of the thread's rows, keyed by grain index before any re-sort.
+    auto& mine = active_[static_cast<std::size_t>(t)];
+    mine.clear();
+    if constexpr (has_history) {
+      const auto& start = list_.row_start();
+      const auto& nbr = list_.neighbour();
+      if (start.size() == n + 1)
+        for (std::size_t i = block(t); i < block(t + 1); ++i)
+          for (std::uint32_t k = start[i]; k < start[i + 1]; ++k)
+            if (history_[k].active()) mine.push_back({static_cast<std::uint32_t>(i), nbr[k], history_[k]});
+    }
   }
 
   if (resort) {
@@ -99,31 +118,44 @@ void NeighborList<History>::rebuild(Particles& p, const Box& box, bool resort) {
     const std::vector<std::uint32_t> order = cells_.sorted();
     p.permute(order);
     if constexpr (has_history) {
+      // Pairs change rows: gather them, renumber, and hand each to the thread of its new row.
+      std::vector<ActiveContact> all;
+      for (auto& mine : active_) all.insert(all.end(), mine.begin(), mine.end()), mine.clear();
       std::vector<std::uint32_t> new_index(order.size());
       for (std::uint32_t k = 0; k < order.size(); ++k) new_index[order[k]] = k;
-      for (auto& [i, j, h] : active) {
-        i = new_index[i];
-        j = new_index[j];
-        if (i > j) {  // the pair changed row: the history is seen from the other grain
-          std::swap(i, j);
-          h = h.swapped();
+      for (auto& a : all) {
+        a.i = new_index[a.i];
+        a.j = new_index[a.j];
+        if (a.i > a.j) {  // the pair changed row: the history is seen from the other grain
+          std::swap(a.i, a.j);
+          a.history = a.history.swapped();
         }
+        int t = static_cast<int>(static_cast<std::size_t>(a.i) * static_cast<std::size_t>(nthreads) / n);
+        while (t + 1 < nthreads && a.i >= block(t + 1)) ++t;
+        while (t > 0 && a.i < block(t)) --t;
+        active_[static_cast<std::size_t>(t)].push_back(a);
       }
-      std::sort(active.begin(), active.end(), [](const auto& a, const auto& b) {
-        return std::tie(std::get<0>(a), std::get<1>(a)) < std::tie(std::get<0>(b), std::get<1>(b));
-      });
     }
   }
 
   list_.build(p, box, skin_, cells_);
-  if constexpr (has_history) {
-    history_.assign(list_.pairs(), History{});
-    for (const auto& [i, j, h] : active) {
-      const std::int64_t k = list_.find(i, j);
-      if (k >= 0) history_[static_cast<std::size_t>(k)] = h;
+  if constexpr (has_history) history_.resize(list_.pairs());
+  reference_.resize(n);
+#pragma omp parallel num_threads(nthreads)
+  {
+    const int t = omp_get_thread_num();
+    std::copy(p.position.begin() + static_cast<std::ptrdiff_t>(block(t)),
+              p.position.begin() + static_cast<std::ptrdiff_t>(block(t + 1)),
+              reference_.begin() + static_cast<std::ptrdiff_t>(block(t)));
+    if constexpr (has_history) {
+      const auto& start = list_.row_start();
+      std::fill(history_.begin() + start[block(t)], history_.begin() + start[block(t + 1)], History{});
+      for (const ActiveContact& a : active_[static_cast<std::size_t>(t)]) {
+        const std::int64_t k = list_.find(a.i, a.j);
+        if (k >= 0) history_[static_cast<std::size_t>(k)] = a.history;
+      }
     }
   }
-  reference_ = p.position;
   ++builds_;
 }
 
