@@ -238,14 +238,19 @@ TEST_CASE("a run started from another's final state continues its flow", "[rheom
     CHECK(std::abs(a.mean - b.mean) <= 3.0 * std::hypot(a.error, b.error) + 0.05 * std::abs(a.mean));
   }
   CHECK(same.record.numeric_attributes.at("compression_steps") == 0.0);
-  // Twice the rate from the same state: the pressure rises towards gdot^2 (Bagnold, 4) as the
-  // fluctuations, kept from the slower flow, heat up within a strain of ~1. A 6 d cell averaged
-  // over 0.9 strain units after 0.6 is held to (1.5, 8); tests/rheometer's Bagnold tests
-  // measure the exponent itself.
+  // Twice the rate from the same state: the plate moves twice as fast, and the pressure rises
+  // towards gdot^2 (Bagnold, 4) as the fluctuations, kept from the slower flow, heat up, on
+  // top of a rate-independent elastic part of this dense soft cell. In a 6 d cell averaged
+  // over 0.9 strain the rise is only ~2 standard errors (realizations gave ratios 1.24 to
+  // above 1.5), so it is held to (1, 8); tests/rheometer's Bagnold tests measure the exponent.
   const RunOutcome fast = restarted(40.0, {"run.transient_strain=0.6"});
-  const double ratio = fast.result("pressure").mean / same.result("pressure").mean;
-  INFO("P(40/s) / P(20/s) = " << ratio);
-  CHECK(ratio > 1.5);
+  CHECK(fast.record.numeric_attributes.at("top_velocity") ==
+        Approx(2.0 * same.record.numeric_attributes.at("top_velocity")).epsilon(1e-12));
+  const SteadyValue &p_fast = fast.result("pressure"), &p_same = same.result("pressure");
+  const double ratio = p_fast.mean / p_same.mean;
+  INFO("P(40/s) / P(20/s) = " << ratio << " (" << p_fast.mean << " +- " << p_fast.error << " Pa, "
+                              << p_same.mean << " +- " << p_same.error << " Pa)");
+  CHECK(ratio > 1.0);
   CHECK(ratio < 8.0);
   // Another cell (another seed) is refused, naming the file.
   CHECK_THROWS_WITH(restarted(20.0, {"seed=7"}), Catch::Contains("run.start_from = \"" + tmp) &&
