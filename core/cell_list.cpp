@@ -35,17 +35,16 @@ int CellList::cell_of(const Vec3& x) const {
   return (c[2] * dims_[1] + c[1]) * dims_[0] + c[0];
 }
 
-int CellList::neighbour_cells(int c, std::array<int, 27>& out) const {
-  const int cx = c % dims_[0], cy = (c / dims_[0]) % dims_[1], cz = c / (dims_[0] * dims_[1]);
+int adjacent_cells(const std::array<int, 3>& dims, const Box& box, int c, std::array<int, 27>& out) {
+  const int centre[3] = {c % dims[0], (c / dims[0]) % dims[1], c / (dims[0] * dims[1])};
   std::array<int, 3> lists[3];
   int counts[3];
-  const int centre[3] = {cx, cy, cz};
   for (int k = 0; k < 3; ++k) {
     counts[k] = 0;
     for (int o = -1; o <= 1; ++o) {
       int v = centre[k] + o;
-      if (box_.periodic(k)) v = (v + dims_[k]) % dims_[k];
-      else if (v < 0 || v >= dims_[k]) continue;
+      if (box.periodic(k)) v = (v + dims[k]) % dims[k];
+      else if (v < 0 || v >= dims[k]) continue;
       bool seen = false;
       for (int q = 0; q < counts[k]; ++q) seen |= (lists[k][q] == v);
       if (!seen) lists[k][counts[k]++] = v;
@@ -55,8 +54,12 @@ int CellList::neighbour_cells(int c, std::array<int, 27>& out) const {
   for (int a = 0; a < counts[2]; ++a)
     for (int b = 0; b < counts[1]; ++b)
       for (int d = 0; d < counts[0]; ++d)
-        out[m++] = (lists[2][a] * dims_[1] + lists[1][b]) * dims_[0] + lists[0][d];
+        out[m++] = (lists[2][a] * dims[1] + lists[1][b]) * dims[0] + lists[0][d];
   return m;
+}
+
+int CellList::neighbour_cells(int c, std::array<int, 27>& out) const {
+  return adjacent_cells(dims_, box_, c, out);
 }
 
 int CellList::neighbour_runs(int c, std::array<std::array<std::uint32_t, 2>, 18>& out) const {

@@ -10,6 +10,10 @@
 
 namespace granrheo::core {
 
+/// Distinct cells adjacent to (and including) cell c of a grid of dims cells filling box
+/// (x fastest, then y, z; periodic axes wrap); returns their count.
+int adjacent_cells(const std::array<int, 3>& dims, const Box& box, int c, std::array<int, 27>& out);
+
 class CellList {
  public:
   /// Bins positions into cells of edge >= min_cell_size [m].

@@ -27,22 +27,23 @@ void PairList::build(const Particles& p, const Box& box, double skin, CellList& 
   }
   cells.build(p.position, box, cutoff);
 
-  // A copy of the grains in cell order (structure of arrays), so that the candidates of three
-  // cells along x are one contiguous run tested a SIMD pack at a time; padded by one pack
-  // that no test accepts.
+  // A copy of the grains in cell order (structure of arrays, index and freedom as doubles),
+  // so that the candidates of three cells along x are one contiguous run tested a SIMD pack
+  // at a time; padded by one pack that no test accepts.
   constexpr int W = simd::width;
   const auto& sorted = cells.sorted();
   const double far = std::numeric_limits<double>::infinity();
-  for (auto* v : {&bx_, &by_, &bz_, &br_}) v->resize(n + W);
+  for (auto* v : {&bx_, &by_, &bz_, &br_, &bi_, &bfree_}) v->resize(n + W);
   bj_.resize(n + W);
 #pragma omp parallel for schedule(static)
   for (std::size_t s = 0; s < n + W; ++s) {
     if (s < n) {
       const std::uint32_t j = sorted[s];
       bx_[s] = p.position[j].x, by_[s] = p.position[j].y, bz_[s] = p.position[j].z;
-      br_[s] = p.radius[j], bj_[s] = j;
+      br_[s] = p.radius[j], bi_[s] = static_cast<double>(j), bfree_[s] = p.frozen[j] ? 0.0 : 1.0;
+      bj_[s] = j;
     } else {
-      bx_[s] = by_[s] = bz_[s] = far, br_[s] = 0.0, bj_[s] = 0;
+      bx_[s] = by_[s] = bz_[s] = far, br_[s] = 0.0, bi_[s] = -1.0, bfree_[s] = 0.0, bj_[s] = 0;
     }
   }
 
@@ -72,7 +73,7 @@ void PairList::build(const Particles& p, const Box& box, double skin, CellList& 
       }
       const std::size_t row_begin = used;
       const BasicVec3<Pack> xi{Pack(p.position[i].x), Pack(p.position[i].y), Pack(p.position[i].z)};
-      const Pack ri(p.radius[i] + skin);
+      const Pack ri(p.radius[i] + skin), index_i(static_cast<double>(i));
       const bool frozen_i = p.frozen[i];
       for (int r = 0; r < nruns; ++r) {
         const std::uint32_t begin = runs[static_cast<std::size_t>(r)][0], end = runs[static_cast<std::size_t>(r)][1];
@@ -81,18 +82,13 @@ void PairList::build(const Particles& p, const Box& box, double skin, CellList& 
               xi.x - Pack(bx_.data() + s, aligned), xi.y - Pack(by_.data() + s, aligned),
               xi.z - Pack(bz_.data() + s, aligned)});
           const Pack rc = ri + Pack(br_.data() + s, aligned);
-          unsigned bits = simd::less_bits(norm2(d), rc * rc);
+          unsigned bits = simd::less_bits(norm2(d), rc * rc) & simd::less_bits(index_i, Pack(bi_.data() + s, aligned));
+          if (frozen_i) bits &= simd::less_bits(Pack(0.5), Pack(bfree_.data() + s, aligned));
           const std::uint32_t left = end - s;
           if (left < static_cast<std::uint32_t>(W)) bits &= (1u << left) - 1u;
           if (!bits) continue;
           if (used + W > out.size()) out.resize(2 * out.size());
-          // Partners within reach, then the few of them that are the row's: j > i, not both frozen.
-          const std::size_t base = used;
-          const int found = simd::compress_store(out.data() + base, bits, bj_.data() + s);
-          for (int f = 0; f < found; ++f) {
-            const std::uint32_t j = out[base + static_cast<std::size_t>(f)];
-            if (j > i && !(frozen_i && p.frozen[j])) out[used++] = j;
-          }
+          used += static_cast<std::size_t>(simd::compress_store(out.data() + used, bits, bj_.data() + s));
         }
       }
       std::sort(out.begin() + static_cast<std::ptrdiff_t>(row_begin), out.begin() + static_cast<std::ptrdiff_t>(used));

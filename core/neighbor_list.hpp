@@ -35,15 +35,16 @@ class PairList {
     std::size_t b = (row_start_.capacity() + neighbour_.capacity() + owner_.capacity() +
                      bj_.capacity()) * sizeof(std::uint32_t);
     for (const auto& l : local_) b += l.capacity() * sizeof(std::uint32_t);
-    for (const auto* v : {&bx_, &by_, &bz_, &br_}) b += v->capacity() * sizeof(double);
+    for (const auto* v : {&bx_, &by_, &bz_, &br_, &bi_, &bfree_}) b += v->capacity() * sizeof(double);
     return b;
   }
 
  private:
   std::vector<std::uint32_t> row_start_, neighbour_, owner_;
   std::vector<std::vector<std::uint32_t>> local_;  // per-thread build buffers
-  // Build scratch: the grains in cell order (position, radius; bj_ the grain index).
-  std::vector<double> bx_, by_, bz_, br_;
+  // Build scratch: the grains in cell order (position, radius, index and 1 if free, as doubles
+  // for the SIMD tests; bj_ the index as an entry).
+  std::vector<double> bx_, by_, bz_, br_, bi_, bfree_;
   std::vector<std::uint32_t> bj_;
 };
 

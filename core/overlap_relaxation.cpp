@@ -7,6 +7,7 @@
 #include <limits>
 #include <string>
 
+#include "core/cell_list.hpp"
 #include "core/errors.hpp"
 
 namespace granrheo::core {
@@ -135,26 +136,9 @@ void OverlapRelaxation::build_pairs() {
 }
 
 int OverlapRelaxation::neighbour_cells(int c, std::array<int, 27>& out) const {
-  const int centre[3] = {c % dims_[0], (c / dims_[0]) % dims_[1], c / (dims_[0] * dims_[1])};
-  int values[3][3], counts[3];
-  for (int k = 0; k < 3; ++k) {
-    counts[k] = 0;
-    for (int o = -1; o <= 1; ++o) {
-      int v = centre[k] + o;
-      if (box_.periodic(k)) v = (v + dims_[k]) % dims_[k];
-      else if (v < 0 || v >= dims_[k]) continue;
-      if (std::find(values[k], values[k] + counts[k], v) == values[k] + counts[k])
-        values[k][counts[k]++] = v;
-    }
-  }
-  int m = 1;
-  out[0] = c;
-  for (int a = 0; a < counts[2]; ++a)
-    for (int b = 0; b < counts[1]; ++b)
-      for (int d = 0; d < counts[0]; ++d) {
-        const int v = (values[2][a] * dims_[1] + values[1][b]) * dims_[0] + values[0][d];
-        if (v != c) out[m++] = v;
-      }
+  const int m = adjacent_cells(dims_, box_, c, out);
+  const auto self = std::find(out.begin(), out.begin() + m, c);
+  std::rotate(out.begin(), self, self + 1);  // c first, the others in grid order
   return m;
 }
 
