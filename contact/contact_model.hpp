@@ -40,7 +40,8 @@ struct ContactModel {
     // One reciprocal square root gives a = sqrt(R* delta) and 1/a; R* delta is kept above the
     // smallest normal double, since a pair at contact within round-off may have delta = 0.
     constexpr double tiny = std::numeric_limits<double>::min();
-    const T r_delta = simd::select(effective_radius(in) * delta > tiny, effective_radius(in) * delta, T(tiny));
+    const T r_delta_raw = effective_radius(in) * delta;
+    const T r_delta = simd::select(r_delta_raw > tiny, r_delta_raw, T(tiny));
     const T inv_a = simd::rsqrt(r_delta);
     const T a = r_delta * inv_a;
     const T k = normal.secant_stiffness(a);

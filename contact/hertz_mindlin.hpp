@@ -24,7 +24,6 @@ struct HertzNormal {
     using std::sqrt;
     return sqrt(r_eff * delta);
   }
-
   /// [N/m] secant stiffness F_ne / delta = (4/3) E* a.
   template <class T>
   GRANRHEO_INLINE T secant_stiffness(const T& a) const { return (4.0 / 3.0 * effective_modulus) * a; }

@@ -1,5 +1,6 @@
 #pragma once
 // Orthorhombic simulation box, periodic in any subset of x, y, z.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -40,6 +41,12 @@ class Box {
     for (int k = 0; k < 3; ++k)
       if (periodic_[k]) d[k] -= len_[k] * std::round(d[k] / len_[k]);
     return d;
+  }
+
+  /// Keeps a sphere of radius r at x inside the hard faces of the non-periodic axes.
+  void clamp_to_faces(Vec3& x, double r) const {
+    for (int k = 0; k < 3; ++k)
+      if (!periodic_[k]) x[k] = std::clamp(x[k], lo_[k] + r, hi_[k] - r);
   }
 
   /// Maps x into the primary cell along periodic axes; image[k] counts the box lengths

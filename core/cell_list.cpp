@@ -35,47 +35,41 @@ int CellList::cell_of(const Vec3& x) const {
   return (c[2] * dims_[1] + c[1]) * dims_[0] + c[0];
 }
 
+namespace {
+
+// Distinct coordinates centre - 1 .. centre + 1 along an axis of `count` cells (wrapped on a
+// periodic axis, clipped on an open one); returns how many.
+int axis_neighbours(int centre, int count, bool periodic, int* values) {
+  int m = 0;
+  for (int o = -1; o <= 1; ++o) {
+    int v = centre + o;
+    if (periodic) v = (v + count) % count;
+    else if (v < 0 || v >= count) continue;
+    if (std::find(values, values + m, v) == values + m) values[m++] = v;
+  }
+  return m;
+}
+
+}  // namespace
+
 int adjacent_cells(const std::array<int, 3>& dims, const Box& box, int c, std::array<int, 27>& out) {
   const int centre[3] = {c % dims[0], (c / dims[0]) % dims[1], c / (dims[0] * dims[1])};
-  std::array<int, 3> lists[3];
-  int counts[3];
-  for (int k = 0; k < 3; ++k) {
-    counts[k] = 0;
-    for (int o = -1; o <= 1; ++o) {
-      int v = centre[k] + o;
-      if (box.periodic(k)) v = (v + dims[k]) % dims[k];
-      else if (v < 0 || v >= dims[k]) continue;
-      bool seen = false;
-      for (int q = 0; q < counts[k]; ++q) seen |= (lists[k][q] == v);
-      if (!seen) lists[k][counts[k]++] = v;
-    }
-  }
+  int values[3][3], counts[3];
+  for (int k = 0; k < 3; ++k) counts[k] = axis_neighbours(centre[k], dims[k], box.periodic(k), values[k]);
   int m = 0;
   for (int a = 0; a < counts[2]; ++a)
     for (int b = 0; b < counts[1]; ++b)
       for (int d = 0; d < counts[0]; ++d)
-        out[m++] = (lists[2][a] * dims[1] + lists[1][b]) * dims[0] + lists[0][d];
+        out[m++] = (values[2][a] * dims[1] + values[1][b]) * dims[0] + values[0][d];
   return m;
-}
-
-int CellList::neighbour_cells(int c, std::array<int, 27>& out) const {
-  return adjacent_cells(dims_, box_, c, out);
 }
 
 int CellList::neighbour_runs(int c, std::array<std::array<std::uint32_t, 2>, 18>& out) const {
   const int nx = dims_[0], cx = c % nx, cy = (c / nx) % dims_[1], cz = c / (nx * dims_[1]);
   // Distinct rows (y, z) about the cell.
-  int ys[3], zs[3], ny = 0, nz = 0;
-  auto collect = [&](int centre, int k, int* values, int& count) {
-    for (int o = -1; o <= 1; ++o) {
-      int v = centre + o;
-      if (box_.periodic(k)) v = (v + dims_[k]) % dims_[k];
-      else if (v < 0 || v >= dims_[k]) continue;
-      if (std::find(values, values + count, v) == values + count) values[count++] = v;
-    }
-  };
-  collect(cy, 1, ys, ny);
-  collect(cz, 2, zs, nz);
+  int ys[3], zs[3];
+  const int ny = axis_neighbours(cy, dims_[1], box_.periodic(1), ys);
+  const int nz = axis_neighbours(cz, dims_[2], box_.periodic(2), zs);
   // Cells x-1 .. x+1 of a row as ranges of x cells [lo, hi).
   int ranges[2][2], nranges = 0;
   if (nx <= 2) {

@@ -24,10 +24,9 @@ class CellList {
   /// Grains of cell c are sorted_[start_[c] .. start_[c+1]).
   const std::vector<std::uint32_t>& start() const { return start_; }
   const std::vector<std::uint32_t>& sorted() const { return sorted_; }
-  /// Distinct cells adjacent to (and including) cell c, with periodic wrap.
-  int neighbour_cells(int c, std::array<int, 27>& out) const;
-  /// The same cells as ranges [begin, end) of positions in sorted(): for each (y, z) row, the
-  /// cells x-1 .. x+1 are contiguous there except across the periodic wrap; returns the count.
+  /// The cells adjacent to (and including) cell c (adjacent_cells) as ranges [begin, end) of
+  /// positions in sorted(): for each (y, z) row, the cells x-1 .. x+1 are contiguous there
+  /// except across the periodic wrap; returns the count.
   int neighbour_runs(int c, std::array<std::array<std::uint32_t, 2>, 18>& out) const;
   std::size_t bytes() const {
     return (start_.capacity() + sorted_.capacity() + cell_.capacity()) * sizeof(std::uint32_t);

@@ -5,9 +5,8 @@
 #include <limits>
 #include <sstream>
 
-#include "core/simd.hpp"
-
 #include "core/errors.hpp"
+#include "core/simd.hpp"
 
 namespace granrheo::core {
 

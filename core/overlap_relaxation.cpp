@@ -33,10 +33,10 @@ OverlapRelaxation::OverlapRelaxation(const Particles& p, const Box& box, std::si
             std::string("periodic box length along ") + "xyz"[k],
             box.length(k), "> 2 d_max (a grain would overlap two images of another)");
   for (int k = 0; k < 3; ++k) {
-    int m = std::max(1, static_cast<int>(std::floor(box.length(k) / cell)));
+    int m = std::clamp(static_cast<int>(std::floor(box.length(k) / cell)), 1, 4096);
     // Periodic axes need a multiple of 3 so that the colour classes hold across the wrap.
     if (box.periodic(k) && m > 3) m -= m % 3;
-    dims_[k] = std::min(m, 4096);
+    dims_[k] = m;
     inv_cell_[k] = dims_[k] / box.length(k);
   }
   x_.resize(n), y_.resize(n), z_.resize(n), radius_.resize(n), scaled_.resize(n);
@@ -168,12 +168,12 @@ double OverlapRelaxation::relax_pairs_of(std::uint32_t s, double push_above, dou
     const double ws = free_s && free_t ? 0.5 : (free_s ? 1.0 : 0.0);
     if (free_s) {
       xs += (ws * push) * u;
-      clamp_to_faces(xs, rs);
+      box_.clamp_to_faces(xs, rs);
       moved_s = true;
     }
     if (free_t) {
       xt -= ((1.0 - ws) * push) * u;
-      clamp_to_faces(xt, scaled_[t]);
+      box_.clamp_to_faces(xt, scaled_[t]);
       x_[t] = xt.x, y_[t] = xt.y, z_[t] = xt.z;
       moved(t, drift2);
     }
@@ -183,11 +183,6 @@ double OverlapRelaxation::relax_pairs_of(std::uint32_t s, double push_above, dou
     moved(s, drift2);
   }
   return worst;
-}
-
-void OverlapRelaxation::clamp_to_faces(Vec3& x, double r) const {
-  for (int k = 0; k < 3; ++k)
-    if (!box_.periodic(k)) x[k] = std::clamp(x[k], box_.lo()[k] + r, box_.hi()[k] - r);
 }
 
 void OverlapRelaxation::moved(std::uint32_t s, double& drift2) {
@@ -206,7 +201,7 @@ RelaxationResult OverlapRelaxation::relax(double scale, double tolerance, int ma
     scaled_[s] = movable_[s] ? scale * radius_[s] : radius_[s];
     if (!movable_[s]) continue;
     Vec3 x{x_[s], y_[s], z_[s]};
-    clamp_to_faces(x, scaled_[s]);
+    box_.clamp_to_faces(x, scaled_[s]);
     if (x.z == z_[s] && x.y == y_[s] && x.x == x_[s]) continue;
     x_[s] = x.x, y_[s] = x.y, z_[s] = x.z;
     moved(s, drift2);
@@ -219,9 +214,9 @@ RelaxationResult OverlapRelaxation::relax(double scale, double tolerance, int ma
   const double push_above = tolerance;
   for (int k = 0; k < max_sweeps; ++k) {
     ++sweep_;
-    double worst = 0.0, drift2 = max_drift2_, visits = 0.0;
+    double worst = 0.0, drift2 = max_drift2_;
     for (const auto& cells : colour_) {
-#pragma omp parallel for schedule(dynamic, 8) reduction(max : worst, drift2) reduction(+ : visits)
+#pragma omp parallel for schedule(dynamic, 8) reduction(max : worst, drift2)
       for (std::size_t q = 0; q < cells.size(); ++q) {
         const int c = static_cast<int>(cells[q]);
         std::array<int, 27> adj;
@@ -231,12 +226,10 @@ RelaxationResult OverlapRelaxation::relax(double scale, double tolerance, int ma
         if (!dirty) continue;
         for (std::uint32_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s)
           worst = std::max(worst, relax_pairs_of(s, push_above, drift2));
-        visits += cell_start_[c + 1] - cell_start_[c];
       }
     }
     result.worst_overlap = worst;
     result.sweeps = k + 1;
-    result.visited_grains += visits;
     max_drift2_ = drift2;
     if (worst <= tolerance) break;
     if (4.0 * drift2 > skin_ * skin_) bin();

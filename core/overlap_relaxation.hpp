@@ -19,7 +19,6 @@ namespace granrheo::core {
 struct RelaxationResult {
   double worst_overlap = 0.0;  ///< [m] largest overlap seen in the last sweep
   int sweeps = 0;              ///< sweeps taken
-  double visited_grains = 0.0; ///< grain visits over all sweeps (cost measure)
 };
 
 class OverlapRelaxation {
@@ -48,7 +47,6 @@ class OverlapRelaxation {
   /// Pushes apart the overlapping pairs (s, t > s) of grain s; returns the largest overlap
   /// met [m].
   double relax_pairs_of(std::uint32_t s, double push_above, double& drift2);
-  void clamp_to_faces(Vec3& x, double r) const;
   /// Records that grain s moved this sweep.
   void moved(std::uint32_t s, double& drift2);
 

@@ -15,12 +15,6 @@ namespace {
 
 double sphere_volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
 
-// Keeps a grain of radius r inside the hard faces of non-periodic axes.
-void clamp_to_faces(Vec3& x, double r, const Box& box) {
-  for (int k = 0; k < 3; ++k)
-    if (!box.periodic(k)) x[k] = std::clamp(x[k], box.lo()[k] + r, box.hi()[k] - r);
-}
-
 }  // namespace
 
 void add_random_packing(Particles& p, const Box& box, const PackingOptions& opt) {
@@ -38,7 +32,7 @@ void add_random_packing(Particles& p, const Box& box, const PackingOptions& opt)
     const double d = opt.diameter * (1.0 + opt.polydispersity * (2.0 * unit(rng) - 1.0));
     Vec3 x;
     for (int a = 0; a < 3; ++a) x[a] = box.lo()[a] + unit(rng) * box.length(a);
-    clamp_to_faces(x, 0.5 * d, box);
+    box.clamp_to_faces(x, 0.5 * d);
     p.add(x, 0.5 * d, opt.density);
     solid += sphere_volume(0.5 * d);
   }
