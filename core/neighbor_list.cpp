@@ -26,29 +26,29 @@ void PairList::build(const Particles& p, const Box& box, double skin, CellList& 
   }
   cells.build(p.position, box, cutoff);
 
-  // A copy of the grains in cell order (structure of arrays, index and freedom as doubles),
-  // so that the candidates of three cells along x are one contiguous run tested a SIMD pack
-  // at a time; padded by one pack that no test accepts.
+  // A copy of the grains in cell order (structure of arrays), so that the candidates of three
+  // cells along x are one contiguous run tested a SIMD pack at a time; padded by one pack
+  // that no test accepts.
   constexpr int W = simd::width;
   const auto& sorted = cells.sorted();
   const double far = std::numeric_limits<double>::infinity();
-  for (auto* v : {&bx_, &by_, &bz_, &br_, &bi_, &bfree_}) v->resize(n + W);
-  bj_.resize(n + W);
+  for (auto* v : {&bx_, &by_, &bz_, &br_}) resize_tight(*v, n + W);
+  resize_tight(bj_, n + W);
 #pragma omp parallel for schedule(static)
   for (std::size_t s = 0; s < n + W; ++s) {
     if (s < n) {
       const std::uint32_t j = sorted[s];
       bx_[s] = p.position[j].x, by_[s] = p.position[j].y, bz_[s] = p.position[j].z;
-      br_[s] = p.radius[j], bi_[s] = static_cast<double>(j), bfree_[s] = p.frozen[j] ? 0.0 : 1.0;
-      bj_[s] = j;
+      br_[s] = p.radius[j], bj_[s] = j;
     } else {
-      bx_[s] = by_[s] = bz_[s] = far, br_[s] = 0.0, bi_[s] = -1.0, bfree_[s] = 0.0, bj_[s] = 0;
+      bx_[s] = by_[s] = bz_[s] = far, br_[s] = 0.0, bj_[s] = 0;
     }
   }
 
   row_start_.assign(n + 1, 0);
   // One pass: each thread fills the rows of its contiguous block into a local buffer, then
-  // the buffers are concatenated in order.
+  // the buffers are concatenated in order. The first block is written in place (the old list
+  // is no longer needed), which saves its buffer.
   const int nthreads = omp_get_max_threads();
   local_.resize(static_cast<std::size_t>(nthreads));
 #pragma omp parallel num_threads(nthreads)
@@ -57,7 +57,7 @@ void PairList::build(const Particles& p, const Box& box, double skin, CellList& 
     const auto aligned = std::experimental::element_aligned;
     const int t = omp_get_thread_num();
     const std::size_t first = n * t / nthreads, last = n * (t + 1) / nthreads;
-    std::vector<std::uint32_t>& out = local_[static_cast<std::size_t>(t)];
+    std::vector<std::uint32_t>& out = t == 0 ? neighbour_ : local_[static_cast<std::size_t>(t)];
     std::size_t used = 0;
     out.resize(std::max<std::size_t>(out.size(), 64));
     // Runs [begin, end) of binned grains in the cells about the current one: for each of the
@@ -72,7 +72,8 @@ void PairList::build(const Particles& p, const Box& box, double skin, CellList& 
       }
       const std::size_t row_begin = used;
       const BasicVec3<Pack> xi{Pack(p.position[i].x), Pack(p.position[i].y), Pack(p.position[i].z)};
-      const Pack ri(p.radius[i] + skin), index_i(static_cast<double>(i));
+      const Pack ri(p.radius[i] + skin);
+      const std::uint32_t index_i = static_cast<std::uint32_t>(i);
       const bool frozen_i = p.frozen[i];
       for (int r = 0; r < nruns; ++r) {
         const std::uint32_t begin = runs[static_cast<std::size_t>(r)][0], end = runs[static_cast<std::size_t>(r)][1];
@@ -81,12 +82,14 @@ void PairList::build(const Particles& p, const Box& box, double skin, CellList& 
               xi.x - Pack(bx_.data() + s, aligned), xi.y - Pack(by_.data() + s, aligned),
               xi.z - Pack(bz_.data() + s, aligned)});
           const Pack rc = ri + Pack(br_.data() + s, aligned);
-          unsigned bits = simd::less_bits(norm2(d), rc * rc) & simd::less_bits(index_i, Pack(bi_.data() + s, aligned));
-          if (frozen_i) bits &= simd::less_bits(Pack(0.5), Pack(bfree_.data() + s, aligned));
+          unsigned bits = simd::less_bits(norm2(d), rc * rc) & simd::greater_bits(bj_.data() + s, index_i);
           const std::uint32_t left = end - s;
           if (left < static_cast<std::uint32_t>(W)) bits &= (1u << left) - 1u;
+          if (frozen_i)  // frozen-frozen pairs never interact (wall grains are few)
+            for (unsigned b = bits; b; b &= b - 1)
+              if (p.frozen[bj_[s + static_cast<std::uint32_t>(__builtin_ctz(b))]]) bits &= ~(b & -b);
           if (!bits) continue;
-          if (used + W > out.size()) out.resize(2 * out.size());
+          if (used + W > out.size()) resize_tight(out, out.size() + out.size() / 4 + W);
           used += static_cast<std::size_t>(simd::compress_store(out.data() + used, bits, bj_.data() + s));
         }
       }
@@ -97,10 +100,10 @@ void PairList::build(const Particles& p, const Box& box, double skin, CellList& 
 #pragma omp single
     {
       for (std::size_t i = 0; i < n; ++i) row_start_[i + 1] += row_start_[i];
-      neighbour_.resize(row_start_[n]);
-      owner_.resize(row_start_[n]);
+      resize_tight(neighbour_, row_start_[n]);
+      resize_tight(owner_, row_start_[n]);
     }
-    std::copy(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(used), neighbour_.begin() + row_start_[first]);
+    if (t > 0) std::copy(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(used), neighbour_.begin() + row_start_[first]);
     for (std::size_t i = first; i < last; ++i)
       std::fill(owner_.begin() + row_start_[i], owner_.begin() + row_start_[i + 1],
                 static_cast<std::uint32_t>(i));

@@ -5,6 +5,8 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdint>
 #include <type_traits>
 #include <vector>
@@ -14,6 +16,14 @@
 #include "core/particles.hpp"
 
 namespace granrheo::core {
+
+/// v.resize(n) with at most 1/32 spare capacity: a plain resize past the capacity doubles it,
+/// which for the per-entry arrays of a list that grows by one entry is twice the memory.
+template <class V>
+void resize_tight(V& v, std::size_t n) {
+  if (n > v.capacity()) v.reserve(n + n / 32);
+  v.resize(n);
+}
 
 /// History of a contact law without memory (frictionless): an empty type, never stored.
 struct NoHistory {};
@@ -34,16 +44,15 @@ class PairList {
     std::size_t b = (row_start_.capacity() + neighbour_.capacity() + owner_.capacity() +
                      bj_.capacity()) * sizeof(std::uint32_t);
     for (const auto& l : local_) b += l.capacity() * sizeof(std::uint32_t);
-    for (const auto* v : {&bx_, &by_, &bz_, &br_, &bi_, &bfree_}) b += v->capacity() * sizeof(double);
+    for (const auto* v : {&bx_, &by_, &bz_, &br_}) b += v->capacity() * sizeof(double);
     return b;
   }
 
  private:
   std::vector<std::uint32_t> row_start_, neighbour_, owner_;
-  std::vector<std::vector<std::uint32_t>> local_;  // per-thread build buffers
-  // Build scratch: the grains in cell order (position, radius, index and 1 if free, as doubles
-  // for the SIMD tests; bj_ the index as an entry).
-  std::vector<double> bx_, by_, bz_, br_, bi_, bfree_;
+  std::vector<std::vector<std::uint32_t>> local_;  // build buffers of threads 1, 2, ...
+  // Build scratch: the grains in cell order (position and radius for the SIMD tests, index).
+  std::vector<double> bx_, by_, bz_, br_;
   std::vector<std::uint32_t> bj_;
 };
 
@@ -57,8 +66,16 @@ class NeighborList {
   double skin() const { return skin_; }
   const PairList& pairs() const { return list_; }
   History* history() { return history_.data(); }
+  /// Per list entry, 1 if the pair touched at the last force evaluation (its history may be
+  /// non-zero), kept by the force loop: separations are found from one byte per entry
+  /// instead of reading every history.
+  std::uint8_t* touching() { return touching_.data(); }
   const std::vector<History>& history_values() const { return history_; }
-  const std::vector<Vec3>& reference_position() const { return reference_; }
+  /// Positions at the last build, as single-precision offsets from the box's lower corner
+  /// (12 bytes a grain instead of 24); each is within reference_error() of the true one.
+  const std::vector<std::array<float, 3>>& reference_offset() const { return reference_; }
+  /// [m] bound on |reference - position at the build| (rounding to float).
+  double reference_error() const { return reference_error_; }
   std::size_t builds() const { return builds_; }
 
   /// Wraps positions, optionally re-sorts grains along the cell order, rebuilds the list and
@@ -66,8 +83,8 @@ class NeighborList {
   void rebuild(Particles& p, const Box& box, bool resort);
 
   std::size_t bytes() const {
-    std::size_t b = list_.bytes() + cells_.bytes() + history_.capacity() * sizeof(History) +
-                    reference_.capacity() * sizeof(Vec3);
+    std::size_t b = list_.bytes() + cells_.bytes() + history_.capacity() * sizeof(History) + touching_.capacity() +
+                    reference_.capacity() * sizeof(std::array<float, 3>);
     for (const auto& a : active_) b += a.capacity() * sizeof(ActiveContact);
     return b;
   }
@@ -77,7 +94,9 @@ class NeighborList {
   PairList list_;
   CellList cells_;
   std::vector<History> history_;
-  std::vector<Vec3> reference_;
+  std::vector<std::uint8_t> touching_;
+  std::vector<std::array<float, 3>> reference_;
+  double reference_error_ = 0.0;
   struct ActiveContact {
     std::uint32_t i, j;
     History history;
@@ -97,64 +116,80 @@ void NeighborList<History>::rebuild(Particles& p, const Box& box, bool resort) {
   {
     const int t = omp_get_thread_num();
     for (std::size_t i = block(t); i < block(t + 1); ++i) box.wrap(p.position[i], p.image[i]);
-    // Active contacts of the thread's rows, keyed by grain index before any re-sort.
+    // Active contacts of the thread's rows, keyed by grain index before any re-sort; counted
+    // first so that the list is held at its exact size.
     auto& mine = active_[static_cast<std::size_t>(t)];
     mine.clear();
     if constexpr (has_history) {
       const auto& start = list_.row_start();
       const auto& nbr = list_.neighbour();
-      if (start.size() == n + 1)
+      if (start.size() == n + 1) {
+        std::size_t count = 0;
+        for (std::uint32_t k = start[block(t)]; k < start[block(t + 1)]; ++k) count += touching_[k];
+        if (count > mine.capacity()) mine.reserve(count + count / 16);
         for (std::size_t i = block(t); i < block(t + 1); ++i)
           for (std::uint32_t k = start[i]; k < start[i + 1]; ++k)
-            if (history_[k].active()) mine.push_back({static_cast<std::uint32_t>(i), nbr[k], history_[k]});
+            if (touching_[k] && history_[k].active())
+              mine.push_back({static_cast<std::uint32_t>(i), nbr[k], history_[k]});
+      }
     }
   }
 
+  // After a re-sort a contact's new row may belong to another thread's block: then every
+  // thread scans all lists for the rows of its own block.
+  bool rows_moved = false;
   if (resort) {
     double rmax = 0.0;
     for (double r : p.radius) rmax = std::max(rmax, r);
     cells_.build(p.position, box, 2.0 * rmax + skin_);
-    const std::vector<std::uint32_t> order = cells_.sorted();
+    const std::vector<std::uint32_t>& order = cells_.sorted();
     p.permute(order);
     if constexpr (has_history) {
-      // Pairs change rows: gather them, renumber, and hand each to the thread of its new row.
-      std::vector<ActiveContact> all;
-      for (auto& mine : active_) all.insert(all.end(), mine.begin(), mine.end()), mine.clear();
       std::vector<std::uint32_t> new_index(order.size());
       for (std::uint32_t k = 0; k < order.size(); ++k) new_index[order[k]] = k;
-      for (auto& a : all) {
-        a.i = new_index[a.i];
-        a.j = new_index[a.j];
-        if (a.i > a.j) {  // the pair changed row: the history is seen from the other grain
-          std::swap(a.i, a.j);
-          a.history = a.history.swapped();
+#pragma omp parallel for schedule(static, 1) num_threads(nthreads)
+      for (int s = 0; s < nthreads; ++s)
+        for (ActiveContact& a : active_[static_cast<std::size_t>(s)]) {
+          a.i = new_index[a.i];
+          a.j = new_index[a.j];
+          if (a.i > a.j) {  // the pair changed row: the history is seen from the other grain
+            std::swap(a.i, a.j);
+            a.history = a.history.swapped();
+          }
         }
-        int t = static_cast<int>(static_cast<std::size_t>(a.i) * static_cast<std::size_t>(nthreads) / n);
-        while (t + 1 < nthreads && a.i >= block(t + 1)) ++t;
-        while (t > 0 && a.i < block(t)) --t;
-        active_[static_cast<std::size_t>(t)].push_back(a);
-      }
+      rows_moved = nthreads > 1;
     }
   }
 
   list_.build(p, box, skin_, cells_);
-  if constexpr (has_history) history_.resize(list_.pairs());
-  reference_.resize(n);
-#pragma omp parallel num_threads(nthreads)
+  if constexpr (has_history) resize_tight(history_, list_.pairs()), resize_tight(touching_, list_.pairs());
+  resize_tight(reference_, n);
+  double largest_offset = 0.0;
+#pragma omp parallel num_threads(nthreads) reduction(max : largest_offset)
   {
     const int t = omp_get_thread_num();
-    std::copy(p.position.begin() + static_cast<std::ptrdiff_t>(block(t)),
-              p.position.begin() + static_cast<std::ptrdiff_t>(block(t + 1)),
-              reference_.begin() + static_cast<std::ptrdiff_t>(block(t)));
+    for (std::size_t i = block(t); i < block(t + 1); ++i)
+      for (int a = 0; a < 3; ++a) {
+        const double offset = p.position[i][a] - box.lo()[a];
+        reference_[i][static_cast<std::size_t>(a)] = static_cast<float>(offset);
+        largest_offset = std::max(largest_offset, std::abs(offset));
+      }
     if constexpr (has_history) {
       const auto& start = list_.row_start();
       std::fill(history_.begin() + start[block(t)], history_.begin() + start[block(t + 1)], History{});
-      for (const ActiveContact& a : active_[static_cast<std::size_t>(t)]) {
-        const std::int64_t k = list_.find(a.i, a.j);
-        if (k >= 0) history_[static_cast<std::size_t>(k)] = a.history;
-      }
+      std::fill(touching_.begin() + start[block(t)], touching_.begin() + start[block(t + 1)], std::uint8_t{0});
+      const std::uint32_t first = static_cast<std::uint32_t>(block(t)), last = static_cast<std::uint32_t>(block(t + 1));
+      for (int s = rows_moved ? 0 : t; s < (rows_moved ? nthreads : t + 1); ++s)
+        for (const ActiveContact& a : active_[static_cast<std::size_t>(s)]) {
+          if (a.i < first || a.i >= last) continue;
+          const std::int64_t k = list_.find(a.i, a.j);
+          if (k >= 0) history_[static_cast<std::size_t>(k)] = a.history, touching_[static_cast<std::size_t>(k)] = 1;
+        }
     }
   }
+  // Rounding to float moves each component by at most 2^-24 of its size: 2^-23 of the
+  // largest bounds the length of the error vector (sqrt(3) 2^-24) with room to spare.
+  reference_error_ = largest_offset * 0x1p-23;
   ++builds_;
 }
 

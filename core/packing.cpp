@@ -27,6 +27,7 @@ void add_random_packing(Particles& p, const Box& box, const PackingOptions& opt)
   std::uniform_real_distribution<double> unit(0.0, 1.0);
 
   const std::size_t first = p.size();
+  p.reserve(first + opt.count);
   double solid = 0.0;
   for (std::size_t k = 0; k < opt.count; ++k) {
     const double d = opt.diameter * (1.0 + opt.polydispersity * (2.0 * unit(rng) - 1.0));

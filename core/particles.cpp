@@ -26,6 +26,14 @@ std::size_t Particles::add(const Vec3& x, double r, double density, const Vec3& 
   return position.size() - 1;
 }
 
+void Particles::reserve(std::size_t n) {
+  for (auto* v : {&position, &velocity, &angular_velocity, &force, &torque}) v->reserve(n);
+  for (auto* v : {&radius, &inv_mass, &inv_inertia, &mass}) v->reserve(n);
+  frozen.reserve(n);
+  id.reserve(n);
+  image.reserve(n);
+}
+
 void Particles::freeze(std::size_t i) {
   frozen[i] = 1;
   inv_mass[i] = 0.0;

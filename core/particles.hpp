@@ -29,6 +29,8 @@ class Particles {
   /// Adds a grain of radius [m] and density [kg/m^3]; returns its index.
   std::size_t add(const Vec3& x, double radius, double density, const Vec3& v = {},
                   const Vec3& omega = {});
+  /// Room for n grains in every array (avoids the growth slack of repeated add()).
+  void reserve(std::size_t n);
   /// Makes grain i frozen: infinite mass and inertia, moved only by its own velocity.
   void freeze(std::size_t i);
 

@@ -27,8 +27,10 @@ GRANRHEO_INLINE double rsqrt(double x) { return 1.0 / std::sqrt(x); }
 }  // namespace granrheo::simd
 
 #if defined(__AVX512F__) && defined(__AVX512VL__)
-#include <immintrin.h>
 #define GRANRHEO_AVX512 1
+#endif
+#if defined(GRANRHEO_AVX512) || defined(__BMI2__)
+#include <immintrin.h>
 #endif
 
 #include <cstdint>
@@ -87,6 +89,40 @@ GRANRHEO_INLINE unsigned less_bits(const Pack& a, const Pack& b) {
   unsigned m = 0;
   for (int l = 0; l < width; ++l) m |= static_cast<unsigned>(a[l] < b[l]) << l;
   return m;
+}
+
+/// Bit l set where idx[l] > i (32-bit unsigned indices idx[0..width)).
+GRANRHEO_INLINE unsigned greater_bits(const std::uint32_t* idx, std::uint32_t i) {
+#ifdef GRANRHEO_AVX512
+  if constexpr (width == 8)
+    return _mm256_cmpgt_epu32_mask(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(idx)),
+                                   _mm256_set1_epi32(static_cast<int>(i)));
+#endif
+  unsigned m = 0;
+  for (int l = 0; l < width; ++l) m |= static_cast<unsigned>(idx[l] > i) << l;
+  return m;
+}
+
+/// Lane flags as bytes: byte l of the result is bit l of `bits` (width <= 8 lanes).
+GRANRHEO_INLINE std::uint64_t bits_to_bytes(unsigned bits) {
+#ifdef __BMI2__
+  return _pdep_u64(bits, 0x0101010101010101ull);
+#else
+  std::uint64_t out = 0;
+  for (int l = 0; l < width; ++l) out |= static_cast<std::uint64_t>(bits >> l & 1u) << (8 * l);
+  return out;
+#endif
+}
+
+/// The converse: bit l set where byte l of `bytes` is non-zero (bytes are 0 or 1).
+GRANRHEO_INLINE unsigned bytes_to_bits(std::uint64_t bytes) {
+#ifdef __BMI2__
+  return static_cast<unsigned>(_pext_u64(bytes, 0x0101010101010101ull));
+#else
+  unsigned out = 0;
+  for (int l = 0; l < width; ++l) out |= static_cast<unsigned>(bytes >> (8 * l) & 1u) << l;
+  return out;
+#endif
 }
 
 /// Appends the lanes of v selected by `bits` to out (in lane order); returns their count.

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <concepts>
+#include <cstring>
 #include <limits>
 #include <sstream>
 #include <vector>
@@ -176,18 +177,20 @@ class SoftSphereEngine {
   // build split into the affine shear field u = gdot tau (z_ref - z0) e_x and residuals rho,
   // a pair's separation shrinks by at most 2 max|rho| + gdot tau |z_ij|, and an unlisted
   // pair had r_ij >= 2 R_max + skin at the build: rebuild when that eats the skin. Without
-  // an affine field this is the usual test max displacement > skin/2.
+  // an affine field this is the usual test max displacement > skin/2. The reference positions
+  // are floats: their rounding error is added to every displacement.
   bool needs_rebuild() const {
     const double tau = static_cast<double>(steps_since_build_) * opt_.time_step;
     const double shear = std::abs(affine_rate_) * tau;
     const double margin = opt_.skin * (1.0 - shear) - shear * 2.0 * max_radius_;
-    return margin <= 0.0 || 4.0 * max_displacement2_ > margin * margin;
+    return margin <= 0.0 || 2.0 * (std::sqrt(max_displacement2_) + list_.reference_error()) > margin;
   }
 
   void kick_and_drift() {
     const double h = 0.5 * opt_.time_step, dt = opt_.time_step;
     const std::size_t n = p_.size();
-    const auto& ref = list_.reference_position();
+    const std::array<float, 3>* ref = list_.reference_offset().data();
+    const Vec3 lo = box_.lo();
     if (list_.builds() != builds_seen_) builds_seen_ = list_.builds(), steps_since_build_ = 0;
     ++steps_since_build_;
     // Affine displacement of a grain since the build: shift_per_z (z_ref - z0) along x.
@@ -203,8 +206,9 @@ class SoftSphereEngine {
       const double limit = opt_.max_step_fraction * p_.radius[i];
       if (!(norm2(v) * dt * dt < limit * limit)) fast = std::min(fast, i);  // also NaN
       p_.position[i] += dt * v;
-      Vec3 rho = p_.position[i] - ref[i];
-      rho.x -= shift_per_z * (ref[i].z - z0);
+      const Vec3 x_ref{lo.x + ref[i][0], lo.y + ref[i][1], lo.z + ref[i][2]};
+      Vec3 rho = p_.position[i] - x_ref;
+      rho.x -= shift_per_z * (x_ref.z - z0);
       disp2 = std::max(disp2, norm2(rho));
     }
     max_displacement2_ = disp2;
@@ -334,8 +338,18 @@ class SoftSphereEngine {
       block_[t] = i;
     }
     blocks_for_build_ = list_.builds();
+    // Room for every reaction a block can send elsewhere (its entries with j beyond the
+    // block), so that the force loop never allocates.
     foreign_.resize(static_cast<std::size_t>(nthreads));
-    for (auto& f : foreign_) f.reserve(n / static_cast<std::size_t>(nthreads) + 64);
+    const auto& nbr = list_.pairs().neighbour();
+#pragma omp parallel num_threads(nthreads)
+    {
+      const int t = omp_get_thread_num();
+      std::size_t count = 0;
+      if (nthreads > 1)
+        for (std::uint32_t k = start[block_[t]]; k < start[block_[t + 1]]; ++k) count += nbr[k] >= block_[t + 1];
+      foreign_[static_cast<std::size_t>(t)].reserve(count);
+    }
     batch_.resize(static_cast<std::size_t>(nthreads));
   }
 
@@ -355,6 +369,7 @@ class SoftSphereEngine {
     const auto& start = list_.pairs().row_start();
     const auto& nbr = list_.pairs().neighbour();
     History* history = list_.history();
+    std::uint8_t* touch = list_.touching();
     Vec3* f = p_.force.data();
     Vec3* tq = p_.torque.data();
 
@@ -404,10 +419,6 @@ class SoftSphereEngine {
         contacts += static_cast<std::size_t>(nc);
         nc = 0;
       };
-      auto separated = [&](std::uint32_t k) GRANRHEO_LAMBDA_INLINE {
-        if constexpr (NeighborList<History>::has_history)
-          if (history[k].active()) history[k].reset();  // a store only when it separates
-      };
       const double* x = &p_.position[0].x;
       const std::uint32_t k_end = start[last];
       std::uint32_t k = start[first];
@@ -431,9 +442,16 @@ class SoftSphereEngine {
         simd::compress_store(batch.dy + nc, touching, d.y);
         simd::compress_store(batch.dz + nc, touching, d.z);
         nc += simd::compress_store(batch.distance2 + nc, touching, r2);
-        if constexpr (NeighborList<History>::has_history)
-          for (unsigned apart = ~touching & ((1u << W) - 1u); apart; apart &= apart - 1)
-            separated(k + static_cast<std::uint32_t>(__builtin_ctz(apart)));
+        if constexpr (NeighborList<History>::has_history) {
+          // Pairs that touched at the last evaluation and no longer do lose their history.
+          static_assert(W <= 8, "one byte per lane in a 64-bit word");
+          std::uint64_t was = 0;
+          std::memcpy(&was, touch + k, W);
+          const std::uint64_t now = simd::bits_to_bytes(touching);
+          std::memcpy(touch + k, &now, W);
+          for (unsigned apart = simd::bytes_to_bits(was & ~now); apart; apart &= apart - 1)
+            history[k + static_cast<std::uint32_t>(__builtin_ctz(apart))].reset();
+        }
       }
       for (; k < k_end; ++k) {
         if (nc == ContactBatch::size) flush();
@@ -447,8 +465,9 @@ class SoftSphereEngine {
           batch.dx[nc] = d.x, batch.dy[nc] = d.y, batch.dz[nc] = d.z;
           batch.distance2[nc] = r2;
           ++nc;
-        } else {
-          separated(k);
+          if constexpr (NeighborList<History>::has_history) touch[k] = 1;
+        } else if constexpr (NeighborList<History>::has_history) {
+          if (touch[k]) history[k].reset(), touch[k] = 0;
         }
       }
       flush();

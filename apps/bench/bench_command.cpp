@@ -80,15 +80,20 @@ int run_bench(const BenchOptions& o) {
             << ", box " << side / d << " d periodic, friction " << contact::friction_law_name(model)
             << ", E = " << o.material.youngs_modulus << " Pa, e = " << o.material.restitution
             << ", dt = " << dt << " s, skin = " << o.skin_d << " d, " << o.steps << " steps\n"
-            << "packing built in " << std::fixed << std::setprecision(2) << t_pack << " s\n";
+            << "packing built in " << std::fixed << std::setprecision(2) << t_pack << " s, peak_rss_bytes_per_grain="
+            << std::setprecision(0) << static_cast<double>(peak_rss_bytes()) / o.grains << "\n";
 
-  // Peak memory of the runs alone: the packing's temporaries and the saved initial state are
-  // resident before this point and are not counted.
+  // Peak memory of the runs alone: what is resident before this point (the packing's freed
+  // temporaries kept by the allocator, the saved initial state) is not counted. The last run
+  // takes the initial state over, so with one thread count the process holds one state.
   const bool peak_reset = reset_peak_rss();
   const long rss_start = current_rss_bytes();
-  for (int nt : o.threads) {
+  for (std::size_t r = 0; r < o.threads.size(); ++r) {
+    const int nt = o.threads[r];
     omp_set_num_threads(nt);
-    core::Particles p = initial;
+    core::Particles p;
+    if (r + 1 < o.threads.size()) p = initial;
+    else p = std::move(initial);
     std::visit(
         [&](const auto& m) {
           core::SoftSphereEngine engine(p, box, m,
@@ -104,6 +109,8 @@ int run_bench(const BenchOptions& o) {
                     << " particle_steps_per_s=" << rate << " wall_s=" << wall
                     << " contacts_per_grain=" << 2.0 * engine.stats().contacts / o.grains
                     << " list_builds=" << engine.list_builds() - builds0
+                    << " list_entries_per_grain="
+                    << static_cast<double>(engine.neighbor_list().pairs().pairs()) / o.grains
                     << " bytes_per_grain_held=" << static_cast<double>(held) / o.grains
                     << " translational_ke_J=" << translational_energy(p) << "\n";
         },
@@ -112,9 +119,9 @@ int run_bench(const BenchOptions& o) {
   const long rss_peak = peak_rss_bytes();
   std::cout << "peak_rss_growth_bytes_per_grain="
             << static_cast<double>(rss_peak - rss_start) / o.grains
-            << (peak_reset ? " (runs only: state copy, lists, history, buffers)"
+            << (peak_reset ? " (runs only: state, lists, history, buffers)"
                            : " (whole process: peak reset unsupported here)")
-            << "\n";
+            << " run_peak_rss_bytes_per_grain=" << static_cast<double>(rss_peak) / o.grains << "\n";
   return 0;
 }
 

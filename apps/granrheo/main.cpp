@@ -1,4 +1,6 @@
 // granrheo: command-line entry point. Subcommands register themselves on the CLI.
+#include <malloc.h>
+
 #include <CLI/CLI.hpp>
 #include <iostream>
 
@@ -13,6 +15,10 @@
 #include "core/errors.hpp"
 
 int main(int argc, char** argv) {
+  // Arrays of 1 MiB and more (particle state, neighbour lists, contact history) get their own
+  // mappings, so that a buffer outgrown or freed goes back to the system at once instead of
+  // staying resident in the heap (the dynamic threshold would let blocks up to 32 MiB stay).
+  mallopt(M_MMAP_THRESHOLD, 1 << 20);
   CLI::App app{"granrheo: rheology of dry granular materials with force-dependent friction"};
   app.require_subcommand(1);
   granrheo::apps::add_bench_command(app);
