@@ -77,8 +77,7 @@ class SoftSphereEngine {
                           list_.builds() % static_cast<std::size_t>(opt_.resort_every_builds) == 0;
       list_.rebuild(p_, box_, resort);
     }
-    compute_forces();
-    kick(0.5 * opt_.time_step);
+    compute_forces(0.5 * opt_.time_step);  // with the closing half kick
     ++steps_;
   }
   void run(std::size_t steps) {
@@ -215,10 +214,9 @@ class SoftSphereEngine {
     if (fast < n) report_fast_grain(fast);
   }
 
-  void kick(double h) {
-    const std::size_t n = p_.size();
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
+  /// Half kick of h [s] for grains [first, last).
+  void kick_range(double h, std::size_t first, std::size_t last) {
+    for (std::size_t i = first; i < last; ++i) {
       p_.velocity[i] += (h * p_.inv_mass[i]) * p_.force[i];
       if constexpr (rotation) p_.angular_velocity[i] += (h * p_.inv_inertia[i]) * p_.torque[i];
     }
@@ -356,8 +354,10 @@ class SoftSphereEngine {
   // Newton's third law without races: thread t owns the rows of its block and the force and
   // torque slots of the same grains. A reaction on a grain of another block goes to the
   // thread's foreign list and is added after a barrier by the owner, scanning threads in
-  // order, so the summation order (and the result) depends only on the thread count.
-  void compute_forces() {
+  // order, so the summation order (and the result) depends only on the thread count. With
+  // kick_h > 0 each thread then gives its own grains the half kick of h = kick_h [s] (their
+  // forces are final there), which saves a separate parallel loop.
+  void compute_forces(double kick_h = 0.0) {
     const int nthreads = omp_get_max_threads();
     if (block_.size() != static_cast<std::size_t>(nthreads) + 1 || blocks_for_build_ != list_.builds())
       split_rows(nthreads);  // also sizes the per-thread foreign lists and batches
@@ -481,6 +481,7 @@ class SoftSphereEngine {
               if constexpr (rotation) tq[r.j] += r.torque;
             }
       }
+      if (kick_h > 0.0) kick_range(kick_h, first, last);
     }
     OverlapRecord worst_all;
     for (const auto& w : worst_)
