@@ -41,7 +41,11 @@ void add_random_packing(Particles& p, const Box& box, const PackingOptions& opt)
   require(phi < 0.63, "packing volume fraction", phi,
           "< 0.63 (random close packing of monodisperse spheres is 0.64)");
 
-  // Grow from a volume fraction of 0.2 (or the target) to full size in stages.
+  // Grow from a volume fraction of 0.2 (or the target) to full size in stages. Measured on
+  // 1e5 grains (2026-12-17): 40 stages take 10 s at phi 0.6 and 15 s at 0.62; 20 take 7.8 and
+  // 13 s; 10 take 4.6 s at 0.6 but more than a minute at 0.62 (each stage's overlaps are then
+  // too deep for the over-relaxed pushes), 5 more than 30 s at 0.6. Fewer stages give other
+  // realizations of every seeded packing (the tests' and presets' included).
   const double tol = opt.overlap_tolerance * opt.diameter;
   const double s0 = std::min(1.0, std::cbrt(0.2 / phi));
   const int stages = s0 < 1.0 ? 40 : 1;
