@@ -13,6 +13,7 @@
 
 #include "core/box.hpp"
 #include "core/cell_list.hpp"
+#include "core/errors.hpp"
 #include "core/particles.hpp"
 
 namespace granrheo::core {
@@ -40,6 +41,26 @@ class PairList {
   const std::vector<std::uint32_t>& owner() const { return owner_; }
   /// Index of pair (i, j), i < j, in neighbour(); -1 if absent.
   std::int64_t find(std::uint32_t i, std::uint32_t j) const;
+  /// Saves or loads the list (Archive: rheometer/checkpoint_archive.hpp); a load checks that
+  /// it is a well-formed list of n grains.
+  template <class Archive>
+  void serialize(Archive& ar, std::size_t n) {
+    ar("row_start", row_start_);
+    ar("neighbour", neighbour_);
+    if constexpr (Archive::loading) {
+      const auto bad = [] { throw InputError("checkpoint: the neighbour list is malformed (damaged file)"); };
+      if (row_start_.size() != n + 1 || row_start_.front() != 0 || row_start_.back() != neighbour_.size()) bad();
+      owner_.resize(neighbour_.size());
+      for (std::size_t i = 0; i < n; ++i) {
+        if (row_start_[i + 1] < row_start_[i]) bad();
+        for (std::uint32_t k = row_start_[i]; k < row_start_[i + 1]; ++k) {
+          if (neighbour_[k] <= i || neighbour_[k] >= n) bad();
+          owner_[k] = static_cast<std::uint32_t>(i);
+        }
+      }
+    }
+  }
+
   std::size_t bytes() const {
     std::size_t b = (row_start_.capacity() + neighbour_.capacity() + owner_.capacity() +
                      bj_.capacity()) * sizeof(std::uint32_t);
@@ -81,6 +102,24 @@ class NeighborList {
   /// Wraps positions, optionally re-sorts grains along the cell order, rebuilds the list and
   /// carries the history of every active contact over to its new slot.
   void rebuild(Particles& p, const Box& box, bool resort);
+
+  /// Saves or loads the list, histories, reference positions and build count of n grains.
+  template <class Archive>
+  void serialize(Archive& ar, std::size_t n) {
+    list_.serialize(ar, n);
+    if constexpr (has_history) {
+      ar("history", history_);
+      ar("touching", touching_);
+      if constexpr (Archive::loading)
+        if (history_.size() != list_.pairs() || touching_.size() != list_.pairs())
+          throw InputError("checkpoint: the contact histories do not match the list (damaged file)");
+    }
+    ar("reference", reference_);
+    ar("reference_error", reference_error_);
+    ar("builds", builds_);
+    if constexpr (Archive::loading)
+      if (reference_.size() != n) throw InputError("checkpoint: the reference positions do not match the grains (damaged file)");
+  }
 
   std::size_t bytes() const {
     std::size_t b = list_.bytes() + cells_.bytes() + history_.capacity() * sizeof(History) + touching_.capacity() +

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/errors.hpp"
 #include "core/vec3.hpp"
 
 namespace granrheo::core {
@@ -40,10 +41,38 @@ class Particles {
   /// Bytes held by the arrays (capacity), for memory reports.
   std::size_t bytes() const;
 
+  /// Saves or loads every array (Archive: rheometer/checkpoint_archive.hpp); a load checks
+  /// that all arrays have the grain count.
+  template <class Archive>
+  void serialize(Archive& ar);
+
   Vec3 linear_momentum() const;                       ///< [kg m/s], free grains only
   /// [kg m^2/s] orbital (unwrapped positions) plus spin, free grains only.
   Vec3 angular_momentum(const std::array<double, 3>& box_lengths) const;
   double kinetic_energy() const;                      ///< [J] translation + rotation
 };
+
+template <class Archive>
+void Particles::serialize(Archive& ar) {
+  ar("position", position);
+  ar("velocity", velocity);
+  ar("angular_velocity", angular_velocity);
+  ar("force", force);
+  ar("torque", torque);
+  ar("radius", radius);
+  ar("inv_mass", inv_mass);
+  ar("inv_inertia", inv_inertia);
+  ar("mass", mass);
+  ar("frozen", frozen);
+  ar("id", id);
+  ar("image", image);
+  if constexpr (Archive::loading) {
+    const std::size_t n = position.size();
+    for (std::size_t s : {velocity.size(), angular_velocity.size(), force.size(), torque.size(),
+                          radius.size(), inv_mass.size(), inv_inertia.size(), mass.size(),
+                          frozen.size(), id.size(), image.size()})
+      if (s != n) throw InputError("checkpoint: the grain arrays have different lengths (damaged file)");
+  }
+}
 
 }  // namespace granrheo::core

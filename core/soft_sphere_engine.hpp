@@ -103,6 +103,28 @@ class SoftSphereEngine {
   }
   const StepStats& stats() const { return stats_; }
 
+  /// Saves or loads the complete state (grains in their current order, list, histories,
+  /// counters), so that a loaded engine steps exactly as the saved one would have; the
+  /// Archive scopes names (rheometer/checkpoint_archive.hpp).
+  template <class Archive>
+  void serialize(Archive& ar) {
+    ar.scopes.push("particles");
+    p_.serialize(ar);
+    ar.scopes.pop();
+    ar.scopes.push("list");
+    list_.serialize(ar, p_.size());
+    ar.scopes.pop();
+    ar("steps", steps_);
+    ar("steps_since_build", steps_since_build_);
+    ar("builds_seen", builds_seen_);
+    ar("affine_rate", affine_rate_);
+    ar("affine_origin_z", affine_origin_z_);
+    ar("max_displacement2", max_displacement2_);
+    ar("record_next", record_next_);
+    ar("stats", stats_);
+    if constexpr (Archive::loading) blocks_for_build_ = static_cast<std::size_t>(-1);  // re-split the rows
+  }
+
   /// The next force evaluation also records every contact (costs one store per contact,
   /// only on that evaluation); read them with recorded_contacts().
   void record_contacts_at_next_evaluation() { record_next_ = true; }

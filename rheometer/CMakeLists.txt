@@ -1,5 +1,5 @@
 # Scene files and result files (TOML in, HDF5/XDMF out): no simulation code.
-add_library(granrheo_rheometer_io scene.cpp run_file.cpp)
+add_library(granrheo_rheometer_io scene.cpp run_file.cpp checkpoint_archive.cpp)
 add_library(granrheo::rheometer_io ALIAS granrheo_rheometer_io)
 target_include_directories(granrheo_rheometer_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(granrheo_rheometer_io PUBLIC granrheo::contact
@@ -7,7 +7,7 @@ target_link_libraries(granrheo_rheometer_io PUBLIC granrheo::contact
 
 # The shear cell, its drives and observables.
 add_library(granrheo_rheometer shear_cell.cpp plates.cpp wall_servo.cpp observables.cpp rigid_shear_run.cpp
-            statistics.cpp steady_state.cpp shear_run.cpp restart.cpp)
+            statistics.cpp steady_state.cpp shear_run.cpp restart.cpp interrupt.cpp)
 add_library(granrheo::rheometer ALIAS granrheo_rheometer)
 target_link_libraries(granrheo_rheometer PUBLIC granrheo::rheometer_io granrheo::contact
                       PRIVATE granrheo::meanfield SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared

@@ -20,6 +20,9 @@ class Plates {
   /// every neighbour-list build (`builds` is the list's build counter, a no-op if unchanged).
   void refresh(const core::Particles& p, const core::PairList& list, std::size_t builds);
 
+  /// The next refresh() re-reads everything (after the grains were replaced, e.g. loaded).
+  void invalidate() { builds_seen_ = static_cast<std::size_t>(-1); }
+
   /// [N] sum of the grains' contact forces on one plate (after a force evaluation).
   core::Vec3 force(const core::Particles& p, Body plate) const;
   /// Sets the velocity of every grain of a plate [m/s].

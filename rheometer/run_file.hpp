@@ -58,6 +58,15 @@ struct Snapshot {
   std::vector<ContactRow> contacts;
 };
 
+/// Saves or loads a snapshot (Archive: rheometer/checkpoint_archive.hpp).
+template <class Archive>
+void serialize(Archive& ar, Snapshot& s) {
+  ar("time", s.time), ar("strain", s.strain);
+  ar("position", s.position), ar("velocity", s.velocity), ar("angular_velocity", s.angular_velocity);
+  ar("radius", s.radius), ar("id", s.id), ar("body", s.body);
+  ar("has_contacts", s.has_contacts), ar("contacts", s.contacts);
+}
+
 struct RunRecord {
   std::string scene_toml;          ///< the scene as understood (complete TOML)
   std::string code_version;        ///< git describe of the build

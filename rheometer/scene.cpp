@@ -197,7 +197,7 @@ const std::vector<TableSchema>& schema() {
        {"strain", "transient_strain", "target_relative_error", "sample_strain", "central_exclusion_d",
         "profile_bin_d", "progress_seconds", "start_from"},
        {}},
-      {"output", {"file", "snapshot_strain", "snapshot_contacts"}, {}},
+      {"output", {"file", "snapshot_strain", "snapshot_contacts", "checkpoint_minutes"}, {}},
   };
   return tables;
 }
@@ -793,6 +793,7 @@ void read_output(const Reader& r, Scene& s) {
   }
   o.snapshot_strain = r.number("snapshot_strain", o.snapshot_strain, Range::ge(0));
   o.snapshot_contacts = r.boolean("snapshot_contacts", o.snapshot_contacts);
+  o.checkpoint_minutes = r.number("checkpoint_minutes", o.checkpoint_minutes, Range::ge(0));
 }
 
 }  // namespace
@@ -952,6 +953,7 @@ std::string scene_to_toml(const Scene& s) {
   o << "file = " << quote(s.output.file) << "\n";
   o << "snapshot_strain = " << num(s.output.snapshot_strain) << "\n";
   o << "snapshot_contacts = " << yes(s.output.snapshot_contacts) << "\n";
+  o << "checkpoint_minutes = " << num(s.output.checkpoint_minutes) << "\n";
   return o.str();
 }
 

@@ -102,6 +102,9 @@ struct OutputSpec {
   std::string file = "run.h5";     ///< HDF5 result; an XDMF file of the same stem goes beside it
   double snapshot_strain = 0.0;    ///< [-] strain between snapshots (0: none)
   bool snapshot_contacts = false;  ///< snapshots also store every contact with its forces
+  /// [min] wall time between checkpoints (the complete state, beside the result: see
+  /// checkpoint_path_for); 0: none, except the one written when the run is interrupted.
+  double checkpoint_minutes = 5.0;
 };
 
 struct Scene {

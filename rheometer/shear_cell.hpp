@@ -3,6 +3,7 @@
 // (vorticity), a layer of free grains between two rough plates. Each plate is a slab of a
 // random dense packing whose grains are frozen into one rigid body: the bottom plate is
 // fixed, the top plate moves at V_top in x (and, under imposed pressure, freely in z).
+#include <array>
 #include <cstdint>
 
 #include "core/box.hpp"
@@ -39,6 +40,29 @@ struct ShearCell {
   /// [-] global volume fraction N Vp / (Lx Ly h) of the free grains (SPEC §4).
   double global_volume_fraction(double z_top) const { return free_solid_volume / (area * gap(z_top)); }
 };
+
+/// Saves or loads the cell's geometry (Archive: rheometer/checkpoint_archive.hpp).
+template <class Archive>
+void serialize(Archive& ar, ShearCell& c) {
+  core::Vec3 lo = c.box.lo(), hi = c.box.hi();
+  std::array<bool, 3> periodic{c.box.periodic(0), c.box.periodic(1), c.box.periodic(2)};
+  ar("box_lo", lo);
+  ar("box_hi", hi);
+  ar("box_periodic", periodic);
+  if constexpr (Archive::loading) c.box = core::Box(lo, hi, periodic);
+  ar("diameter", c.diameter);
+  ar("area", c.area);
+  ar("bottom_plane", c.bottom_plane);
+  ar("top_plane", c.top_plane);
+  ar("plate_thickness", c.plate_thickness);
+  ar("bottom_count", c.bottom_count);
+  ar("top_count", c.top_count);
+  ar("free_count", c.free_count);
+  ar("bottom_mass", c.bottom_mass);
+  ar("top_mass", c.top_mass);
+  ar("free_solid_volume", c.free_solid_volume);
+  ar("lees_edwards", c.lees_edwards);
+}
 
 /// Fills `p` (which must be empty) with the cell of `scene`: a random packing of the whole
 /// slab (plates + layer) at the scene's volume fraction (cell.packing_fraction under imposed

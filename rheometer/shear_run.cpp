@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -14,6 +15,8 @@
 #include "core/errors.hpp"
 #include "core/soft_sphere_engine.hpp"
 #include "meanfield/coulombian_rheology.hpp"
+#include "rheometer/checkpoint_archive.hpp"
+#include "rheometer/interrupt.hpp"
 #include "rheometer/observables.hpp"
 #include "rheometer/plates.hpp"
 #include "rheometer/restart.hpp"
@@ -108,15 +111,16 @@ RunOutcome steady_outcome(SteadyInputsOfRun in) {
   const ShearCell& cell = in.cell;
   const SampleSeries& series = in.series;
   RunOutcome out;
-  const std::size_t first = steady_start(series, scene.run.transient_strain);
-  if (series.size() < first + 16) {
+  const std::size_t first = series.size() > 0 ? steady_start(series, scene.run.transient_strain) : 0;
+  const bool analysable = series.size() >= first + 16;
+  if (!analysable && !in.partial) {
     std::ostringstream msg;
     msg << "only " << series.size() - std::min(first, series.size())
         << " steady samples after the transient; raise run.strain or lower run.sample_strain";
     throw InputError(scene.source + ": run.strain = " + std::to_string(scene.run.strain) + ": " + msg.str());
   }
   const SteadyInputs inputs{cell.diameter, scene.grains.density, scene.run.central_exclusion_d * cell.diameter};
-  const SteadyState st = analyse_steady_state(series, first, inputs);
+  const SteadyState st = analysable ? analyse_steady_state(series, first, inputs) : SteadyState{};
   RunRecord& r = out.record;
   r.results = st.values;
   r.profile = st.profile;
@@ -142,6 +146,13 @@ RunOutcome steady_outcome(SteadyInputsOfRun in) {
   a["grains_top_plate"] = cell.top_count;
   a["diameter"] = cell.diameter;
   a["density"] = scene.grains.density;
+  r.text_attributes["status"] = in.partial ? "interrupted" : "complete";
+  out.stop_reason = in.stop_reason;
+  if (!analysable) {
+    out.warnings.push_back("only " + std::to_string(series.size() - std::min(first, series.size())) +
+                           " steady samples so far: no steady values");
+    return out;
+  }
   // Momentum balance: in steady state the two plates carry the same shear stress.
   const SteadyValue& imbalance = find_value(st.values, "shear_stress_imbalance");
   const SteadyValue& tau = find_value(st.values, "shear_stress");
@@ -149,7 +160,6 @@ RunOutcome steady_outcome(SteadyInputsOfRun in) {
     out.warnings.push_back("the plates' shear stresses differ by " +
                            std::to_string(imbalance.mean / tau.mean * 100.0) +
                            "% (more than 3 standard errors): the run may not be steady");
-  out.stop_reason = in.stop_reason;
   return out;
 }
 
@@ -164,13 +174,72 @@ void add_cost_attributes(RunOutcome& out) {
 
 namespace {
 
+constexpr const char* kCheckpointFormat = "granrheo-checkpoint";
+constexpr std::uint32_t kCheckpointVersion = 1;
+
+// The scene as far as the physics goes: the scene text without [output], threads and
+// progress_seconds (a resumed run may write elsewhere, checkpoint at another interval or
+// report less often; another thread count changes only the round-off, with a warning).
+std::string physics_of_scene(const Scene& scene) {
+  std::istringstream in(scene_to_toml(scene));
+  std::ostringstream out;
+  std::string line;
+  bool output_table = false;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.front() == '[') output_table = line == "[output]";
+    if (output_table || line.rfind("threads", 0) == 0 || line.rfind("progress_seconds", 0) == 0) continue;
+    out << line << "\n";
+  }
+  return out.str();
+}
+
+void write_checkpoint_header(CheckpointWriter& out, const Scene& scene) {
+  out("format", std::string(kCheckpointFormat));
+  out("format_version", kCheckpointVersion);
+  out("code_version", std::string(GRANRHEO_VERSION));
+  out("scene", scene_to_toml(scene));
+  out("scene_physics", physics_of_scene(scene));
+  out("threads", static_cast<std::int32_t>(omp_get_max_threads()));
+}
+
+// Refuses a checkpoint of another format, version or scene; returns its thread count.
+int check_checkpoint_header(CheckpointReader& in, const Scene& scene, const std::string& path) {
+  const std::string prefix = "cannot resume from '" + path + "': ";
+  std::string format, code, physics;
+  if (!in.contains("format")) throw InputError(prefix + "not a granrheo checkpoint (no format)");
+  in("format", format);
+  if (format != kCheckpointFormat)
+    throw InputError(prefix + "not a granrheo checkpoint (format '" + format + "')");
+  std::uint32_t version = 0;
+  in("format_version", version);
+  if (version != kCheckpointVersion)
+    throw InputError(prefix + "checkpoint format version " + std::to_string(version) +
+                     ", this build reads version " + std::to_string(kCheckpointVersion));
+  in("code_version", code);
+  if (code != GRANRHEO_VERSION)
+    throw InputError(prefix + "written by granrheo " + code + ", this is " + GRANRHEO_VERSION +
+                     ": allowed a checkpoint of the same version (rerun the scene)");
+  in("scene_physics", physics);
+  const std::string mine = physics_of_scene(scene);
+  if (physics != mine) {
+    std::istringstream a(physics), b(mine);
+    std::string la, lb;
+    while (std::getline(a, la) && std::getline(b, lb) && la == lb) {}
+    throw InputError(prefix + "it was written for another scene (it has '" + la + "' where this scene has '" +
+                     lb + "'): allowed the checkpoint of this scene");
+  }
+  std::int32_t threads = 0;
+  in("threads", threads);
+  return threads;
+}
+
 // The run of one scene with one contact model (the variant is visited once, outside).
 template <class Model>
 class ShearRun {
  public:
   ShearRun(const Scene& scene, ShearCell cell, core::Particles particles, const Model& model,
            const std::function<void(const RunProgress&)>& progress,
-           std::optional<RestartState> restart = std::nullopt)
+           std::optional<RestartState> restart = std::nullopt, CheckpointControl checkpoints = {})
       : scene_(scene),
         cell_(std::move(cell)),
         p_(std::move(particles)),
@@ -178,7 +247,8 @@ class ShearRun {
         engine_(p_, cell_.box, model, engine_options()),
         plates_(cell_, scene_material(scene), Model::has_friction),
         progress_(progress),
-        restart_(restart) {
+        restart_(restart),
+        checkpoints_(std::move(checkpoints)) {
     top_plane_ = cell_.top_plane;
     plates_.refresh(p_, engine_.neighbor_list().pairs(), engine_.list_builds());
     top_force_now_ = plates_.force(p_, Body::top_plate);
@@ -187,13 +257,100 @@ class ShearRun {
   }
 
   RunOutcome run() {
-    prepare();
     try {
+      prepare();
       shear();
     } catch (const SimulationError& e) {
       throw SimulationError(std::string(e.what()) + context());
+    } catch (const Interrupted&) {
+      return finish_interrupted();
     }
+    remove_checkpoint();
     return finish();
+  }
+
+  /// Goes on from a checkpoint (cell and grains already taken from it by the caller).
+  RunOutcome resume(CheckpointReader& in) {
+    if (scene_.drive.mode == DriveMode::pressure) make_servo();
+    serialize(in);
+    plates_.invalidate();
+    plates_.refresh(p_, engine_.neighbor_list().pairs(), engine_.list_builds());
+    next_checkpoint_ = checkpoints_.interval_seconds;
+    try {
+      if (stage_ == Stage::compression) {
+        compress();
+        start_shear();
+      }
+      shear();
+    } catch (const SimulationError& e) {
+      throw SimulationError(std::string(e.what()) + context());
+    } catch (const Interrupted&) {
+      return finish_interrupted();
+    }
+    remove_checkpoint();
+    return finish();
+  }
+
+  /// Saves or loads the run's complete state (Archive: rheometer/checkpoint_archive.hpp);
+  /// the cell is saved for the caller of a resume, which builds the run from it.
+  template <class Archive>
+  void serialize(Archive& ar) {
+    if constexpr (!Archive::loading) {
+      Scope cell(ar, "cell");
+      rheometer::serialize(ar, cell_);
+    }
+    {
+      Scope engine(ar, "engine");
+      engine_.serialize(ar);
+    }
+    if (servo_) {
+      Scope servo(ar, "servo");
+      servo_->serialize(ar);
+    }
+    Scope run(ar, "run");
+    ar("stage", stage_);
+    ar("window_start", window_start_);
+    ar("window_step", window_step_);
+    ar("sample_every", sample_every_);
+    ar("bins", bins_);
+    ar("strain", strain_);
+    ar("next_snapshot", next_snapshot_);
+    ar("next_check", next_check_);
+    ar("top_plane", top_plane_);
+    ar("top_velocity", top_velocity_);
+    ar("plate_vz", plate_vz_);
+    ar("time", time_);
+    ar("top_force", top_force_);
+    ar("bottom_force", bottom_force_);
+    ar("top_force_now", top_force_now_);
+    ar("force_samples", force_samples_);
+    ar("steps", steps_);
+    ar("compression_steps", compression_steps_);
+    ar("shear_start_steps", shear_start_steps_);
+    ar("warnings", warnings_);
+    ar("stop_reason", stop_reason_);
+    {
+      Scope series(ar, "series");
+      rheometer::serialize(ar, series_);
+    }
+    std::uint64_t snapshots = snapshots_.size();
+    ar("snapshots", snapshots);
+    if constexpr (Archive::loading) snapshots_.resize(static_cast<std::size_t>(snapshots));
+    for (std::size_t k = 0; k < snapshots_.size(); ++k) {
+      Scope one(ar, "snapshot" + std::to_string(k));
+      rheometer::serialize(ar, snapshots_[k]);
+    }
+    // Wall and CPU time before this session, for the cost figures (not part of the physics).
+    double wall = wall_before_ + wall_seconds(), cpu = cpu_before_ + process_cpu_seconds() - start_cpu_;
+    double shear_wall = wall_before_ + shear_start_wall_;
+    ar("wall_seconds", wall);
+    ar("cpu_seconds", cpu);
+    ar("shear_start_wall", shear_wall);
+    if constexpr (Archive::loading) {
+      wall_before_ = wall;
+      cpu_before_ = cpu;
+      shear_start_wall_ = shear_wall - wall;  // relative to this session's start
+    }
   }
 
   // Where the run was when a numerical limit stopped it (appended to the engine's message).
@@ -217,6 +374,7 @@ class ShearRun {
 
   /// Compression (imposed pressure) and the linear velocity profile: the state at strain 0.
   ShearStart prepare() {
+    next_checkpoint_ = checkpoints_.interval_seconds;
     if (scene_.drive.mode == DriveMode::pressure) {
       make_servo();
       if (!restart_) compress();  // a restart's plate already carries the load
@@ -290,17 +448,24 @@ class ShearRun {
     const std::size_t window = 500, max_steps = 200000;
     const double d = cell_.diameter;
     const double quiet = 1e-4 * pressure() * d * d * d;  // [J] per grain
-    for (std::size_t s = 0; s < max_steps; s += window) {
-      top_force_ = bottom_force_ = {};
-      force_samples_ = 0;
-      for (std::size_t k = 0; k < window; ++k) step();
+    while (window_start_ < max_steps) {
+      if (window_step_ == 0) {
+        top_force_ = bottom_force_ = {};
+        force_samples_ = 0;
+      }
+      for (; window_step_ < window; ++window_step_) {
+        checkpoint_point();
+        step();
+      }
+      window_step_ = 0;
+      window_start_ += window;
       const double p_top = take_mean_force(top_force_).z / cell_.area;
       bottom_force_ = {};
       force_samples_ = 0;
       const double ke = p_.kinetic_energy() / cell_.free_count;
       report("compression", 0.0, 0.0, p_top, 0.0, global_phi(), 0.0);
       if (std::abs(p_top - pressure()) < 0.02 * pressure() && ke < quiet) {
-        compression_steps_ = s + window;
+        compression_steps_ = window_start_;
         return;
       }
     }
@@ -333,40 +498,97 @@ class ShearRun {
     engine_.set_affine_flow(top_velocity_ / gap(), cell_.bottom_plane);
     shear_start_wall_ = wall_seconds();
     shear_start_steps_ = steps_;
-  }
-
-  void shear() {
+    stage_ = Stage::shear;
+    window_step_ = 0;
     const double rate = top_velocity_ / gap();
-    const RunSpec& run = scene_.run;
-    const std::size_t every = std::max<std::size_t>(
-        1, static_cast<std::size_t>(std::llround(run.sample_strain / (rate * dt_))));
-    const int bins = std::max(4, static_cast<int>(std::lround(gap() / (run.profile_bin_d * cell_.diameter))));
-    double strain = 0.0, next_snapshot = 0.0, next_check = 0.0;
+    sample_every_ = std::max<std::size_t>(
+        1, static_cast<std::size_t>(std::llround(scene_.run.sample_strain / (rate * dt_))));
+    bins_ = std::max(4, static_cast<int>(std::lround(gap() / (scene_.run.profile_bin_d * cell_.diameter))));
+    strain_ = next_snapshot_ = next_check_ = 0.0;
     top_force_ = bottom_force_ = {};
     force_samples_ = 0;
     stop_reason_ = "strain reached";
-    while (strain < run.strain) {
-      for (std::size_t k = 0; k < every; ++k) {
-        if (k + 1 == every) engine_.record_contacts_at_next_evaluation();
+  }
+
+  // The loops keep their counters in members, so that a checkpoint taken before any step
+  // holds where they were (checkpoint_point).
+  void shear() {
+    const RunSpec& run = scene_.run;
+    while (strain_ < run.strain) {
+      for (; window_step_ < sample_every_; ++window_step_) {
+        checkpoint_point();
+        if (window_step_ + 1 == sample_every_) engine_.record_contacts_at_next_evaluation();
         step();
-        strain += top_velocity_ * dt_ / gap();
+        strain_ += top_velocity_ * dt_ / gap();
         time_ += dt_;
       }
-      sample(strain, bins);
+      window_step_ = 0;
+      sample(strain_, bins_);
       check_bounds();
-      if (scene_.output.snapshot_strain > 0.0 && strain >= next_snapshot) {
-        snapshot(strain);
-        next_snapshot += scene_.output.snapshot_strain;
+      if (scene_.output.snapshot_strain > 0.0 && strain_ >= next_snapshot_) {
+        snapshot(strain_);
+        next_snapshot_ += scene_.output.snapshot_strain;
       }
-      if (run.target_relative_error > 0.0 && strain >= next_check) {
-        next_check = strain + 1.0;
+      if (run.target_relative_error > 0.0 && strain_ >= next_check_) {
+        next_check_ = strain_ + 1.0;
         if (target_error_reached()) {
           stop_reason_ = "target error reached";
           break;
         }
       }
-      report_shear(strain);
+      report_shear(strain_);
     }
+  }
+
+  struct Interrupted {};
+
+  // Before every step: stop here when a signal asked for it (after saving the state), and
+  // save the state when the checkpoint interval has passed (the clock is read every 32 steps).
+  void checkpoint_point() {
+    if (interrupt_signal() != 0) {
+      if (!checkpoints_.path.empty()) write_checkpoint(true);
+      throw Interrupted{};
+    }
+    if (checkpoints_.path.empty() || checkpoints_.interval_seconds <= 0.0 || ++steps_since_clock_ < 32) return;
+    steps_since_clock_ = 0;
+    if (wall_seconds() < next_checkpoint_) return;
+    write_checkpoint(false);
+    next_checkpoint_ = wall_seconds() + checkpoints_.interval_seconds;
+  }
+
+  // Written to a temporary name and renamed. A periodic checkpoint that fails (disk full) is
+  // reported and the run goes on; the one of an interrupted run must succeed.
+  void write_checkpoint(bool required) {
+    const std::string tmp = checkpoints_.path + ".tmp";
+    try {
+      {
+        CheckpointWriter out(tmp);
+        write_checkpoint_header(out, scene_);
+        serialize(out);
+        out.close();
+      }
+      std::filesystem::rename(tmp, checkpoints_.path);
+      ++checkpoints_written_;
+    } catch (const std::exception& e) {
+      std::error_code ignored;
+      std::filesystem::remove(tmp, ignored);
+      if (required) throw;
+      warnings_.push_back(std::string("a checkpoint could not be written (the run went on): ") + e.what());
+    }
+  }
+
+  void remove_checkpoint() const {
+    std::error_code ignored;
+    if (!checkpoints_.path.empty()) std::filesystem::remove(checkpoints_.path, ignored);
+  }
+
+  // What was measured until the signal: the steady analysis of the samples so far (none when
+  // fewer than 16 are steady), marked interrupted.
+  RunOutcome finish_interrupted() {
+    stop_reason_ = "interrupted";
+    RunOutcome out = finish(true);
+    out.interrupted_by = interrupt_signal();
+    return out;
   }
 
   void sample(double strain, int bins) {
@@ -492,9 +714,9 @@ class ShearRun {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_wall_).count();
   }
 
-  RunOutcome finish() {
+  RunOutcome finish(bool partial = false) {
     RunOutcome out = steady_outcome({scene_, cell_, series_, top_plane_, top_velocity_, stop_reason_,
-                                     std::move(snapshots_), state_snapshot(series_.strain.back())});
+                                     std::move(snapshots_), state_snapshot(strain_), partial});
     RunRecord& r = out.record;
     auto& a = r.numeric_attributes;
     r.text_attributes["engine"] = "soft";
@@ -502,16 +724,17 @@ class ShearRun {
     a["compression_steps"] = static_cast<double>(compression_steps_);
 
     RunCost& c = out.cost;
-    c.wall_seconds = wall_seconds();
-    c.cpu_seconds = process_cpu_seconds() - start_cpu_;
+    c.wall_seconds = wall_before_ + wall_seconds();
+    c.cpu_seconds = cpu_before_ + process_cpu_seconds() - start_cpu_;
     c.steps = steps_;
     c.grains = p_.size();
     c.particle_steps_per_second = static_cast<double>(steps_) * p_.size() / c.wall_seconds;
     c.list_builds = engine_.list_builds();
     c.servo_evaluations = servo_ ? servo_->rhs_evaluations() : 0;
     c.threads = omp_get_max_threads();
-    c.shear_steps = steps_ - shear_start_steps_;
-    c.shear_wall_seconds = c.wall_seconds - shear_start_wall_;
+    c.shear_steps = stage_ == Stage::shear ? steps_ - shear_start_steps_ : 0;
+    c.shear_wall_seconds = stage_ == Stage::shear ? wall_seconds() - shear_start_wall_ : 0.0;
+    if (checkpoints_written_ > 0) r.numeric_attributes["checkpoints_written"] = static_cast<double>(checkpoints_written_);
     add_cost_attributes(out);
 
     out.warnings.insert(out.warnings.begin(), warnings_.begin(), warnings_.end());
@@ -526,7 +749,18 @@ class ShearRun {
   Plates plates_;
   std::function<void(const RunProgress&)> progress_;
   std::optional<RestartState> restart_;
+  CheckpointControl checkpoints_;
   std::unique_ptr<WallServo> servo_;
+  // Where the run is: the stage, the compression's finished steps and the current window's,
+  // the shear stage's steps per sample and profile bins, its strain and next events.
+  enum class Stage : int { compression = 0, shear = 1 };
+  Stage stage_ = Stage::compression;
+  std::size_t window_start_ = 0, window_step_ = 0, sample_every_ = 1;
+  int bins_ = 4;
+  double strain_ = 0.0, next_snapshot_ = 0.0, next_check_ = 0.0;
+  double next_checkpoint_ = 0.0;  // [s] wall time of the next periodic checkpoint
+  std::size_t steps_since_clock_ = 0, checkpoints_written_ = 0;
+  double wall_before_ = 0.0, cpu_before_ = 0.0;  // [s] spent before the last resume
   double top_plane_ = 0.0, top_velocity_ = 0.0, plate_vz_ = 0.0, time_ = 0.0;
   Vec3 top_force_{}, bottom_force_{};  // [N] sums since the last sample
   Vec3 top_force_now_{};                // [N] the grains' force on the top plate, last evaluation
@@ -543,38 +777,96 @@ class ShearRun {
 
 namespace {
 
-// Builds the cell and calls f(run) on the ShearRun of the scene's contact model.
+// Calls f(run) on the ShearRun of the scene's contact model, for the given cell and grains.
 template <class F>
-auto with_shear_run(const Scene& scene, const std::function<void(const RunProgress&)>& progress, F&& f) {
-  if (scene.threads > 0) omp_set_num_threads(scene.threads);
-  core::Particles particles;
-  ShearCell cell = build_shear_cell(particles, scene);
-  std::optional<RestartState> restart;
-  if (!scene.run.start_from.empty()) restart = restore_final_state(particles, cell, scene.run.start_from);
+auto with_shear_run(const Scene& scene, ShearCell cell, core::Particles particles,
+                    std::optional<RestartState> restart, const CheckpointControl& control,
+                    const std::function<void(const RunProgress&)>& progress, F&& f) {
   const contact::AnyContactModel model =
       contact::make_contact_model(scene_material(scene), scene_friction(scene), scene_time_step(scene));
   return std::visit(
       [&](const auto& mdl) {
         using M = std::decay_t<decltype(mdl)>;
-        ShearRun<M> run(scene, std::move(cell), std::move(particles), mdl, progress, restart);
+        ShearRun<M> run(scene, std::move(cell), std::move(particles), mdl, progress, restart, control);
         return f(run);
       },
       model);
 }
 
+// Builds the cell of the scene and calls f(run).
+template <class F>
+auto with_shear_run(const Scene& scene, const CheckpointControl& control,
+                    const std::function<void(const RunProgress&)>& progress, F&& f) {
+  if (scene.threads > 0) omp_set_num_threads(scene.threads);
+  core::Particles particles;
+  ShearCell cell = build_shear_cell(particles, scene);
+  std::optional<RestartState> restart;
+  if (!scene.run.start_from.empty()) restart = restore_final_state(particles, cell, scene.run.start_from);
+  return with_shear_run(scene, std::move(cell), std::move(particles), restart, control, progress, f);
+}
+
+RunOutcome resume_soft_run(const Scene& scene, const CheckpointControl& control,
+                           const std::function<void(const RunProgress&)>& progress) {
+  if (scene.threads > 0) omp_set_num_threads(scene.threads);
+  CheckpointReader in(control.path);
+  const int threads = check_checkpoint_header(in, scene, control.path);
+  ShearCell cell;
+  core::Particles particles;
+  {
+    Scope c(in, "cell");
+    serialize(in, cell);
+  }
+  {
+    Scope e(in, "engine");
+    Scope g(in, "particles");
+    particles.serialize(in);
+  }
+  RunOutcome out = with_shear_run(scene, std::move(cell), std::move(particles), std::nullopt, control, progress,
+                                  [&](auto& run) { return run.resume(in); });
+  if (threads != omp_get_max_threads())
+    out.warnings.push_back("resumed on " + std::to_string(omp_get_max_threads()) + " threads from a checkpoint of " +
+                           std::to_string(threads) + ": the result is not bit-identical to an uninterrupted run");
+  return out;
+}
+
 }  // namespace
 
 RunOutcome run_shear_cell(const Scene& scene, const std::function<void(const RunProgress&)>& progress) {
+  return run_shear_cell(scene, CheckpointControl{}, false, progress);
+}
+
+RunOutcome run_shear_cell(const Scene& scene, const CheckpointControl& control, bool resume,
+                          const std::function<void(const RunProgress&)>& progress) {
   const EngineChoice choice = choose_engine(scene);
-  RunOutcome out = choice.kind == EngineKind::rigid
-                       ? run_rigid_shear_cell(scene, progress)
-                       : with_shear_run(scene, progress, [](auto& run) { return run.run(); });
+  if (choice.kind == EngineKind::rigid && resume)
+    throw InputError(scene.source + ": --resume: checkpoints are written by the soft engine only (" +
+                     choice.reason + ")");
+  RunOutcome out = choice.kind == EngineKind::rigid ? run_rigid_shear_cell(scene, progress)
+                   : resume ? resume_soft_run(scene, control, progress)
+                            : with_shear_run(scene, control, progress, [](auto& run) { return run.run(); });
   if (scene.engine.kind == EngineKind::automatic) out.record.text_attributes["engine_choice"] = choice.reason;
   return out;
 }
 
+namespace {
+
+std::string sibling_with_suffix(const std::string& result_file, const std::string& suffix) {
+  const std::filesystem::path p(result_file);
+  return (p.parent_path() / (p.stem().string() + suffix)).string();
+}
+
+}  // namespace
+
+std::string checkpoint_path_for(const std::string& result_file) {
+  return sibling_with_suffix(result_file, ".checkpoint.h5");
+}
+
+std::string interrupted_path_for(const std::string& result_file) {
+  return sibling_with_suffix(result_file, ".interrupted.h5");
+}
+
 void prepare_shear_cell(const Scene& scene, const std::function<void(const ShearStart&)>& use) {
-  with_shear_run(scene, {}, [&](auto& run) {
+  with_shear_run(scene, CheckpointControl{}, {}, [&](auto& run) {
     use(run.prepare());
     return 0;
   });

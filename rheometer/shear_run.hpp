@@ -51,8 +51,12 @@ struct RunCost {
 struct RunOutcome {
   RunRecord record;                   ///< everything that goes into the HDF5 file
   RunCost cost;
-  std::string stop_reason;            ///< "strain reached", "target error reached"
+  std::string stop_reason;            ///< "strain reached", "target error reached", "interrupted"
   std::vector<std::string> warnings;  ///< e.g. plates' shear stresses disagree (not steady)
+  /// Signal that stopped the run early (SIGINT, SIGTERM), 0 if it ran to its end. An
+  /// interrupted record holds what was measured so far (text attribute status = "interrupted";
+  /// no steady values when fewer than 16 samples were steady).
+  int interrupted_by = 0;
   /// The steady value called `name` (throws std::out_of_range if absent).
   const SteadyValue& result(const std::string& name) const;
 };
@@ -62,6 +66,27 @@ struct RunOutcome {
 /// exceeded (overlap, unstable servo, grain escaping through a plate).
 RunOutcome run_shear_cell(const Scene& scene,
                           const std::function<void(const RunProgress&)>& progress = {});
+
+/// Checkpoints of a soft-engine run (docs/reliability.md): the complete state every
+/// `interval_seconds` of wall time (0: only when interrupted) and when a SIGINT or SIGTERM
+/// (rheometer/interrupt.hpp) stops the run, written atomically to `path`.
+struct CheckpointControl {
+  std::string path;              ///< "" : no checkpoints at all
+  double interval_seconds = 0.0;
+};
+
+/// The same run with checkpoints; when `resume` is true it continues from the checkpoint at
+/// control.path instead of starting (refused with InputError when that checkpoint was written
+/// for another scene, by another version, or is damaged). The result of a resumed run equals
+/// the uninterrupted one bit for bit (same thread count; the cost attributes aside).
+RunOutcome run_shear_cell(const Scene& scene, const CheckpointControl& control, bool resume,
+                          const std::function<void(const RunProgress&)>& progress = {});
+
+/// STEM.checkpoint.h5 beside the result file STEM.h5 (any extension).
+std::string checkpoint_path_for(const std::string& result_file);
+/// STEM.interrupted.h5: where an interrupted run leaves what it measured (never the result
+/// file itself, so that a sweep never takes it for a finished point).
+std::string interrupted_path_for(const std::string& result_file);
 
 /// The state at strain 0: after compression (imposed pressure), with the linear profile.
 struct ShearStart {
@@ -93,6 +118,9 @@ struct SteadyInputsOfRun {
   std::string stop_reason;
   std::vector<Snapshot> snapshots;
   Snapshot final_state;
+  /// An interrupted run: too few samples for the steady analysis leave the results empty
+  /// instead of being an error.
+  bool partial = false;
 };
 /// The steady-state analysis and the run record common to both engines (results, profile,
 /// series, final state, attributes, plate-imbalance warning); the cost is left to the engine.

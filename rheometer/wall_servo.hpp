@@ -40,6 +40,14 @@ class WallServo {
   /// Right-hand-side evaluations so far (cost of the servo).
   long rhs_evaluations() const;
   ServoIntegrator integrator() const { return integrator_; }
+  /// Saves or loads the plate's state (CVODE restarts from it at every step, so z, z' and the
+  /// counter are the whole state).
+  template <class Archive>
+  void serialize(Archive& ar) {
+    ar("z", z_);
+    ar("v", v_);
+    ar("evaluations", evaluations_);
+  }
 
  private:
   struct Cvode;  // SUNDIALS objects, absent for the explicit update

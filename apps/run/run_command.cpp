@@ -14,6 +14,8 @@
 
 #include "apps/common/scene_options.hpp"
 #include "core/errors.hpp"
+#include "rheometer/checkpoint_archive.hpp"
+#include "rheometer/interrupt.hpp"
 #include "rheometer/run_file.hpp"
 #include "rheometer/scene.hpp"
 #include "rheometer/rigid_shear_run.hpp"
@@ -27,6 +29,7 @@ struct RunOptions {
   std::string scene;
   SceneOverrides overrides;
   bool quiet = false;
+  bool resume = false;
 };
 
 std::string clock_text(double seconds) {
@@ -54,6 +57,10 @@ void print_progress(const rheometer::RunProgress& p) {
 }
 
 void print_summary(const rheometer::RunOutcome& out) {
+  if (out.interrupted_by != 0)
+    std::cout << "\nINTERRUPTED by signal " << out.interrupted_by << " at strain "
+              << out.record.final_state.strain
+              << ": the values below are those of the samples so far, not of the whole run\n";
   std::cout << "\nsteady state (" << out.stop_reason << ")\n";
   std::cout << std::left << std::setw(26) << "quantity" << std::right << std::setw(16) << "mean"
             << std::setw(14) << "std. error" << "  unit\n";
@@ -92,9 +99,9 @@ void die_with_sweep() {
   if (std::to_string(getppid()) != parent) std::exit(143);  // the sweep ended before this line
 }
 
-int run(const RunOptions& o) {
-  die_with_sweep();
-  const rheometer::Scene scene = rheometer::load_scene(o.scene, o.overrides.list());
+/// Runs `scene` (resuming from its checkpoint when asked) and writes its result; an
+/// interrupted run writes what it measured beside the result and returns 128 + the signal.
+int run_scene(const rheometer::Scene& scene, bool resume, bool quiet, std::string checkpoint = {}) {
   // Fail before the run, not after it, if the result cannot be written.
   const auto parent = std::filesystem::absolute(scene.output.file).parent_path();
   if (!std::filesystem::is_directory(parent))
@@ -103,16 +110,54 @@ int run(const RunOptions& o) {
   std::cout << "# scene as understood (" << scene.source << ")\n" << rheometer::scene_to_toml(scene) << "\n";
   if (scene.engine.kind != rheometer::EngineKind::soft)
     std::cout << rheometer::choose_engine(scene).reason << "\n";
-  const rheometer::RunOutcome out =
-      rheometer::run_shear_cell(scene, o.quiet ? std::function<void(const rheometer::RunProgress&)>{}
-                                               : print_progress);
+  if (checkpoint.empty()) checkpoint = rheometer::checkpoint_path_for(scene.output.file);
+  const rheometer::CheckpointControl control{checkpoint, 60.0 * scene.output.checkpoint_minutes};
+  if (resume) {
+    std::error_code ec;
+    if (!std::filesystem::exists(control.path, ec))
+      throw InputError(scene.source + ": --resume: no checkpoint '" + control.path +
+                       "' (one is written every output.checkpoint_minutes and when a run is "
+                       "interrupted); run without --resume to start afresh");
+    std::cout << "resuming from " << control.path << "\n";
+  }
+  rheometer::install_interrupt_handlers();
+  const rheometer::RunOutcome out = rheometer::run_shear_cell(
+      scene, control, resume, quiet ? std::function<void(const rheometer::RunProgress&)>{} : print_progress);
   print_summary(out);
+  if (out.interrupted_by != 0) {
+    const std::string partial = rheometer::interrupted_path_for(scene.output.file);
+    rheometer::write_run_file(partial, out.record);
+    std::cout << "wrote " << partial << " (status interrupted) and the checkpoint " << control.path
+              << "; continue with: granrheo resume " << control.path << "\n";
+    return 128 + out.interrupted_by;
+  }
   rheometer::write_run_file(scene.output.file, out.record);
+  std::error_code ignored;
+  std::filesystem::remove(rheometer::interrupted_path_for(scene.output.file), ignored);
   std::cout << "wrote " << scene.output.file << "\n";
   return 0;
 }
 
+int run(const RunOptions& o) {
+  die_with_sweep();
+  const rheometer::Scene scene = rheometer::load_scene(o.scene, o.overrides.list());
+  return run_scene(scene, o.resume, o.quiet);
+}
+
 }  // namespace
+
+/// `granrheo resume CHECKPOINT`: the scene stored in the checkpoint, continued.
+int resume(const std::string& checkpoint, bool quiet) {
+  die_with_sweep();
+  std::string text;
+  {
+    rheometer::CheckpointReader in(checkpoint);
+    if (!in.contains("scene")) throw InputError("cannot resume from '" + checkpoint + "': not a granrheo checkpoint");
+    in("scene", text);
+  }
+  const rheometer::Scene scene = rheometer::parse_scene(text, checkpoint);
+  return run_scene(scene, true, quiet, checkpoint);
+}
 
 void add_run_command(CLI::App& app) {
   auto opt = std::make_shared<RunOptions>();
@@ -120,7 +165,16 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("scene", opt->scene, "scene file")->required();
   add_scene_overrides(cmd, opt->overrides);
   cmd->add_flag("--quiet", opt->quiet, "no progress lines");
+  cmd->add_flag("--resume", opt->resume,
+                "continue from the scene's checkpoint (STEM.checkpoint.h5 beside output.file)");
   cmd->callback([opt]() { throw CLI::RuntimeError(run(*opt)); });
+
+  auto checkpoint = std::make_shared<std::string>();
+  auto quiet = std::make_shared<bool>(false);
+  CLI::App* res = app.add_subcommand("resume", "Continue an interrupted run from its checkpoint (STEM.checkpoint.h5)");
+  res->add_option("checkpoint", *checkpoint, "checkpoint file")->required();
+  res->add_flag("--quiet", *quiet, "no progress lines");
+  res->callback([checkpoint, quiet]() { throw CLI::RuntimeError(resume(*checkpoint, *quiet)); });
 }
 
 }  // namespace granrheo::apps

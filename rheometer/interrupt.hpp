@@ -1,0 +1,12 @@
+#pragma once
+// A SIGINT or SIGTERM asks a running simulation to stop after its current step: the handler
+// only stores the signal number, and the run polls it between steps (then writes a checkpoint
+// and an interrupted result). A second signal ends the process at once.
+namespace granrheo::rheometer {
+
+/// Installs the handlers for SIGINT and SIGTERM.
+void install_interrupt_handlers();
+/// The signal that asked the run to stop, 0 if none.
+int interrupt_signal();
+
+}  // namespace granrheo::rheometer
