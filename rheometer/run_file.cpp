@@ -24,7 +24,11 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* kFormat = "granrheo-run";
-constexpr int kFormatVersion = 1;
+// Version 2: fixed-length strings (no global heap: a damaged variable-length string made HDF5
+// itself crash), Fletcher-32 checksums on every non-empty dataset, a digest of the scene.
+// Version 1 files are still read.
+constexpr int kFormatVersion = 2;
+constexpr int kOldestFormatVersion = 1;
 constexpr int kSnapshotDigits = 6;
 
 static_assert(sizeof(std::array<double, 3>) == 3 * sizeof(double),
@@ -41,10 +45,21 @@ struct Malformed : std::runtime_error {
 
 // ---- HDF5 helpers -------------------------------------------------------------------------
 
-H5::StrType utf8_string_type() {
-  H5::StrType t(H5::PredType::C_S1, H5T_VARIABLE);
+/// Fixed-length UTF-8 string type for a value of `length` bytes (padded, no terminator).
+H5::StrType utf8_string_type(std::size_t length) {
+  H5::StrType t(H5::PredType::C_S1, std::max<std::size_t>(length, 1));
   t.setCset(H5T_CSET_UTF8);
+  t.setStrpad(H5T_STR_NULLPAD);
   return t;
+}
+
+/// 64-bit FNV-1a of a text, as 16 hex digits: the scene's digest, checked when it is read.
+std::string text_digest(std::string_view text) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (const unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  char out[17];
+  std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
+  return out;
 }
 
 template <class T>
@@ -67,7 +82,7 @@ struct H5Types<std::uint8_t> {
 
 void write_string_attribute(const H5::H5Object& object, const std::string& name,
                             const std::string& value) {
-  const H5::StrType type = utf8_string_type();
+  const H5::StrType type = utf8_string_type(value.size());
   H5::Attribute a = object.createAttribute(name, type, H5::DataSpace(H5S_SCALAR));
   a.write(type, value);
 }
@@ -106,7 +121,15 @@ H5::DataSet write_dataset(const H5::Group& group, const std::string& name, const
                           std::size_t rows, std::size_t cols = 0) {
   const hsize_t dims[2] = {static_cast<hsize_t>(rows), static_cast<hsize_t>(cols)};
   const H5::DataSpace space(cols == 0 ? 1 : 2, dims);
-  H5::DataSet ds = group.createDataSet(name, H5Types<T>::file(), space);
+  // Chunks of at most ~1 MiB, each with a Fletcher-32 checksum that a damaged file fails.
+  H5::DSetCreatPropList plist;
+  if (rows > 0) {
+    const hsize_t row_bytes = sizeof(T) * std::max<hsize_t>(dims[1], 1);
+    const hsize_t chunk[2] = {std::min<hsize_t>(dims[0], std::max<hsize_t>(1, (hsize_t{1} << 20) / row_bytes)), dims[1]};
+    plist.setChunk(cols == 0 ? 1 : 2, chunk);
+    plist.setFletcher32();
+  }
+  H5::DataSet ds = group.createDataSet(name, H5Types<T>::file(), space, plist);
   if (rows > 0) ds.write(data, H5Types<T>::memory());
   return ds;
 }
@@ -197,7 +220,11 @@ std::vector<T> read_dataset(const H5::Group& group, const std::string& name,
                       std::to_string(cols));
   }
   std::vector<T> v(static_cast<std::size_t>(dims[0]) * std::max<std::size_t>(cols, 1));
-  if (!v.empty()) ds.read(v.data(), H5Types<T>::memory());
+  try {
+    if (!v.empty()) ds.read(v.data(), H5Types<T>::memory());
+  } catch (const H5::Exception&) {
+    throw Malformed(full + " cannot be read: its checksum does not match or its storage is damaged");
+  }
   return v;
 }
 
@@ -378,9 +405,10 @@ void write_hdf5(const std::string& file_name, const RunRecord& r) {
     for (const auto& [name, value] : r.numeric_attributes) write_double_attribute(file, name, value);
 
     {
-      const H5::StrType type = utf8_string_type();
+      const H5::StrType type = utf8_string_type(r.scene_toml.size());
       H5::DataSet scene = file.createDataSet("scene", type, H5::DataSpace(H5S_SCALAR));
       scene.write(r.scene_toml, type);
+      write_string_attribute(scene, "digest", text_digest(r.scene_toml));
     }
     {
       H5::Group series = create_ordered_group(file, "series");
@@ -575,6 +603,9 @@ RunRecord read_layout(const H5::H5File& file) {
     if (scene.getTypeClass() != H5T_STRING) throw Malformed("/scene is not a string");
     if (scene.getSpace().getSimpleExtentNpoints() != 1) throw Malformed("/scene is not scalar");
     scene.read(r.scene_toml, scene.getStrType());
+    if (scene.attrExists("digest") &&
+        read_string_attribute(scene, "digest", "/scene") != text_digest(r.scene_toml))
+      throw Malformed("/scene does not match its digest (the file is damaged)");
   }
 
   {
@@ -702,10 +733,10 @@ RunRecord read_run_file(const std::string& path) {
                        ", expected '" + kFormat + "')");
     const int version =
         read_number_attribute<int>(file, "format_version", "/", H5::PredType::NATIVE_INT);
-    if (version != kFormatVersion)
+    if (version < kOldestFormatVersion || version > kFormatVersion)
       throw InputError(prefix + "format_version " + std::to_string(version) +
-                       " is not supported (this build reads version " +
-                       std::to_string(kFormatVersion) + ")");
+                       " is not supported (this build reads versions " +
+                       std::to_string(kOldestFormatVersion) + " to " + std::to_string(kFormatVersion) + ")");
     return read_layout(file);
   } catch (const H5::Exception& e) {
     throw InputError(prefix + h5_message(e));

@@ -32,6 +32,7 @@ add_test(NAME cli_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_sweep.
 add_test(NAME cli_python COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_python.sh $<TARGET_FILE:granrheo>)
 add_test(NAME cli_figures COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_figures.sh $<TARGET_FILE:granrheo>)
 add_test(NAME cli_run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_run.sh $<TARGET_FILE:granrheo>)
+add_test(NAME cli_checkpoint COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_checkpoint.sh $<TARGET_FILE:granrheo>)
 
 granrheo_test_binary(test_network main.cpp network/test_contact_graph.cpp network/test_structure.cpp
                      network/test_force_statistics.cpp network/test_no_graph_work.cpp)

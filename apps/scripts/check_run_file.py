@@ -11,7 +11,7 @@ import os
 import sys
 
 FORMAT = "granrheo-run"
-FORMAT_VERSION = 1
+FORMAT_VERSIONS = (1, 2)  # 2: fixed-length strings, checksummed datasets
 
 
 def text(value):
@@ -52,9 +52,9 @@ def summarise(path):
             raise NotARunFile("not a granrheo run file (root attribute format is %s)"
                               % ("missing" if fmt is None else repr(fmt)))
         version = int(f.attrs.get("format_version", -1))
-        if version != FORMAT_VERSION:
-            raise NotARunFile("format_version %d is not supported (expected %d)"
-                              % (version, FORMAT_VERSION))
+        if version not in FORMAT_VERSIONS:
+            raise NotARunFile("format_version %d is not supported (expected one of %s)"
+                              % (version, ", ".join(map(str, FORMAT_VERSIONS))))
         for name in ("scene", "series", "results", "snapshots"):
             if name not in f:
                 raise NotARunFile("malformed granrheo run file: /%s is missing" % name)

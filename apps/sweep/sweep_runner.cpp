@@ -23,6 +23,7 @@
 #include "apps/sweep/work_queue.hpp"
 #include "core/errors.hpp"
 #include "rheometer/run_file.hpp"
+#include "rheometer/shear_run.hpp"
 
 namespace granrheo::apps {
 namespace {
@@ -212,6 +213,9 @@ class SweepRun {
       if (files_.status(prev) == PointStatus::done) start_from = fs::absolute(files_.result(prev)).string();
     }
     std::vector<std::string> args = {exe_, "run", spec_.scene, "--quiet"};
+    // A point stopped with the sweep (SIGTERM) or killed left its checkpoint: go on from it.
+    std::error_code ec;
+    if (fs::exists(rheometer::checkpoint_path_for(files_.result(p.name)), ec)) args.push_back("--resume");
     for (const auto& o : point_overrides(spec_, s.point, files_.result(p.name), start_from)) {
       args.push_back("--set");
       args.push_back(o);

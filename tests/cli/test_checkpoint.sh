@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# Checkpoints end to end on a short quick-preset run: SIGKILL at random times and resume gives
+# the uninterrupted result value for value (apps/scripts/kill_resume_check.sh, 2 trials);
+# SIGINT writes an interrupted result and a checkpoint, exits 130, and the resumed run is
+# identical too; a checkpoint of another scene, a damaged one and a missing one are refused
+# with a message and exit 2. Prints "N passed, N failed".
+set -u
+bin=$(realpath "$1")
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+root=$(cd "$here/../.." && pwd)
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+source "$here/cli_lib.sh"
+python=/usr/bin/python3
+"$python" -c 'import h5py' 2>/dev/null || python=python3
+
+check "SIGKILL and resume: identical results" bash "$root/apps/scripts/kill_resume_check.sh" \
+  --bin "$bin" --trials 2 --strain 6 > "$tmp/kill.log" 2>&1 || cat "$tmp/kill.log"
+
+scene="$root/apps/scenes/quick_coulomb.toml"
+args=(--set run.strain=6 --set threads=2 --set 'output.file="r.h5"' --set output.checkpoint_minutes=0 --quiet)
+mkdir "$tmp/ref" "$tmp/int"
+(cd "$tmp/ref" && "$bin" run "$scene" "${args[@]}" > log 2>&1)
+(cd "$tmp/int" && exec "$bin" run "$scene" "${args[@]}" > log 2>&1) &
+pid=$!
+sleep 1.2
+kill -INT "$pid"; wait "$pid"; rc=$?
+check "SIGINT exits 130 (got $rc)" test $rc -eq 130
+check "summary says interrupted" grep -q '^INTERRUPTED by signal 2' "$tmp/int/log"
+check "interrupted result written" test -s "$tmp/int/r.interrupted.h5"
+check "no result file" test ! -e "$tmp/int/r.h5"
+check "checkpoint written" test -s "$tmp/int/r.checkpoint.h5"
+check "status attribute interrupted" "$python" -c "
+import h5py, sys
+sys.exit(h5py.File('$tmp/int/r.interrupted.h5')['/'].attrs['status'] not in (b'interrupted', 'interrupted'))"
+cp "$tmp/int/r.checkpoint.h5" "$tmp/saved.checkpoint.h5"
+
+out=$(cd "$tmp/int" && "$bin" run "$scene" "${args[@]}" --set run.strain=7 --resume 2>&1); rc=$?
+check "another scene refused, exit 2 (got $rc)" test $rc -eq 2
+check "message names the difference" grep -q "written for another scene" <<< "$out"
+
+"$python" - "$tmp/int/r.checkpoint.h5" "$tmp/damaged.checkpoint.h5" <<'PY'
+import random, sys
+data = bytearray(open(sys.argv[1], "rb").read())
+random.seed(3)
+for _ in range(20):
+    k = random.randrange(len(data) // 2, len(data))
+    data[k] ^= 0xFF
+open(sys.argv[2], "wb").write(data)
+PY
+out=$("$bin" resume "$tmp/damaged.checkpoint.h5" --quiet 2>&1); rc=$?
+check "damaged checkpoint refused, exit 2 (got $rc)" test $rc -eq 2
+check "damaged: one clear line" grep -q "cannot" <<< "$out"
+out=$(cd "$tmp/ref" && "$bin" run "$scene" "${args[@]}" --set 'output.file="none.h5"' --resume 2>&1); rc=$?
+check "missing checkpoint refused, exit 2 (got $rc)" test $rc -eq 2
+
+(cd "$tmp/int" && "$bin" run "$scene" "${args[@]}" --resume > log2 2>&1); rc=$?
+check "resume exits 0 (got $rc)" test $rc -eq 0
+check "resumed result identical" "$python" "$root/apps/scripts/compare_run_files.py" "$tmp/ref/r.h5" "$tmp/int/r.h5"
+check "checkpoint and interrupted file removed" test ! -e "$tmp/int/r.checkpoint.h5" -a ! -e "$tmp/int/r.interrupted.h5"
+finish
