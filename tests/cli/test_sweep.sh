@@ -60,9 +60,11 @@ check "rerun touched no result" test "$stamp" = "$(stat -c %Y grid/points/*.h5 |
 sed -e 's/"run.strain=1"/"run.strain=4"/' -e 's/output = "grid"/output = "killed"/' grid.toml > killed.toml
 "$bin" sweep killed.toml --jobs 1 > killed1.log 2>&1 &
 pid=$!
-for _ in $(seq 300); do ls killed/points/*.h5 > /dev/null 2>&1 && break; sleep 0.1; done
+results() { ls "$1"/points/*.h5 2>/dev/null | grep -vE '\.(checkpoint|interrupted)\.h5$'; }
+for _ in $(seq 300); do [[ -n "$(results killed)" ]] && break; sleep 0.1; done
 kill -TERM "$pid"; wait "$pid"; rc=$?
-first=$(ls killed/points/*.h5 2>/dev/null | wc -l)
+first=$(results killed | wc -l)
+check "the point stopped with the sweep left a checkpoint" test -n "$(ls killed/points/*.checkpoint.h5 2>/dev/null)"
 check "interrupted sweep exits 143 (got $rc)" test $rc -eq 143
 check "interrupted with 1 to 3 points done (got $first)" test "$first" -ge 1 -a "$first" -le 3
 check "no temporary or failure left" test -z "$(find killed -name '*.tmp*' -o -name '*.failed')"
