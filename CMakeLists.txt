@@ -30,6 +30,14 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release")
   endif()
 endif()
 
+# Sanitizer build: cmake -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo
+#   -DGRANRHEO_SANITIZE=address,undefined, then ctest --test-dir build-asan -L unit
+set(GRANRHEO_SANITIZE "" CACHE STRING "sanitizers to build with, e.g. address,undefined (empty: none)")
+if(GRANRHEO_SANITIZE)
+  add_compile_options(-fsanitize=${GRANRHEO_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${GRANRHEO_SANITIZE})
+endif()
+
 # Version string stored in every output file.
 execute_process(COMMAND git describe --always --dirty
                 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}

@@ -40,7 +40,10 @@ struct CheckpointWriter::File {
 CheckpointWriter::CheckpointWriter(const std::string& path) : path_(path) {
   H5::Exception::dontPrint();
   try {
-    file_ = std::make_unique<File>(File{H5::H5File(path, H5F_ACC_TRUNC)});
+    // The newest object formats: all metadata checksummed too (as for result files).
+    H5::FileAccPropList access;
+    access.setLibverBounds(H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
+    file_ = std::make_unique<File>(File{H5::H5File(path, H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, access)});
   } catch (const H5::Exception& e) {
     throw InputError("cannot write checkpoint '" + path + "': " + h5_text(e));
   }

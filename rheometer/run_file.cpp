@@ -219,7 +219,12 @@ std::vector<T> read_dataset(const H5::Group& group, const std::string& name,
       throw Malformed(full + " has " + std::to_string(dims[1]) + " columns, expected " +
                       std::to_string(cols));
   }
-  std::vector<T> v(static_cast<std::size_t>(dims[0]) * std::max<std::size_t>(cols, 1));
+  // A damaged header can claim any size: never allocate more than the dataset stores.
+  const hsize_t values = dims[0] * std::max<hsize_t>(cols, 1);
+  if (values > 0 && (values > (hsize_t{1} << 40) / sizeof(T) || values * sizeof(T) > ds.getStorageSize()))
+    throw Malformed(full + " claims " + std::to_string(values) + " values but stores " +
+                    std::to_string(ds.getStorageSize()) + " bytes (the file is damaged)");
+  std::vector<T> v(static_cast<std::size_t>(values));
   try {
     if (!v.empty()) ds.read(v.data(), H5Types<T>::memory());
   } catch (const H5::Exception&) {
@@ -383,7 +388,11 @@ void write_snapshot(const H5::Group& snapshots, const std::string& name, const S
 }
 
 void write_hdf5(const std::string& file_name, const RunRecord& r) {
-  H5::H5File file(file_name, H5F_ACC_TRUNC);
+  // The newest object formats: every metadata block (superblock, object headers, B-trees,
+  // heaps) carries a checksum, so a damaged structure is refused by HDF5 instead of parsed.
+  H5::FileAccPropList access;
+  access.setLibverBounds(H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
+  H5::H5File file(file_name, H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, access);
   {
     write_string_attribute(file, "format", kFormat);
     {
@@ -739,9 +748,13 @@ RunRecord read_run_file(const std::string& path) {
                        std::to_string(kOldestFormatVersion) + " to " + std::to_string(kFormatVersion) + ")");
     return read_layout(file);
   } catch (const H5::Exception& e) {
-    throw InputError(prefix + h5_message(e));
+    throw InputError(prefix + "the file is damaged or unreadable (HDF5: " + h5_message(e) + ")");
   } catch (const Malformed& e) {
     throw InputError(prefix + "malformed granrheo run file: " + e.what());
+  } catch (const std::bad_alloc&) {
+    throw InputError(prefix + "malformed granrheo run file: it claims more data than memory holds (damaged)");
+  } catch (const std::length_error&) {
+    throw InputError(prefix + "malformed granrheo run file: it claims more data than memory holds (damaged)");
   }
 }
 

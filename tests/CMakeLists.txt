@@ -1,10 +1,11 @@
 # One Catch2 binary per module. The default ctest run excludes tests tagged [slow];
-# `ctest -L slow` runs those.
+# `ctest -L slow` runs those; `ctest -L unit` runs the unit tests alone (the sanitizer run).
 function(granrheo_test_binary name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE Catch2::Catch2 granrheo::contact)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
   add_test(NAME ${name} COMMAND ${name} "~[slow]")
+  set_tests_properties(${name} PROPERTIES LABELS unit)
   add_test(NAME ${name}_slow COMMAND ${name} "[slow]")
   set_tests_properties(${name}_slow PROPERTIES LABELS slow)
 endfunction()
@@ -21,7 +22,8 @@ target_link_libraries(test_meanfield PRIVATE granrheo::meanfield)
 add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bad_input.sh $<TARGET_FILE:granrheo>)
 add_test(NAME cli_meanfield_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_meanfield_bad_input.sh $<TARGET_FILE:granrheo>)
 
-granrheo_test_binary(test_rheometer_io main.cpp rheometer/test_scene.cpp rheometer/test_run_file.cpp)
+granrheo_test_binary(test_rheometer_io main.cpp rheometer/test_scene.cpp rheometer/test_run_file.cpp
+                     rheometer/test_fuzz_inputs.cpp)
 target_link_libraries(test_rheometer_io PRIVATE granrheo::rheometer_io)
 
 granrheo_test_binary(test_rheometer main.cpp rheometer/test_building_blocks.cpp

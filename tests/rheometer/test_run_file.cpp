@@ -14,6 +14,7 @@
 #include <sstream>
 #include <string>
 
+#include "rheometer/checkpoint_archive.hpp"
 #include "rheometer/run_file.hpp"
 #include "support/error_message.hpp"
 
@@ -320,24 +321,13 @@ TEST_CASE("reading something that is not a run file names the path", "[run_file]
     CHECK_THAT(msg, Contains("not a granrheo run file"));
   }
   SECTION("an HDF5 file without the format attribute") {
-    // A run file whose root attribute names are patched: with six compact attributes in a
-    // version-1 object header (no checksums) "format" -> "FORMAT" leaves a valid HDF5 file.
-    RunRecord r = make_record();
-    r.text_attributes.clear();
-    r.numeric_attributes.clear();
-    r.scene_toml = "[grains]\n";
-    r.snapshots.clear();
+    // A valid HDF5 file of another kind: a checkpoint archive (no root attributes).
     const std::string path = tmp / "plain.h5";
-    write_run_file(path, r);
-    std::string bytes = slurp(path);
-    std::size_t patched = 0;
-    for (std::size_t at = bytes.find("format"); at != std::string::npos;
-         at = bytes.find("format", at + 6)) {
-      bytes.replace(at, 6, "FORMAT");
-      ++patched;
+    {
+      CheckpointWriter w(path);
+      w("x", 1.0);
+      w.close();
     }
-    REQUIRE(patched >= 1);
-    { std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes; }
     const std::string msg = message_of([&] { read_run_file(path); });
     CHECK_THAT(msg, Contains(path));
     CHECK_THAT(msg, Contains("not a granrheo run file"));
