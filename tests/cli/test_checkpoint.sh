@@ -18,12 +18,17 @@ check "SIGKILL and resume: identical results" bash "$root/apps/scripts/kill_resu
   --bin "$bin" --trials 2 --strain 6 > "$tmp/kill.log" 2>&1 || cat "$tmp/kill.log"
 
 scene="$root/apps/scenes/quick_coulomb.toml"
-args=(--set run.strain=6 --set threads=2 --set 'output.file="r.h5"' --set output.checkpoint_minutes=0 --quiet)
+args=(--set run.strain=8 --set run.transient_strain=1 --set threads=2 --set 'output.file="r.h5"'
+      --set output.checkpoint_minutes=0 --set run.progress_seconds=0.05)
 mkdir "$tmp/ref" "$tmp/int"
 (cd "$tmp/ref" && "$bin" run "$scene" "${args[@]}" > log 2>&1)
 (cd "$tmp/int" && exec "$bin" run "$scene" "${args[@]}" > log 2>&1) &
 pid=$!
-sleep 1.2
+# Ctrl-C once the shear stage is past strain 3 (a few hundred steady samples).
+for _ in $(seq 600); do
+  grep -Eq '^\[shear\] strain ([3-9]|[1-9][0-9])' "$tmp/int/log" 2>/dev/null && break
+  sleep 0.05
+done
 kill -INT "$pid"; wait "$pid"; rc=$?
 check "SIGINT exits 130 (got $rc)" test $rc -eq 130
 check "summary says interrupted" grep -q '^INTERRUPTED by signal 2' "$tmp/int/log"
@@ -33,7 +38,17 @@ check "checkpoint written" test -s "$tmp/int/r.checkpoint.h5"
 check "status attribute interrupted" "$python" -c "
 import h5py, sys
 sys.exit(h5py.File('$tmp/int/r.interrupted.h5')['/'].attrs['status'] not in (b'interrupted', 'interrupted'))"
-cp "$tmp/int/r.checkpoint.h5" "$tmp/saved.checkpoint.h5"
+# The interrupted averages are those of a run as long as its samples: run to the strain of its
+# last sample and compare the steady values.
+last=$("$python" -c "import h5py; print(repr(float(h5py.File('$tmp/int/r.interrupted.h5')['series/strain'][-1])))")
+mkdir "$tmp/same"
+(cd "$tmp/same" && "$bin" run "$scene" "${args[@]}" --set "run.strain=$last" > log 2>&1)
+check "interrupted averages equal a run of the same length (strain $last)" "$python" -c "
+import h5py, sys
+a, b = h5py.File('$tmp/int/r.interrupted.h5'), h5py.File('$tmp/same/r.h5')
+names = list(a['results'].keys())
+sys.exit(not names or names != list(b['results'].keys()) or
+         any(a['results'][n][()].tobytes() != b['results'][n][()].tobytes() for n in names))"
 
 out=$(cd "$tmp/int" && "$bin" run "$scene" "${args[@]}" --set run.strain=7 --resume 2>&1); rc=$?
 check "another scene refused, exit 2 (got $rc)" test $rc -eq 2
