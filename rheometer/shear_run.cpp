@@ -265,7 +265,6 @@ class ShearRun {
     } catch (const Interrupted&) {
       return finish_interrupted();
     }
-    remove_checkpoint();
     return finish();
   }
 
@@ -287,7 +286,6 @@ class ShearRun {
     } catch (const Interrupted&) {
       return finish_interrupted();
     }
-    remove_checkpoint();
     return finish();
   }
 
@@ -575,11 +573,6 @@ class ShearRun {
       if (required) throw;
       warnings_.push_back(std::string("a checkpoint could not be written (the run went on): ") + e.what());
     }
-  }
-
-  void remove_checkpoint() const {
-    std::error_code ignored;
-    if (!checkpoints_.path.empty()) std::filesystem::remove(checkpoints_.path, ignored);
   }
 
   // What was measured until the signal: the steady analysis of the samples so far (none when

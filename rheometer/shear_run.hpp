@@ -75,7 +75,8 @@ struct CheckpointControl {
   double interval_seconds = 0.0;
 };
 
-/// The same run with checkpoints; when `resume` is true it continues from the checkpoint at
+/// The same run with checkpoints (the last one is left for the caller to remove once the
+/// result is safe); when `resume` is true it continues from the checkpoint at
 /// control.path instead of starting (refused with InputError when that checkpoint was written
 /// for another scene, by another version, or is damaged). The result of a resumed run equals
 /// the uninterrupted one bit for bit (same thread count; the cost attributes aside).

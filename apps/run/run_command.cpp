@@ -25,6 +25,9 @@ namespace granrheo::apps {
 
 namespace {
 
+/// Exit status of a run whose result could not go to output.file (EX_IOERR).
+constexpr int kResultElsewhere = 74;
+
 struct RunOptions {
   std::string scene;
   SceneOverrides overrides;
@@ -99,6 +102,30 @@ void die_with_sweep() {
   if (std::to_string(getppid()) != parent) std::exit(143);  // the sweep ended before this line
 }
 
+/// Writes the record to `path`; when that fails (disk full, directory gone) to the temporary
+/// directory instead, saying where, and returns that path. If both fail the message says that
+/// the checkpoint is kept.
+std::string write_result_safely(const std::string& path, const rheometer::RunRecord& record,
+                                const std::string& checkpoint) {
+  try {
+    rheometer::write_run_file(path, record);
+    return path;
+  } catch (const InputError& e) {
+    const std::string fallback =
+        (std::filesystem::temp_directory_path() /
+         ("granrheo-" + std::to_string(getpid()) + "-" + std::filesystem::path(path).filename().string()))
+            .string();
+    try {
+      rheometer::write_run_file(fallback, record);
+    } catch (const InputError&) {
+      throw InputError(std::string(e.what()) + "; writing it to " + fallback + " failed too; the checkpoint " +
+                       checkpoint + " is kept if its directory is (resume once there is room)");
+    }
+    std::cerr << "granrheo: " << e.what() << "; the result was written to " << fallback << " instead\n";
+    return fallback;
+  }
+}
+
 /// Runs `scene` (resuming from its checkpoint when asked) and writes its result; an
 /// interrupted run writes what it measured beside the result and returns 128 + the signal.
 int run_scene(const rheometer::Scene& scene, bool resume, bool quiet, std::string checkpoint = {}) {
@@ -125,16 +152,18 @@ int run_scene(const rheometer::Scene& scene, bool resume, bool quiet, std::strin
       scene, control, resume, quiet ? std::function<void(const rheometer::RunProgress&)>{} : print_progress);
   print_summary(out);
   if (out.interrupted_by != 0) {
-    const std::string partial = rheometer::interrupted_path_for(scene.output.file);
-    rheometer::write_run_file(partial, out.record);
+    const std::string partial =
+        write_result_safely(rheometer::interrupted_path_for(scene.output.file), out.record, control.path);
     std::cout << "wrote " << partial << " (status interrupted) and the checkpoint " << control.path
               << "; continue with: granrheo resume " << control.path << "\n";
     return 128 + out.interrupted_by;
   }
-  rheometer::write_run_file(scene.output.file, out.record);
+  const std::string written = write_result_safely(scene.output.file, out.record, control.path);
+  std::cout << "wrote " << written << "\n";
+  if (written != scene.output.file) return kResultElsewhere;
   std::error_code ignored;
   std::filesystem::remove(rheometer::interrupted_path_for(scene.output.file), ignored);
-  std::cout << "wrote " << scene.output.file << "\n";
+  std::filesystem::remove(control.path, ignored);
   return 0;
 }
 

@@ -73,4 +73,16 @@ check "missing checkpoint refused, exit 2 (got $rc)" test $rc -eq 2
 check "resume exits 0 (got $rc)" test $rc -eq 0
 check "resumed result identical" "$python" "$root/apps/scripts/compare_run_files.py" "$tmp/ref/r.h5" "$tmp/int/r.h5"
 check "checkpoint and interrupted file removed" test ! -e "$tmp/int/r.checkpoint.h5" -a ! -e "$tmp/int/r.interrupted.h5"
+# The result cannot be written at the end (its directory is gone): it goes to the temporary
+# directory, the message says where, exit 74.
+mkdir "$tmp/vanish"
+(cd "$tmp" && exec "$bin" run "$scene" --set run.strain=4 --set threads=2 --set run.progress_seconds=0.05 \
+   --set "output.file=\"$tmp/vanish/r.h5\"" > vanish.log 2>&1) &
+pid=$!
+for _ in $(seq 600); do grep -q '^\[shear\]' "$tmp/vanish.log" 2>/dev/null && break; sleep 0.05; done
+rm -rf "$tmp/vanish"; wait "$pid"; rc=$?
+check "result elsewhere: exit 74 (got $rc)" test $rc -eq 74
+fallback=$(grep -o '/[^ ]*granrheo-[0-9]*-r\.h5' "$tmp/vanish.log" | head -1)
+check "the message names where the result went ($fallback)" test -n "$fallback" -a -s "$fallback"
+[[ -n "$fallback" ]] && rm -f "$fallback"
 finish
