@@ -257,15 +257,10 @@ class ShearRun {
   }
 
   RunOutcome run() {
-    try {
+    return guarded([&] {
       prepare();
       shear();
-    } catch (const SimulationError& e) {
-      throw SimulationError(std::string(e.what()) + context());
-    } catch (const Interrupted&) {
-      return finish_interrupted();
-    }
-    return finish();
+    });
   }
 
   /// Goes on from a checkpoint (cell and grains already taken from it by the caller).
@@ -275,12 +270,21 @@ class ShearRun {
     plates_.invalidate();
     plates_.refresh(p_, engine_.neighbor_list().pairs(), engine_.list_builds());
     next_checkpoint_ = checkpoints_.interval_seconds;
-    try {
+    return guarded([&] {
       if (stage_ == Stage::compression) {
         compress();
         start_shear();
       }
       shear();
+    });
+  }
+
+  // Runs the stages in `body` and makes the outcome: a numerical limit gets the cell's state
+  // appended to its message, a signal gives the interrupted outcome.
+  template <class Body>
+  RunOutcome guarded(Body&& body) {
+    try {
+      body();
     } catch (const SimulationError& e) {
       throw SimulationError(std::string(e.what()) + context());
     } catch (const Interrupted&) {
