@@ -155,7 +155,10 @@ TEST_CASE("Homogeneous cooling at e = 0.9, phi = 0.1 follows Haff's law over a t
     const double haff = t0 / ratio, measured = core::temperature(p);
     INFO("T0/T = " << ratio << ": measured T/T_Haff = " << measured / haff);
     WARN("T0/T = " << ratio << ": T/T_Haff - 1 = " << measured / haff - 1.0);
-    CHECK(std::abs(measured / haff - 1.0) < 0.03);
+    // 2048 grains: T, a mean over 3N velocity components, fluctuates by sqrt(2 / 3N) = 1.8%
+    // per realization; the band is three of those. (Two builds of the same code, native and
+    // not, gave realizations 2.3% and 4.1% off at T0/T = 7: a 3% band failed one of them.)
+    CHECK(std::abs(measured / haff - 1.0) < 3.0 * std::sqrt(2.0 / (3.0 * static_cast<double>(p.size()))));
   }
 }
 
