@@ -77,7 +77,9 @@ check "after restart all 4 done" test "$(column killed/index.csv status | grep -
 rm -rf killed
 "$bin" sweep killed.toml --jobs 1 > /dev/null 2>&1 &
 pid=$!
-sleep 1.5; kill -KILL "$pid"; wait "$pid" 2>/dev/null; sleep 0.5
+sleep 1.5; kill -KILL "$pid"; wait "$pid" 2>/dev/null
+# The running point gets SIGTERM with its parent's death and checkpoints before it ends.
+for _ in $(seq 200); do [[ -z "$(pgrep -f 'killed/points' || true)" ]] && break; sleep 0.05; done
 check "SIGKILLed sweep leaves no point running" test -z "$(pgrep -f 'killed/points' || true)"
 check "SIGKILLed sweep leaves no temporary" test -z "$(find killed -name '*.tmp*')"
 
