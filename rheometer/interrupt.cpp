@@ -9,8 +9,12 @@ namespace {
 volatile std::sig_atomic_t g_signal = 0;
 
 extern "C" void note_signal(int signo) {
-  g_signal = signo;
+  if (g_signal == 0) g_signal = signo;
   std::signal(signo, SIG_DFL);  // the next one is not caught
+}
+
+extern "C" void note_repeatable_signal(int signo) {
+  if (g_signal == 0) g_signal = signo;
 }
 
 }  // namespace
@@ -18,6 +22,13 @@ extern "C" void note_signal(int signo) {
 void install_interrupt_handlers() {
   std::signal(SIGINT, note_signal);
   std::signal(SIGTERM, note_signal);
+}
+
+void catch_repeatable_stop(int signo) {
+  struct sigaction sa {};
+  sa.sa_handler = note_repeatable_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(signo, &sa, nullptr);
 }
 
 int interrupt_signal() { return g_signal; }

@@ -6,6 +6,10 @@ namespace granrheo::rheometer {
 
 /// Installs the handlers for SIGINT and SIGTERM.
 void install_interrupt_handlers();
+/// Catches `signo` as a stop request that may come any number of times and never ends the
+/// process by itself. For the notice of a parent's death (PR_SET_PDEATHSIG), which Linux sends
+/// again each time the child passes from one dying thread of its parent to the next.
+void catch_repeatable_stop(int signo);
 /// The signal that asked the run to stop, 0 if none.
 int interrupt_signal();
 

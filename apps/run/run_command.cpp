@@ -93,13 +93,25 @@ void print_summary(const rheometer::RunOutcome& out) {
   for (const auto& w : out.warnings) std::cout << "warning: " << w << "\n";
 }
 
-/// A point of a sweep dies with the sweep: when the sweep process that started it ends,
-/// however it ends, the point stops too (no result, so a restarted sweep reruns it).
-void die_with_sweep() {
+/// SIGINT and SIGTERM stop the run at its next step, after a checkpoint. A point of a sweep
+/// dies with the sweep: when the sweep process that started it ends, however it ends, the
+/// point gets SIGUSR1 and stops the same way (no result, so a restarted sweep reruns it, from
+/// the checkpoint; SIGUSR1 rather than SIGTERM because the notice comes once per thread of
+/// the sweep, and a second SIGTERM would kill the point while it writes its checkpoint). The
+/// sweep starts a point with SIGINT and SIGTERM blocked; they are let through once caught here.
+void catch_interrupts() {
+  rheometer::install_interrupt_handlers();
   const char* parent = std::getenv("GRANRHEO_PARENT_PID");
-  if (!parent) return;
-  prctl(PR_SET_PDEATHSIG, SIGTERM);
-  if (std::to_string(getppid()) != parent) std::exit(143);  // the sweep ended before this line
+  if (parent) {
+    rheometer::catch_repeatable_stop(SIGUSR1);
+    prctl(PR_SET_PDEATHSIG, SIGUSR1);
+    if (std::to_string(getppid()) != parent) std::exit(143);  // the sweep ended before this line
+  }
+  sigset_t stop;
+  sigemptyset(&stop);
+  sigaddset(&stop, SIGINT);
+  sigaddset(&stop, SIGTERM);
+  sigprocmask(SIG_UNBLOCK, &stop, nullptr);
 }
 
 /// Writes the record to `path`; when that fails (disk full, directory gone) to the temporary
@@ -147,7 +159,6 @@ int run_scene(const rheometer::Scene& scene, bool resume, bool quiet, std::strin
                        "interrupted); run without --resume to start afresh");
     std::cout << "resuming from " << control.path << "\n";
   }
-  rheometer::install_interrupt_handlers();
   const rheometer::RunOutcome out = rheometer::run_shear_cell(
       scene, control, resume, quiet ? std::function<void(const rheometer::RunProgress&)>{} : print_progress);
   print_summary(out);
@@ -168,7 +179,7 @@ int run_scene(const rheometer::Scene& scene, bool resume, bool quiet, std::strin
 }
 
 int run(const RunOptions& o) {
-  die_with_sweep();
+  catch_interrupts();
   const rheometer::Scene scene = rheometer::load_scene(o.scene, o.overrides.list());
   return run_scene(scene, o.resume, o.quiet);
 }
@@ -177,7 +188,7 @@ int run(const RunOptions& o) {
 
 /// `granrheo resume CHECKPOINT`: the scene stored in the checkpoint, continued.
 int resume(const std::string& checkpoint, bool quiet) {
-  die_with_sweep();
+  catch_interrupts();
   std::string text;
   {
     rheometer::CheckpointReader in(checkpoint);

@@ -232,8 +232,15 @@ class SweepRun {
     for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
     const std::string parent = std::to_string(getpid());
+    // SIGINT and SIGTERM are blocked across the fork and stay blocked in the point until it
+    // has installed its handlers (catch_interrupts), so that a point stopped as it starts
+    // still stops cleanly, with its checkpoint: held, not lost.
+    sigset_t stop, before;
+    sigemptyset(&stop);
+    sigaddset(&stop, SIGINT);
+    sigaddset(&stop, SIGTERM);
+    sigprocmask(SIG_BLOCK, &stop, &before);
     const pid_t pid = fork();
-    if (pid < 0) throw SimulationError(std::string("granrheo sweep: fork failed: ") + std::strerror(errno));
     if (pid == 0) {
       const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       if (fd >= 0) {
@@ -247,6 +254,9 @@ class SweepRun {
       execv(argv[0], argv.data());
       _exit(127);
     }
+    const int fork_error = errno;
+    sigprocmask(SIG_SETMASK, &before, nullptr);  // a signal held meanwhile reaches the sweep now
+    if (pid < 0) throw SimulationError(std::string("granrheo sweep: fork failed: ") + std::strerror(fork_error));
     return pid;
   }
 

@@ -61,14 +61,35 @@ sed -e 's/"run.strain=1"/"run.strain=4"/' -e 's/output = "grid"/output = "killed
 "$bin" sweep killed.toml --jobs 1 > killed1.log 2>&1 &
 pid=$!
 results() { ls "$1"/points/*.h5 2>/dev/null | grep -vE '\.(checkpoint|interrupted)\.h5$'; }
-for _ in $(seq 300); do [[ -n "$(results killed)" ]] && break; sleep 0.1; done
+# Pids of granrheo processes whose command line holds $1 (read from /proc: no procps needed).
+running() {
+  local d c
+  for d in /proc/[0-9]*; do
+    [[ "$(cat "$d/comm" 2>/dev/null)" == granrheo ]] || continue
+    c=$(tr '\0' ' ' < "$d/cmdline" 2>/dev/null) || continue
+    [[ "$c" == *"$1"* ]] && echo "${d#/proc/}"
+  done
+  return 0
+}
+# Stop it while a point after the first finished one runs (not while one ends: that point
+# would finish with its result and leave no checkpoint).
+live_point() {  # the result files named on the command lines of the running points
+  local p
+  for p in $(running killed/points); do tr '\0' '\n' < "/proc/$p/cmdline" 2>/dev/null | sed -n 's/^output.file="\(.*\)"$/\1/p'; done
+}
+for _ in $(seq 600); do
+  finished=$(results killed)
+  live=$(live_point)
+  [[ -n "$finished" && -n "$live" ]] && ! grep -qxF -f <(echo "$finished") <<< "$live" && break
+  sleep 0.05
+done
 kill -TERM "$pid"; wait "$pid"; rc=$?
 first=$(results killed | wc -l)
 check "the point stopped with the sweep left a checkpoint" test -n "$(ls killed/points/*.checkpoint.h5 2>/dev/null)"
 check "interrupted sweep exits 143 (got $rc)" test $rc -eq 143
 check "interrupted with 1 to 3 points done (got $first)" test "$first" -ge 1 -a "$first" -le 3
 check "no temporary or failure left" test -z "$(find killed -name '*.tmp*' -o -name '*.failed')"
-check "no point left running" test -z "$(pgrep -f 'killed/points' || true)"
+check "no point left running" test -z "$(running killed/points)"
 out=$("$bin" sweep killed.toml --jobs 2 2>&1); rc=$?
 check "restart exits 0 (got $rc)" test $rc -eq 0
 check "restart runs only the $((4 - first)) unfinished points" test "$(grep -c ' done in ' <<< "$out")" -eq $((4 - first))
@@ -77,11 +98,14 @@ check "after restart all 4 done" test "$(column killed/index.csv status | grep -
 rm -rf killed
 "$bin" sweep killed.toml --jobs 1 > /dev/null 2>&1 &
 pid=$!
-sleep 1.5; kill -KILL "$pid"; wait "$pid" 2>/dev/null
+for _ in $(seq 300); do [[ -n "$(running killed/points)" ]] && break; sleep 0.1; done
+check "a point runs under the sweep before the kill" test -n "$(running killed/points)"
+sleep 0.5; kill -KILL "$pid"; wait "$pid" 2>/dev/null
 # The running point gets SIGTERM with its parent's death and checkpoints before it ends.
-for _ in $(seq 200); do [[ -z "$(pgrep -f 'killed/points' || true)" ]] && break; sleep 0.05; done
-check "SIGKILLed sweep leaves no point running" test -z "$(pgrep -f 'killed/points' || true)"
-check "SIGKILLed sweep leaves no temporary" test -z "$(find killed -name '*.tmp*')"
+for _ in $(seq 600); do [[ -z "$(running killed/points)" ]] && break; sleep 0.05; done
+check "SIGKILLed sweep leaves no point running" test -z "$(running killed/points)"
+left=$(find killed -name '*.tmp*')
+check "SIGKILLed sweep leaves no temporary${left:+ (left: $left)}" test -z "$left"
 
 # --- shards cover every point exactly once ------------------------------------------------
 sed 's/output = "grid"/output = "sharded"/' grid.toml > sharded.toml
