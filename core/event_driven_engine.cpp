@@ -361,7 +361,31 @@ void EventDrivenEngine::restart() {
   back_.resize(n * capacity_);
   neighbour_count_.assign(n, 0);
   build_all_lists();
+  check_initial_overlaps();
   for (std::uint32_t i = 0; i < n; ++i) predict(i);  // free grains list their frozen partners
+}
+
+void EventDrivenEngine::check_initial_overlaps() {
+  if (le_) update_image_shifts();
+  double worst = 0.0;
+  std::uint32_t wi = 0, wj = 0;
+  for (std::uint32_t i = 0; i < p_.size(); ++i) {
+    const Neighbour* list = &neighbours_[i * capacity_];
+    for (std::uint32_t k = 0; k < neighbour_count_[i]; ++k) {
+      const std::uint32_t j = list[k].j();
+      const double sigma = state_[i].r + state_[j].r;
+      const double overlap = (sigma - norm(state_[i].x - (state_[j].x + image_shift_[list[k].image()]))) / sigma;
+      if (overlap > worst) worst = overlap, wi = i, wj = j;
+    }
+  }
+  if (!(worst <= options_.max_initial_overlap)) {
+    std::ostringstream msg;
+    msg << "event-driven engine: grains " << std::min(p_.id[wi], p_.id[wj]) << " and "
+        << std::max(p_.id[wi], p_.id[wj]) << " overlap by " << worst
+        << " of their contact distance in the starting state (limit max_initial_overlap = "
+        << options_.max_initial_overlap << "); hard spheres cannot overlap: relax the packing first";
+    throw SimulationError(msg.str());
+  }
 }
 
 // Inlined into the list walk: as a call it took half of the time (perf, 108000 grains).

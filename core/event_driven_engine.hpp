@@ -44,6 +44,11 @@ struct EventDrivenOptions {
   /// more than this fraction of them (and 100 times its fair share), or the window lasting
   /// less than 1e-9 of the free-flight time d/v_rms per collision, stops the run.
   double collapse_fraction = 0.25;
+  /// Largest overlap allowed in the state the engine starts from (construction, restart()),
+  /// as a fraction of the pair's contact distance: hard spheres cannot overlap, so a deeper
+  /// one (a soft packing handed over unrelaxed) stops with the pair named. Overlaps below it
+  /// are round-off or packing tolerance and resolve at the first collision.
+  double max_initial_overlap = 1e-3;
   /// Record every collision (grains, branch, impulse) for stress measurements.
   bool record_collisions = false;
   /// [m/s] Lees-Edwards images (x and z periodic): the image of the box above (+z) moves at
@@ -209,6 +214,7 @@ class EventDrivenEngine {
   /// Re-centres grain i at its position now and lists it again.
   void rebuild_list(std::uint32_t i);
   void build_all_lists();
+  void check_initial_overlaps();
   /// [s] when grain i leaves the sphere of radius s/2 about its list centre.
   double exit_time(std::uint32_t i) const;
   void predict(std::uint32_t i);  // collisions over the list and the list exit

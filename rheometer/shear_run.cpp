@@ -286,7 +286,7 @@ class ShearRun {
     try {
       body();
     } catch (const SimulationError& e) {
-      throw SimulationError(std::string(e.what()) + context());
+      throw SimulationError(std::string(e.what()) + context(e.what()));
     } catch (const Interrupted&) {
       return finish_interrupted();
     }
@@ -355,22 +355,37 @@ class ShearRun {
     }
   }
 
-  // Where the run was when a numerical limit stopped it (appended to the engine's message).
-  std::string context() const {
+  // Where the run was when a numerical limit stopped it (appended to the engine's message),
+  // and which of the two usual causes it is: an imposed volume above jamming (the rigid
+  // grains cannot flow there, so the pressure is elastic, set by E), or a drive too strong
+  // for grains this soft (the elastic regime, seed paper Fig. 3a: gdot d sqrt(rho_p/E)).
+  std::string context(const std::string& what) const {
     std::ostringstream msg;
     msg << "; the shear cell was at strain " << (series_.size() ? series_.strain.back() : 0.0);
-    if (series_.size())
-      msg << " with P_top = " << series_.p_top.back() << " Pa (P/E = "
-          << series_.p_top.back() / scene_.material.youngs_modulus << ")";
+    const double modulus = scene_.material.youngs_modulus;
+    if (series_.size()) msg << " with P_top = " << series_.p_top.back() << " Pa (P/E = " << series_.p_top.back() / modulus << ")";
+    const double rate = target_shear_rate();
+    const double elastic_rate = rate * cell_.diameter * std::sqrt(scene_.grains.density / modulus);
+    msg << ", gdot d sqrt(rho_p/E) = " << elastic_rate;
+    if (what.find("overlap limit exceeded") == std::string::npos) return msg.str();  // the cause is named already
     if (scene_.drive.mode == DriveMode::volume) {
-      msg << "; imposed volume at global phi = " << global_phi();
-      if (scene_.friction.law == "coulomb")  // paper's fit (Fig. 4 caption, SPEC §6)
-        msg << " (the rigid grains jam at phi_c = "
-            << meanfield::CoulombianRheology::paper().at(scene_.friction.mu).phi_c
-            << " for mu_p = " << scene_.friction.mu << "; the central phi is higher than the global)";
-      msg << ": above jamming the pressure is elastic, set by E; lower drive.volume_fraction or "
-             "the shear rate, or use stiffer grains";
+      // The friction of the most jammed grains: phi_c is lowest for the highest mu_p.
+      const double mu_max = scene_.friction.law == "none" ? 0.0
+                            : scene_.friction.law == "coulomb" ? scene_.friction.mu
+                                                               : std::max(scene_.friction.mu1, scene_.friction.mu2);
+      const double phi_c = meanfield::CoulombianRheology::paper().at(mu_max).phi_c;  // paper's fit, SPEC §6
+      const double phi = global_phi();
+      msg << "; imposed volume at global phi = " << phi << " (rigid grains with mu_p = " << mu_max
+          << " jam at phi_c = " << phi_c << "; the central phi is higher than the global)";
+      if (phi > phi_c) {
+        msg << ": above jamming the pressure is elastic, set by E; lower drive.volume_fraction or "
+               "the shear rate, or use stiffer grains";
+        return msg.str();
+      }
     }
+    msg << ": the drive deforms the grains beyond the limit (the elastic regime); lower the "
+        << (scene_.drive.mode == DriveMode::volume ? "drive.shear_rate" : "drive.inertial_number or drive.pressure")
+        << " or use stiffer grains (material.youngs_modulus)";
     return msg.str();
   }
 
@@ -427,6 +442,7 @@ class ShearRun {
       servo_->advance(dt_, layer);
       vz = (servo_->position() - z0) / dt_;
       top_plane_ = servo_->position();
+      check_plate_step(vz);
     }
     plates_.set_velocity(p_, Body::top_plate, {top_velocity_, 0.0, vz});
     engine_.step();
@@ -437,6 +453,19 @@ class ShearRun {
     bottom_force_ += plates_.force(p_, Body::bottom_plate);
     ++force_samples_;
     plate_vz_ = vz;
+  }
+
+  // The plate may move no farther in a step than a grain may (max_step_fraction radii): a
+  // plate that does is an unstable servo, stopped here before it crushes the layer.
+  void check_plate_step(double vz) const {
+    const double limit = engine_options().max_step_fraction * 0.5 * cell_.diameter;  // [m]
+    if (std::abs(vz) * dt_ <= limit) return;
+    std::ostringstream msg;
+    msg << "wall servo: the top plate moved " << std::abs(vz) * dt_ / (0.5 * cell_.diameter)
+        << " radii in one step at step " << steps_ << " (v_z = " << vz << " m/s, limit max_step_fraction = "
+        << engine_options().max_step_fraction << " radii); the servo is unstable for this plate mass and "
+           "layer stiffness: use drive.servo.integrator = \"bdf\" or a larger drive.servo.mass_ratio";
+    throw SimulationError(msg.str());
   }
 
   Vec3 take_mean_force(Vec3& sum) {

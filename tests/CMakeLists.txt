@@ -43,4 +43,12 @@ add_test(NAME cli_checkpoint COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_c
 granrheo_test_binary(test_network main.cpp network/test_contact_graph.cpp network/test_structure.cpp
                      network/test_force_statistics.cpp network/test_no_graph_work.cpp)
 target_link_libraries(test_network PRIVATE granrheo::network granrheo::rheometer granrheo::meanfield)
+# Numerical hard cases of SPEC §8, one file per case (tests/hard_cases/README.md).
+granrheo_test_binary(test_hard_cases main.cpp hard_cases/sharp_friction_transition.cpp
+                     hard_cases/stiff_grains.cpp hard_cases/above_jamming.cpp
+                     hard_cases/elastic_regime.cpp hard_cases/large_initial_overlap.cpp
+                     hard_cases/grazing_collisions.cpp hard_cases/fast_periodic_crossing.cpp
+                     hard_cases/light_plate.cpp hard_cases/inelastic_collapse.cpp
+                     hard_cases/non_finite_input.cpp)
+target_link_libraries(test_hard_cases PRIVATE granrheo::rheometer)
 add_test(NAME cli_network COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_network.sh $<TARGET_FILE:granrheo>)

@@ -1,5 +1,6 @@
 // Engine invariants on dense packings: momentum and energy conservation, contact history
-// across rebuild and re-sort, determinism and thread independence, hard cases of SPEC §8.
+// across rebuild and re-sort, determinism and thread independence (hard cases of SPEC §8:
+// tests/hard_cases/).
 #include <omp.h>
 
 #include <catch2/catch.hpp>
@@ -186,110 +187,6 @@ TEST_CASE("Same seed and thread count give a bit-identical trajectory; 1 and 2 t
   for (std::size_t i = 0; i < c.size(); ++i) worst = std::max(worst, norm(c[i] - e[i]));
   INFO("max |x(1 thread) - x(2 threads)| after 50 steps: " << worst << " m");
   CHECK(worst < 1e-12);  // round-off in force summation, amplified by a few collisions
-}
-
-TEST_CASE("Hard cases stay finite or stop with a clear diagnostic", "[core][engine][hard]") {
-  const double d = 1e-3;
-  const Material mat{};
-  const double dt = mat.time_step(0.5 * d);
-
-  SECTION("a large initial overlap stops the run, naming the grains") {
-    core::Particles p;
-    p.add({0, 0, 0}, 0.5 * d, 2500);
-    p.add({0.7 * d, 0, 0}, 0.5 * d, 2500);
-    const core::Box box({-10 * d, -10 * d, -10 * d}, {10 * d, 10 * d, 10 * d}, {false, false, false});
-    try {
-      core::SoftSphereEngine engine(p, box, frictional(mat, dt), options(dt));
-      FAIL("no error");
-    } catch (const SimulationError& e) {
-      CHECK_THAT(std::string(e.what()), Catch::Contains("grains 0 and 1") &&
-                                            Catch::Contains("overlap 0.3") &&
-                                            Catch::Contains("max_overlap_fraction"));
-    }
-  }
-
-  SECTION("very stiff grains (P/E <= 1e-6) run at their own Rayleigh time step") {
-    Material stiff;
-    stiff.youngs_modulus = 1e11;
-    auto b = testing::make_dense_box(500, 0.6, 0.5, 0.0, 17);
-    const double dts = stiff.time_step(0.5 * d);
-    core::SoftSphereEngine engine(b.particles, b.box, frictional(stiff, dts), options(dts));
-    const double e0 = engine.particles().kinetic_energy() + engine.elastic_energy();
-    engine.run(2000);
-    const double e1 = engine.particles().kinetic_energy() + engine.elastic_energy();
-    CHECK(std::isfinite(e1));
-    CHECK(e1 < e0);  // dissipative contacts never create energy
-    CHECK(engine.stats().max_overlap_fraction < 1e-3);
-  }
-
-  SECTION("sharp step friction stays bounded") {
-    auto b = testing::make_dense_box(800, 0.6, 0.5, 50.0, 19);
-    // F* near the typical collision force, so that many contacts switch.
-    const StepFriction law(0.2, 0.7, 1e-3);
-    core::SoftSphereEngine engine(b.particles, b.box, frictional(mat, dt, law), options(dt));
-    const double e0 = engine.particles().kinetic_energy() + engine.elastic_energy();
-    double worst = 0.0;
-    for (int k = 0; k < 20; ++k) {
-      engine.run(100);
-      worst = std::max(worst, engine.particles().kinetic_energy() + engine.elastic_energy());
-    }
-    CHECK(std::isfinite(worst));
-    CHECK(worst <= e0 * 1.0001);
-  }
-
-  SECTION("a grain crossing a periodic face at high speed collides across it") {
-    // 50 m/s is 0.43 radii per step: the list is rebuilt nearly every step and the grain
-    // wraps around x many times; it grazes a resting grain across the face (impact
-    // parameter 0.95 d keeps the Hertz overlap within the limit).
-    const double L = 8 * d;
-    const core::Box box({0, 0, 0}, {L, L, L}, {true, true, true});
-    core::Particles p;
-    const double v = 50.0;
-    p.add({0.6 * d, 4 * d, 4 * d}, 0.5 * d, 2500, {-v, 0, 0});
-    p.add({L - 2.0 * d, 4.95 * d, 4 * d}, 0.5 * d, 2500, {});
-    core::SoftSphereEngine engine(p, box, frictional(mat, dt), options(dt));
-    engine.run(400);
-    const auto& q = engine.particles();
-    const Vec3 momentum = q.linear_momentum();
-    const double m0 = q.mass[0];
-    CHECK(std::abs(momentum.x / (m0 * -v) - 1.0) < 1e-12);
-    CHECK(std::abs(momentum.y) < 1e-12 * m0 * v);
-    const std::size_t struck = q.id[0] == 1 ? 0 : 1;
-    CHECK(q.velocity[struck].x < -0.1);  // pushed along -x across the face
-    CHECK(q.velocity[struck].y > 0.1);   // and away from the line of flight
-    CHECK(engine.list_builds() > 100);
-    for (std::size_t i = 0; i < 2; ++i) {
-      CHECK(std::isfinite(q.position[i].x));
-      CHECK(q.position[i].x > -0.5 * d);  // wrapped, up to half a skin between rebuilds
-      CHECK(q.position[i].x < L + 0.5 * d);
-    }
-    const std::size_t fast = 1 - struck;
-    CHECK(q.image[fast][0] <= -2);  // crossed the x faces at least twice
-  }
-
-  SECTION("a grain too fast for the time step stops the run") {
-    const core::Box box({0, 0, 0}, {8 * d, 8 * d, 8 * d}, {true, true, true});
-    core::Particles p;
-    p.add({d, d, d}, 0.5 * d, 2500, {200.0, 0, 0});
-    p.add({4 * d, 4 * d, 4 * d}, 0.5 * d, 2500);
-    core::SoftSphereEngine engine(p, box, frictional(mat, dt), options(dt));
-    CHECK_THROWS_WITH(engine.step(), Catch::Contains("grain 0 moved") && Catch::Contains("radii in one step"));
-  }
-
-  SECTION("a NaN velocity is caught at once") {
-    const core::Box box({0, 0, 0}, {8 * d, 8 * d, 8 * d}, {true, true, true});
-    core::Particles p;
-    p.add({d, d, d}, 0.5 * d, 2500, {std::nan(""), 0, 0});
-    p.add({4 * d, 4 * d, 4 * d}, 0.5 * d, 2500);
-    core::SoftSphereEngine engine(p, box, frictional(mat, dt), options(dt));
-    CHECK_THROWS_AS(engine.step(), SimulationError);
-  }
-
-  SECTION("a non-positive time step is rejected") {
-    auto b = testing::make_dense_box(100, 0.3, 0.0, 0.0);
-    CHECK_THROWS_WITH(core::SoftSphereEngine(b.particles, b.box, frictional(mat, dt), options(0.0)),
-                      Catch::Contains("time step dt = 0"));
-  }
 }
 
 TEST_CASE("The affine rebuild test never misses a contact of a sheared packing", "[core][engine][list]") {

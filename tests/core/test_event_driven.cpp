@@ -1,6 +1,6 @@
 // The event-driven engine (SPEC §7): the queue against a brute-force search for the next
 // event, delayed states, the elastic hard-sphere gas against Carnahan-Starling and Enskog,
-// energy conservation, Haff's law of homogeneous cooling, inelastic collapse diagnosed.
+// energy conservation, Haff's law of homogeneous cooling (hard cases: tests/hard_cases/).
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>
@@ -10,40 +10,13 @@
 #include "core/errors.hpp"
 #include "core/event_driven_engine.hpp"
 #include "core/hard_sphere_gas.hpp"
+#include "support/random_grains.hpp"
 
 using namespace granrheo;
 using core::Vec3;
 
-namespace {
-
-contact::RoughCollision smooth(double e, bool tc = false, double effective_modulus = 0.0) {
-  return contact::RoughCollision({.restitution = e, .tangential_restitution = -1.0,
-                                  .effective_modulus = effective_modulus, .tc_model = tc},
-                                 contact::SmoothSurface{});
-}
-
-// Random non-overlapping grains (polydisperse) in a periodic box by random sequential
-// addition, some of them frozen and moving (plate-like grains).
-core::Particles random_grains(const core::Box& box, int count, std::uint64_t seed, int frozen) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  core::Particles p;
-  while (static_cast<int>(p.size()) < count) {
-    const Vec3 x{box.length(0) * u(rng), box.length(1) * u(rng), box.length(2) * u(rng)};
-    const double r = 0.5 * (0.8 + 0.4 * u(rng));
-    bool free = true;
-    for (std::size_t k = 0; k < p.size() && free; ++k)
-      free = norm(box.minimum_image_any(x - p.position[k])) > r + p.radius[k];
-    if (free) p.add(x, r, 1000.0, {u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5}, {u(rng), u(rng), u(rng)});
-  }
-  for (int k = 0; k < frozen; ++k) {
-    p.freeze(static_cast<std::size_t>(k));
-    p.velocity[static_cast<std::size_t>(k)] = {0.3, 0.0, 0.0};
-  }
-  return p;
-}
-
-}  // namespace
+using testing::random_grains;
+using testing::smooth;
 
 TEST_CASE("The event queue gives the brute-force next event, with list rebuilds",
           "[core][event_driven][queue]") {
@@ -162,144 +135,38 @@ TEST_CASE("Homogeneous cooling at e = 0.9, phi = 0.1 follows Haff's law over a t
   }
 }
 
-TEST_CASE("Inelastic collapse stops with a diagnostic naming the grain, or is prevented by TC",
-          "[core][event_driven][collapse]") {
-  // A column of ten grains hitting a wall at e = 0.2 (Bernu & Mazighi 1990: a 1-d column of
-  // N grains collapses for e below about 1 - pi/N): infinitely many collisions in a finite time.
-  auto make = [] {
-    core::Particles p;
-    for (int k = 0; k < 10; ++k) p.add({2.0 + 1.001 * k, 5.0, 5.0}, 0.5, 1000.0, {k == 0 ? 1.0 : 0.0, 0, 0});
-    p.add({2.0 + 1.001 * 10, 5.0, 5.0}, 0.5, 1000.0);
-    p.freeze(10);
-    return p;
-  };
-  const core::Box box({0, 0, 0}, {15.0, 10.0, 10.0}, {false, false, false});
-  {
-    core::Particles p = make();
-    const auto rule = smooth(0.2);
-    core::EventDrivenEngine engine(p, box, rule);
-    try {
-      engine.advance_to(100.0);
-      FAIL("no collapse detected");
-    } catch (const SimulationError& err) {
-      const std::string msg = err.what();
-      INFO(msg);
-      CHECK(msg.find("inelastic collapse") != std::string::npos);
-      CHECK(msg.find("grain ") != std::string::npos);
-    }
-  }
-  {
-    // TC with the Hertz contact time of E = 1e7 Pa grains: finite, energy bounded.
-    core::Particles p = make();
-    const auto rule = smooth(0.2, true, 1e7 / (2.0 * (1.0 - 0.09)));
-    core::EventDrivenEngine engine(p, box, rule);
-    REQUIRE_NOTHROW(engine.advance_to(100.0));
-    engine.synchronize();
-    for (std::size_t k = 0; k < p.size(); ++k) CHECK(std::isfinite(p.position[k].x));
-    CHECK(p.kinetic_energy() <= 0.5 * p.mass[0] * 1.0);
-    CHECK(engine.stats().elastic_collisions > 0);
-  }
-}
-
-namespace {
-
-// Largest overlap (sum of radii minus distance, minimum image) over all pairs, in units of
-// the pair's contact distance; 0 if none overlaps.
-double worst_overlap(const core::Particles& p, const core::Box& box) {
-  double worst = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    for (std::size_t j = i + 1; j < p.size(); ++j) {
-      const double sigma = p.radius[i] + p.radius[j];
-      worst = std::max(worst, (sigma - norm(box.minimum_image_any(p.position[i] - p.position[j]))) / sigma);
-    }
-  return worst;
-}
-
-}  // namespace
-
-TEST_CASE("Hard cases: grazing, exact contact, round-off overlaps, fast grains across periodic faces",
-          "[core][event_driven][hard]") {
-  const core::Box box({0, 0, 0}, {10.0, 10.0, 10.0}, {true, true, true});
-  const auto elastic = smooth(1.0);
-  SECTION("grazing: a miss by 1e-12 of the contact distance, and a hit by as little") {
-    for (double offset : {1.0 - 1e-12, 1.0 + 1e-12}) {
-      core::Particles p;
-      p.add({2.0, 5.0, 5.0}, 0.5, 1000.0, {1.0, 0.0, 0.0});
-      p.add({5.0, 5.0 + offset, 5.0}, 0.5, 1000.0, {});
-      core::EventDrivenEngine engine(p, box, elastic);
-      engine.advance_to(5.0);
-      engine.synchronize();
-      INFO("impact parameter / sigma = " << offset);
-      CHECK(engine.stats().collisions == (offset < 1.0 ? 1u : 0u));
-      // A grazing hit changes the velocities by ~sqrt(1 - b^2) ~ 1.4e-6: finite, energy kept.
-      CHECK(std::abs(p.velocity[0].x + p.velocity[1].x - 1.0) < 1e-15);
-      CHECK(p.kinetic_energy() == Approx(0.5 * p.mass[0]).epsilon(1e-14));
-      CHECK(worst_overlap(p, box) < 1e-12);
-    }
-  }
-  SECTION("exact contact and round-off overlaps: approaching pairs collide at once, receding ones do not") {
-    for (double gap : {0.0, -1e-13, -1e-10}) {  // [sigma] distance - sigma
-      for (double approach : {1.0, -1.0}) {
-        core::Particles p;
-        p.add({5.0, 5.0, 5.0}, 0.5, 1000.0, {0.5 * approach, 0.0, 0.0});
-        p.add({6.0 + gap, 5.0, 5.0}, 0.5, 1000.0, {-0.5 * approach, 0.0, 0.0});
-        core::EventDrivenEngine engine(p, box, elastic);
-        engine.advance_to(1.0);
-        engine.synchronize();
-        INFO("gap " << gap << ", approaching " << (approach > 0));
-        CHECK(engine.stats().collisions == (approach > 0 ? 1u : 0u));
-        CHECK(p.velocity[0].x < 0.0);  // moving apart afterwards in both cases
-        CHECK(p.velocity[1].x > 0.0);
-        CHECK(worst_overlap(p, box) <= 0.0);
-      }
-    }
-  }
-  SECTION("a grain 1e4 times faster than the rest crosses periodic faces and cells: the queue stays exact") {
-    core::Particles p = random_grains(box, 300, 11, 0);
-    p.velocity[0] = {7.3e3, -4.1e3, 2.9e3};
-    core::EventDrivenEngine engine(p, box, elastic);
-    const double energy = [&] {
-      double e = 0.0;
-      for (std::size_t k = 0; k < p.size(); ++k) e += 0.5 * p.mass[k] * norm2(p.velocity[k]);
-      return e;
-    }();
-    for (int step = 0; step < 20000; ++step) {
-      if (step % 2000 == 0) {
-        const auto brute = engine.brute_force_next_event();
-        const auto queued = engine.queued_next_event();
-        REQUIRE(queued.time == Approx(brute.time).epsilon(1e-9));
-      }
-      REQUIRE(engine.process_one());
-    }
-    engine.synchronize();
-    double e = 0.0;
-    for (std::size_t k = 0; k < p.size(); ++k) {
-      e += 0.5 * p.mass[k] * norm2(p.velocity[k]);
-      for (int a = 0; a < 3; ++a) {
-        CHECK(p.position[k][a] >= 0.0);
-        CHECK(p.position[k][a] <= 10.0);
-      }
-    }
-    CHECK(engine.stats().list_rebuilds > 1000);
-    CHECK(e == Approx(energy).epsilon(1e-10));
-    CHECK(worst_overlap(p, box) < 1e-12);
-  }
-}
-
 TEST_CASE("Lees-Edwards images: the queue against brute force, peculiar momentum kept",
           "[core][event_driven][lees_edwards]") {
   // Random polydisperse grains, the +z image sliding at U = 3 (grain speeds ~0.3) from an
   // offset of 1.3: every event the queue gives is the earliest over all 27 image boxes, and
   // sum m (v_x - gamma_dot z) stays constant (the total z momentum being zero).
   const core::Box box({0, 0, 0}, {8.0, 7.0, 6.0}, {true, true, true});
-  core::Particles p = random_grains(box, 150, 5, 0);
+  const double offset0 = 1.3;
+  // Random grains, less those that overlap another across the z faces once the +z image is
+  // slid by the offset (hard spheres must start apart).
+  core::Particles p;
+  {
+    const core::Particles all = random_grains(box, 150, 5, 0);
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      bool apart = true;
+      for (std::size_t j = 0; j < p.size() && apart; ++j)
+        for (int m = -1; m <= 1; ++m) {
+          Vec3 d = all.position[i] - p.position[j] - Vec3{m * offset0, 0.0, m * box.length(2)};
+          d.x -= box.length(0) * std::round(d.x / box.length(0));
+          d.y -= box.length(1) * std::round(d.y / box.length(1));
+          apart = apart && norm(d) > all.radius[i] + p.radius[j];
+        }
+      if (apart) p.add(all.position[i], all.radius[i], 1000.0, all.velocity[i], all.angular_velocity[i]);
+    }
+  }
+  REQUIRE(p.size() > 140);
   Vec3 mean{};
   double mass = 0.0;
   for (std::size_t k = 0; k < p.size(); ++k) mean += p.mass[k] * p.velocity[k], mass += p.mass[k];
   for (auto& v : p.velocity) v -= (1.0 / mass) * mean;
   const double u = 3.0, rate = u / 6.0;
   const auto rule = smooth(0.9);
-  core::EventDrivenEngine engine(p, box, rule, {.shear_velocity = u, .shear_offset = 1.3});
+  core::EventDrivenEngine engine(p, box, rule, {.shear_velocity = u, .shear_offset = offset0});
   auto peculiar_momentum = [&] {
     engine.synchronize();
     double px = 0.0;

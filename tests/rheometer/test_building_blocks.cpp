@@ -5,7 +5,6 @@
 #include <numbers>
 #include <random>
 
-#include "core/errors.hpp"
 #include "rheometer/slab_volume.hpp"
 #include "rheometer/statistics.hpp"
 #include "rheometer/wall_servo.hpp"
@@ -70,25 +69,6 @@ TEST_CASE("line fit", "[rheometer]") {
   CHECK(f.r2 == Approx(1.0));
 }
 
-namespace {
-
-// The plate on a linear layer of stiffness k around equilibrium z_eq: the force held over
-// each step is F = load + k (z_eq - z); returns the largest |z - z_eq| over the last half.
-double oscillate(ServoIntegrator integrator, double mass, double k, double dt, int steps,
-                 bool layer_response) {
-  const double load = 1.0, z_eq = 0.0;
-  WallServo servo(integrator, mass, load, 0.0, 1e-6, 0.0, 1e-6, 1e-6, layer_response);
-  double worst = 0.0;
-  for (int s = 0; s < steps; ++s) {
-    const double f = load + k * (z_eq - servo.position());
-    servo.advance(dt, {f, k, 0.0});
-    if (s > steps / 2) worst = std::max(worst, std::abs(servo.position() - z_eq));
-  }
-  return worst;
-}
-
-}  // namespace
-
 TEST_CASE("wall servo integrates the plate's ODE", "[rheometer]") {
   for (ServoIntegrator integrator : {ServoIntegrator::bdf, ServoIntegrator::adams}) {
     // Constant net force: z = z0 + v0 t + F t^2 / (2 M). CVODE restarts every step, so the
@@ -107,13 +87,3 @@ TEST_CASE("wall servo integrates the plate's ODE", "[rheometer]") {
   CHECK(servo.position() == Approx(1e-3 * std::cos(std::sqrt(k / mass) * dt)).epsilon(1e-7));
 }
 
-TEST_CASE("a stiff servo is stable with BDF where the explicit update blows up", "[rheometer]") {
-  // omega dt = sqrt(k/M) dt = 10: far beyond the explicit limit of 2.
-  const double mass = 1e-4, k = 1e6, dt = 1e-4;
-  CHECK_THROWS_AS(oscillate(ServoIntegrator::explicit_verlet, mass, k, dt, 2000, false),
-                  granrheo::SimulationError);
-  // The within-step ODE is then the exact spring: the amplitude (1e-6) is kept, not amplified.
-  CHECK(oscillate(ServoIntegrator::bdf, mass, k, dt, 2000, true) < 1.2e-6);
-  // Near the limit the explicit update still works.
-  CHECK(oscillate(ServoIntegrator::explicit_verlet, 1.0, 1.0, 1.0, 2000, false) < 1.5e-6);
-}

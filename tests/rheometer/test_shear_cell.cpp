@@ -1,6 +1,7 @@
 // Integration tests of the plane-shear rheometer on the quick preset (10 d cube, ~1000 free
 // grains, E = 1e7 Pa, e = 0.2): the paper's Coulombian rheology, the friction effect, stress
-// and momentum balances, Bagnold scaling under imposed volume, and the hard cases of SPEC §8.
+// and momentum balances, Bagnold scaling under imposed volume (hard cases of SPEC §8:
+// tests/hard_cases/).
 #include <catch2/catch.hpp>
 #include <unistd.h>
 
@@ -149,40 +150,6 @@ TEST_CASE("Bagnold scaling within 10%, bent by softness at high rates", "[rheome
   // fallen well below its rigid plateau.
   const RunOutcome fast = volume_run(320.0, 10.0);
   CHECK(fast.result("pressure_rescaled").mean < 0.5 * b.rescaled_pressure);
-}
-
-TEST_CASE("volume-imposed above jamming stays bounded", "[rheometer][integration][hard]") {
-  // phi = 0.60 > phi_c(0.7) = 0.588: the pressure is elastic (set by E), never NaN.
-  Scene s = quick_scene("[friction]\nlaw = \"coulomb\"\nmu = 0.7\n[drive]\nmode = \"volume\"\n"
-                        "volume_fraction = 0.60\nshear_rate = 20.0\n"
-                        "[run]\nstrain = 2.0\nsample_strain = 0.01\nprogress_seconds = 0.0\n");
-  try {
-    const RunOutcome r = run_shear_cell(s);
-    const double p = r.result("pressure").mean;
-    INFO("P = " << p << " Pa, max overlap " << r.result("pressure").error);
-    CHECK(std::isfinite(p));
-    CHECK(p > 0.0);
-    CHECK(p < 1e7 * 0.05);  // overlaps stay below the engine's limit of 0.1 d: P << E
-  } catch (const granrheo::SimulationError& e) {
-    // Allowed outcome: a clear stop naming the contact and saying why.
-    const std::string what = e.what();
-    CHECK(what.find("grains") != std::string::npos);
-    CHECK(what.find("above jamming") != std::string::npos);
-  }
-}
-
-TEST_CASE("a light plate: explicit servo blows up, BDF stays stable", "[rheometer][integration][hard]") {
-  // Plate mass 1e-4 of its grains' mass: omega dt ~ 6 for the plate on the layer.
-  auto scene = [](const char* integrator) {
-    return quick_scene(std::string("[friction]\nlaw = \"coulomb\"\nmu = 0.5\n[drive]\nmode = \"pressure\"\n"
-                                   "pressure = 1000.0\ninertial_number = 0.1\n[drive.servo]\nmass_ratio = 1e-4\n"
-                                   "integrator = \"") + integrator + "\"\n[run]\nstrain = 3.0\ntransient_strain = 1.0\n"
-                                   "progress_seconds = 0.0\n");
-  };
-  CHECK_THROWS_AS(run_shear_cell(scene("explicit")), granrheo::SimulationError);
-  const RunOutcome r = run_shear_cell(scene("bdf"));
-  CHECK(r.result("pressure").mean == Approx(1000.0).epsilon(0.02));
-  CHECK(std::isfinite(r.result("mu").mean));
 }
 
 TEST_CASE("a run stops at the target relative error", "[rheometer][integration]") {
