@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "core/box.hpp"
+#include "core/errors.hpp"
 #include "core/collision_rule.hpp"
 #include "core/event_queue.hpp"
 #include "core/particles.hpp"
@@ -102,6 +103,12 @@ class EventDrivenEngine {
   /// Takes positions and velocities from Particles again and recomputes every prediction,
   /// after they were changed from outside (synchronize() first).
   void restart();
+  /// Saves or loads the engine's complete state (Archive: rheometer/checkpoint_archive.hpp),
+  /// after synchronize(): loaded into an engine built for the same grains, box and options,
+  /// the run goes on bit for bit as if never stopped. A load checks sizes and indices and
+  /// throws InputError for a malformed state.
+  template <class Archive>
+  void serialize(Archive& ar);
   /// [m] grain i's stored (delayed) position, at its own time stored_time(i).
   const Vec3& stored_position(std::uint32_t i) const { return state_[i].x; }
   const Vec3& stored_velocity(std::uint32_t i) const { return state_[i].v; }
@@ -273,5 +280,68 @@ class EventDrivenEngine {
   double tick_time_ = 0.0, tick_offset_ = 0.0;     // [s], [m] the last tick and its offset
   std::uint32_t tick_slot_ = 0;                    // its slot in the queue (= N)
 };
+
+template <class Archive>
+void EventDrivenEngine::serialize(Archive& ar) {
+  const std::size_t n = p_.size();
+  ar("cell_capacity", cell_capacity_);
+  ar("cell_slots", cell_slots_);
+  ar("cell_size", cell_size_);
+  ar("slot_of", slot_of_);
+  ar("cell_of", cell_of_);
+  ar("state", state_);
+  ar("centre", centre_);
+  ar("listed_radius", listed_radius_);
+  ar("image", image_);
+  ar("capacity", capacity_);
+  ar("neighbours", neighbours_);
+  ar("back", back_);
+  ar("neighbour_count", neighbour_count_);
+  ar("image_shift", image_shift_);
+  ar("image_velocity", image_velocity_);
+  ar("candidate", candidate_);
+  ar("exit_time", exit_time_);
+  ar("count", count_);
+  ar("last_collision", last_collision_);
+  ar("now", now_);
+  ar("origin", origin_);
+  ar("stats", stats_);
+  ar("log", log_);
+  ar("window_start", window_start_);
+  ar("window_time", window_time_);
+  ar("window_count", window_count_);
+  ar("next_tick", next_tick_);
+  ar("tick_time", tick_time_);
+  ar("tick_offset", tick_offset_);
+  ar("largest_reach", largest_reach_);
+  const auto bad = [] { throw InputError("checkpoint: the event-driven engine's state is malformed (damaged file)"); };
+  queue_.serialize(ar, n + 1, bad);
+  if constexpr (Archive::loading) {
+    const std::size_t cells = static_cast<std::size_t>(cells_[0]) * cells_[1] * cells_[2];
+    for (std::size_t s : {slot_of_.size(), cell_of_.size(), state_.size(), centre_.size(), listed_radius_.size(),
+                          image_.size(), neighbour_count_.size(), candidate_.size(), exit_time_.size(), count_.size(),
+                          last_collision_.size(), window_count_.size()})
+      if (s != n) bad();
+    if (cell_size_.size() != cells || cell_capacity_ == 0 || cell_slots_.size() != cells * cell_capacity_) bad();
+    if (capacity_ == 0 || neighbours_.size() != n * capacity_ || back_.size() != n * capacity_) bad();
+    for (std::size_t c = 0; c < cells; ++c) {
+      if (cell_size_[c] > cell_capacity_) bad();
+      for (std::size_t k = 0; k < cell_size_[c]; ++k)
+        if (cell_slots_[c * cell_capacity_ + k].grain >= n) bad();
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      if (slot_of_[i] >= cell_capacity_ || neighbour_count_[i] > capacity_ || candidate_[i].partner >= n) bad();
+      for (int k = 0; k < 3; ++k)
+        if (cell_of_[i][k] < 0 || cell_of_[i][k] >= cells_[k]) bad();
+      for (std::size_t q = 0; q < neighbour_count_[i]; ++q) {
+        const Neighbour e = neighbours_[i * capacity_ + q];
+        if (e.j() >= n || e.image() >= static_cast<std::uint32_t>(image_codes) || back_[i * capacity_ + q] >= capacity_) bad();
+      }
+    }
+    for (const CollisionRecord& c : log_)
+      if (c.i >= n || c.j >= n) bad();
+    scratch_.clear();
+  }
+}
 
 }  // namespace granrheo::core

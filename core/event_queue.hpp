@@ -36,6 +36,20 @@ class EventQueue {
     if (t < old) sift_up(pos, {t, i});
     else sift_down(pos, {t, i});
   }
+  /// Saves or loads the heap (Archive: rheometer/checkpoint_archive.hpp); a load checks that
+  /// it is a permutation of n grains in heap order, else throws via bad().
+  template <class Archive, class Bad>
+  void serialize(Archive& ar, std::size_t n, Bad&& bad) {
+    ar("heap", heap_);
+    ar("slot", slot_);
+    if constexpr (Archive::loading) {
+      if (heap_.size() != n || slot_.size() != n) bad();
+      for (std::size_t k = 0; k < n; ++k) {
+        if (heap_[k].grain >= n || slot_[heap_[k].grain] != k) bad();
+        if (k > 0 && heap_[k].key < heap_[(k - 1) / arity].key) bad();
+      }
+    }
+  }
   /// Subtracts dt from every key (the order is unchanged).
   void shift(double dt) {
     for (Node& n : heap_) n.key -= dt;

@@ -7,7 +7,7 @@ target_link_libraries(granrheo_rheometer_io PUBLIC granrheo::contact
 
 # The shear cell, its drives and observables.
 add_library(granrheo_rheometer shear_cell.cpp plates.cpp wall_servo.cpp observables.cpp rigid_shear_run.cpp
-            statistics.cpp steady_state.cpp shear_run.cpp restart.cpp interrupt.cpp)
+            statistics.cpp steady_state.cpp shear_run.cpp restart.cpp interrupt.cpp checkpoint_file.cpp)
 add_library(granrheo::rheometer ALIAS granrheo_rheometer)
 target_link_libraries(granrheo_rheometer PUBLIC granrheo::rheometer_io granrheo::contact
                       PRIVATE granrheo::meanfield SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared

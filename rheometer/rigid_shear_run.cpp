@@ -9,6 +9,9 @@
 #include "contact/rough_collision.hpp"
 #include "core/errors.hpp"
 #include "core/event_driven_engine.hpp"
+#include "rheometer/checkpoint_archive.hpp"
+#include "rheometer/checkpoint_file.hpp"
+#include "rheometer/interrupt.hpp"
 #include "rheometer/observables.hpp"
 #include "rheometer/shear_cell.hpp"
 #include "rheometer/steady_state.hpp"
@@ -21,27 +24,40 @@ namespace {
 
 class RigidRun {
  public:
-  RigidRun(const Scene& scene, const std::function<void(const RunProgress&)>& progress)
-      : scene_(scene), progress_(progress) {
-    cell_ = build_shear_cell(p_, scene_);
+  /// A fresh run (resume_from null: builds the cell) or one continued from a checkpoint,
+  /// whose cell and grains are loaded here and the rest of the state in run().
+  RigidRun(const Scene& scene, const std::function<void(const RunProgress&)>& progress,
+           CheckpointControl checkpoints, CheckpointReader* resume_from)
+      : scene_(scene), progress_(progress), checkpoints_(std::move(checkpoints)), resume_from_(resume_from) {
+    if (resume_from_) {
+      {
+        Scope c(*resume_from_, "cell");
+        serialize(*resume_from_, cell_);
+      }
+      Scope g(*resume_from_, "particles");
+      p_.serialize(*resume_from_);
+    } else {
+      cell_ = build_shear_cell(p_, scene_);
+    }
     rule_ = std::make_unique<contact::RoughCollision>(
         contact::make_rough_collision(scene_material(scene_), scene_friction(scene_), scene_.engine.collision));
     start_wall_ = std::chrono::steady_clock::now();
     start_cpu_ = process_cpu_seconds();
+    next_checkpoint_ = checkpoints_.interval_seconds;
   }
 
   RunOutcome run() {
     const double gap = cell_.gap(cell_.top_plane);
     rate_ = imposed_shear_rate(scene_, gap);
     top_velocity_ = rate_ * gap;
-    for (std::size_t i = 0; i < p_.size(); ++i) {
+    for (std::size_t i = 0; i < p_.size() && !resume_from_; ++i) {
       const Body b = cell_.body_of(p_.id[i]);
       if (b == Body::top_plate) p_.velocity[i] = {top_velocity_, 0.0, 0.0};
       else if (b == Body::free) p_.velocity[i] = {rate_ * (p_.position[i].z - cell_.bottom_plane), 0.0, 0.0};
       else p_.velocity[i] = {};
     }
     // Wall-free: the +z image slides at V_top = gamma_dot h; the flow is centred on zero momentum.
-    if (cell_.lees_edwards)
+    if (cell_.lees_edwards && !resume_from_)
       for (Vec3& v : p_.velocity) v.x -= 0.5 * top_velocity_;
     core::EventDrivenEngine engine(p_, cell_.box, *rule_,
                                    {.record_collisions = true,
@@ -49,9 +65,28 @@ class RigidRun {
     const RunSpec& run = scene_.run;
     const double window = run.sample_strain / rate_;  // [s] between samples
     const int bins = std::max(4, static_cast<int>(std::lround(gap / (run.profile_bin_d * cell_.diameter))));
-    double strain = 0.0;
+    if (resume_from_) {
+      {
+        Scope e(*resume_from_, "engine");
+        engine.serialize(*resume_from_);
+      }
+      serialize_loop(*resume_from_);
+    }
+    double& strain = strain_;
+    std::string stop_reason = "strain reached";
     try {
       while (strain < run.strain) {
+        // Between samples the engine is synchronized: a checkpoint taken here continues bit
+        // for bit. A SIGINT or SIGTERM stops the run here with what it measured.
+        if (interrupt_signal() != 0) {
+          if (!checkpoints_.path.empty()) write_checkpoint(engine, true);
+          stop_reason = "interrupted";
+          break;
+        }
+        if (!checkpoints_.path.empty() && checkpoints_.interval_seconds > 0.0 && wall_seconds() >= next_checkpoint_) {
+          write_checkpoint(engine, false);
+          next_checkpoint_ = wall_seconds() + checkpoints_.interval_seconds;
+        }
         engine.advance_to(window);
         engine.synchronize();
         strain += run.sample_strain;
@@ -69,21 +104,24 @@ class RigidRun {
             << scene_.engine.collision.tc_smooth_fraction << " of t_c) or set engine.tc_friction = false";
       throw SimulationError(msg.str());
     }
-    RunOutcome out = steady_outcome({scene_, cell_, series_, cell_.top_plane, top_velocity_,
-                                     "strain reached", {}, grain_snapshot(p_, cell_, time_, strain, true)});
+    const bool interrupted = stop_reason == "interrupted";
+    RunOutcome out = steady_outcome({scene_, cell_, series_, cell_.top_plane, top_velocity_, stop_reason, {},
+                                     grain_snapshot(p_, cell_, time_, strain, true), interrupted});
+    if (interrupted) out.interrupted_by = interrupt_signal();
     const core::EventDrivenStats& st = engine.stats();
     RunRecord& r = out.record;
     r.text_attributes["engine"] = "rigid";
     auto& a = r.numeric_attributes;
     a["collisions"] = static_cast<double>(st.collisions);
-    a["collisions_per_grain_per_strain"] = static_cast<double>(st.collisions) * 2.0 / cell_.free_count / strain;
+    a["collisions_per_grain_per_strain"] = static_cast<double>(st.collisions) * 2.0 / cell_.free_count / std::max(strain, run.sample_strain);
     a["tc_elastic_fraction"] = st.collisions ? static_cast<double>(st.elastic_collisions) / st.collisions : 0.0;
     a["sliding_fraction"] = st.collisions ? static_cast<double>(st.sliding_collisions) / st.collisions : 0.0;
     a["list_rebuilds"] = static_cast<double>(st.list_rebuilds);
     if (cell_.lees_edwards) a["lees_edwards_offset"] = engine.shear_offset();  // [m] +z image along x, at the end
+    if (checkpoints_written_ > 0) a["checkpoints_written"] = static_cast<double>(checkpoints_written_);
     RunCost& c = out.cost;
-    c.wall_seconds = wall_seconds();
-    c.cpu_seconds = process_cpu_seconds() - start_cpu_;
+    c.wall_seconds = wall_before_ + wall_seconds();
+    c.cpu_seconds = cpu_before_ + process_cpu_seconds() - start_cpu_;
     c.steps = st.collisions;  // events play the part of steps
     c.shear_steps = st.collisions;
     c.grains = p_.size();
@@ -92,10 +130,57 @@ class RigidRun {
     c.shear_wall_seconds = c.wall_seconds;
     add_cost_attributes(out);
     a["collisions_per_second"] = c.particle_steps_per_second;
+    out.warnings.insert(out.warnings.begin(), warnings_.begin(), warnings_.end());
     return out;
   }
 
  private:
+  // The loop's own state (the cell, grains and engine are saved beside it).
+  template <class Archive>
+  void serialize_loop(Archive& ar) {
+    Scope r(ar, "run");
+    {
+      Scope s(ar, "series");
+      serialize(ar, series_);
+    }
+    ar("strain", strain_);
+    ar("time", time_);
+    double wall = wall_before_ + wall_seconds(), cpu = cpu_before_ + process_cpu_seconds() - start_cpu_;
+    ar("wall_seconds", wall);
+    ar("cpu_seconds", cpu);
+    if constexpr (Archive::loading) {
+      wall_before_ = wall, cpu_before_ = cpu;
+      if (!(strain_ >= 0.0) || series_.size() != static_cast<std::size_t>(std::llround(strain_ / scene_.run.sample_strain)))
+        throw InputError("checkpoint: the rigid run's samples do not match its strain (damaged file)");
+    }
+  }
+
+  // Written to a temporary name and renamed. A periodic checkpoint that fails (disk full) is
+  // reported and the run goes on; the one of an interrupted run must succeed.
+  void write_checkpoint(core::EventDrivenEngine& engine, bool required) {
+    try {
+      write_checkpoint_file(checkpoints_.path, scene_, [&](CheckpointWriter& out) {
+        {
+          Scope c(out, "cell");
+          serialize(out, cell_);
+        }
+        {
+          Scope g(out, "particles");
+          p_.serialize(out);
+        }
+        {
+          Scope e(out, "engine");
+          engine.serialize(out);
+        }
+        serialize_loop(out);
+      });
+      ++checkpoints_written_;
+    } catch (const std::exception& e) {
+      if (required) throw;
+      warnings_.push_back(std::string("a checkpoint could not be written (the run went on): ") + e.what());
+    }
+  }
+
   void sample(const std::vector<core::CollisionRecord>& collisions, double window, double strain, int bins) {
     Vec3 top{}, bottom{};  // [N s] momentum the grains gave each plate
     for (const core::CollisionRecord& c : collisions) {
@@ -166,7 +251,13 @@ class RigidRun {
   ShearCell cell_;
   std::unique_ptr<contact::RoughCollision> rule_;
   SampleSeries series_;
-  double rate_ = 0.0, top_velocity_ = 0.0, time_ = 0.0, next_progress_ = 0.0, start_cpu_ = 0.0;
+  CheckpointControl checkpoints_;
+  CheckpointReader* resume_from_ = nullptr;
+  double rate_ = 0.0, top_velocity_ = 0.0, time_ = 0.0, strain_ = 0.0, next_progress_ = 0.0, start_cpu_ = 0.0;
+  double wall_before_ = 0.0, cpu_before_ = 0.0;  // [s] spent before the last resume
+  double next_checkpoint_ = 0.0;                 // [s] of this session's wall time
+  std::size_t checkpoints_written_ = 0;
+  std::vector<std::string> warnings_;
   std::chrono::steady_clock::time_point start_wall_;
 };
 
@@ -223,7 +314,8 @@ EngineChoice choose_engine(const Scene& s) {
   return {rigid ? EngineKind::rigid : EngineKind::soft, why.str()};
 }
 
-RunOutcome run_rigid_shear_cell(const Scene& scene, const std::function<void(const RunProgress&)>& progress) {
+RunOutcome run_rigid_shear_cell(const Scene& scene, const std::function<void(const RunProgress&)>& progress,
+                                const CheckpointControl& control, bool resume) {
   if (scene.drive.mode != DriveMode::volume)
     throw InputError(scene.source +
                      ": engine.kind = \"rigid\" with drive.mode = \"pressure\" is not offered: the rigid "
@@ -233,7 +325,13 @@ RunOutcome run_rigid_shear_cell(const Scene& scene, const std::function<void(con
   if (!scene.run.start_from.empty())
     throw InputError(scene.source + ": run.start_from = \"" + scene.run.start_from +
                      "\" is not offered with engine.kind = \"rigid\": allowed only with the soft engine");
-  RigidRun run(scene, progress);
+  if (!resume) {
+    RigidRun run(scene, progress, control, nullptr);
+    return run.run();
+  }
+  CheckpointReader in(control.path);
+  check_checkpoint_header(in, scene, control.path);  // one thread always: the count is not checked
+  RigidRun run(scene, progress, control, &in);
   return run.run();
 }
 

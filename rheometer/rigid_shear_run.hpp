@@ -20,8 +20,12 @@ namespace granrheo::rheometer {
 /// Runs a volume-imposed scene with the event-driven engine. Throws InputError for a
 /// pressure-imposed scene (with the reason and the alternative) and SimulationError for
 /// inelastic collapse or a grain escaping through a plate.
+/// With `control`, checkpoints as a soft run writes them (between samples, where the engine
+/// is synchronized); with `resume`, continues from the checkpoint at control.path, bit for
+/// bit.
 RunOutcome run_rigid_shear_cell(const Scene& scene,
-                                const std::function<void(const RunProgress&)>& progress = {});
+                                const std::function<void(const RunProgress&)>& progress = {},
+                                const CheckpointControl& control = {}, bool resume = false);
 
 /// [-] rho d^2 gamma_dot^2 / E, the scene's distance from the rigid limit at its imposed rate
 /// (in volume mode an inertial number is taken at drive.pressure, as the soft run does).

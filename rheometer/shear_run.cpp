@@ -16,6 +16,7 @@
 #include "core/soft_sphere_engine.hpp"
 #include "meanfield/coulombian_rheology.hpp"
 #include "rheometer/checkpoint_archive.hpp"
+#include "rheometer/checkpoint_file.hpp"
 #include "rheometer/interrupt.hpp"
 #include "rheometer/observables.hpp"
 #include "rheometer/plates.hpp"
@@ -173,65 +174,6 @@ void add_cost_attributes(RunOutcome& out) {
 }
 
 namespace {
-
-constexpr const char* kCheckpointFormat = "granrheo-checkpoint";
-constexpr std::uint32_t kCheckpointVersion = 1;
-
-// The scene as far as the physics goes: the scene text without [output], threads and
-// progress_seconds (a resumed run may write elsewhere, checkpoint at another interval or
-// report less often; another thread count changes only the round-off, with a warning).
-std::string physics_of_scene(const Scene& scene) {
-  std::istringstream in(scene_to_toml(scene));
-  std::ostringstream out;
-  std::string line;
-  bool output_table = false;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line.front() == '[') output_table = line == "[output]";
-    if (output_table || line.rfind("threads", 0) == 0 || line.rfind("progress_seconds", 0) == 0) continue;
-    out << line << "\n";
-  }
-  return out.str();
-}
-
-void write_checkpoint_header(CheckpointWriter& out, const Scene& scene) {
-  out("format", std::string(kCheckpointFormat));
-  out("format_version", kCheckpointVersion);
-  out("code_version", std::string(GRANRHEO_VERSION));
-  out("scene", scene_to_toml(scene));
-  out("scene_physics", physics_of_scene(scene));
-  out("threads", static_cast<std::int32_t>(omp_get_max_threads()));
-}
-
-// Refuses a checkpoint of another format, version or scene; returns its thread count.
-int check_checkpoint_header(CheckpointReader& in, const Scene& scene, const std::string& path) {
-  const std::string prefix = "cannot resume from '" + path + "': ";
-  std::string format, code, physics;
-  if (!in.contains("format")) throw InputError(prefix + "not a granrheo checkpoint (no format)");
-  in("format", format);
-  if (format != kCheckpointFormat)
-    throw InputError(prefix + "not a granrheo checkpoint (format '" + format + "')");
-  std::uint32_t version = 0;
-  in("format_version", version);
-  if (version != kCheckpointVersion)
-    throw InputError(prefix + "checkpoint format version " + std::to_string(version) +
-                     ", this build reads version " + std::to_string(kCheckpointVersion));
-  in("code_version", code);
-  if (code != GRANRHEO_VERSION)
-    throw InputError(prefix + "written by granrheo " + code + ", this is " + GRANRHEO_VERSION +
-                     ": allowed a checkpoint of the same version (rerun the scene)");
-  in("scene_physics", physics);
-  const std::string mine = physics_of_scene(scene);
-  if (physics != mine) {
-    std::istringstream a(physics), b(mine);
-    std::string la, lb;
-    while (std::getline(a, la) && std::getline(b, lb) && la == lb) {}
-    throw InputError(prefix + "it was written for another scene (it has '" + la + "' where this scene has '" +
-                     lb + "'): allowed the checkpoint of this scene");
-  }
-  std::int32_t threads = 0;
-  in("threads", threads);
-  return threads;
-}
 
 // The run of one scene with one contact model (the variant is visited once, outside).
 template <class Model>
@@ -590,19 +532,10 @@ class ShearRun {
   // Written to a temporary name and renamed. A periodic checkpoint that fails (disk full) is
   // reported and the run goes on; the one of an interrupted run must succeed.
   void write_checkpoint(bool required) {
-    const std::string tmp = checkpoints_.path + ".tmp";
     try {
-      {
-        CheckpointWriter out(tmp);
-        write_checkpoint_header(out, scene_);
-        serialize(out);
-        out.close();
-      }
-      std::filesystem::rename(tmp, checkpoints_.path);
+      write_checkpoint_file(checkpoints_.path, scene_, [&](CheckpointWriter& out) { serialize(out); });
       ++checkpoints_written_;
     } catch (const std::exception& e) {
-      std::error_code ignored;
-      std::filesystem::remove(tmp, ignored);
       if (required) throw;
       warnings_.push_back(std::string("a checkpoint could not be written (the run went on): ") + e.what());
     }
@@ -864,10 +797,7 @@ RunOutcome run_shear_cell(const Scene& scene, const std::function<void(const Run
 RunOutcome run_shear_cell(const Scene& scene, const CheckpointControl& control, bool resume,
                           const std::function<void(const RunProgress&)>& progress) {
   const EngineChoice choice = choose_engine(scene);
-  if (choice.kind == EngineKind::rigid && resume)
-    throw InputError(scene.source + ": --resume: checkpoints are written by the soft engine only (" +
-                     choice.reason + ")");
-  RunOutcome out = choice.kind == EngineKind::rigid ? run_rigid_shear_cell(scene, progress)
+  RunOutcome out = choice.kind == EngineKind::rigid ? run_rigid_shear_cell(scene, progress, control, resume)
                    : resume ? resume_soft_run(scene, control, progress)
                             : with_shear_run(scene, control, progress, [](auto& run) { return run.run(); });
   if (scene.engine.kind == EngineKind::automatic) out.record.text_attributes["engine_choice"] = choice.reason;

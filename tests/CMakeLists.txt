@@ -31,7 +31,8 @@ granrheo_test_binary(test_rheometer_io main.cpp rheometer/test_scene.cpp rheomet
 target_link_libraries(test_rheometer_io PRIVATE granrheo::rheometer_io)
 
 granrheo_test_binary(test_rheometer main.cpp rheometer/test_building_blocks.cpp
-                     rheometer/test_shear_cell.cpp rheometer/test_rigid_shear.cpp)
+                     rheometer/test_shear_cell.cpp rheometer/test_rigid_shear.cpp
+                     rheometer/test_fuzz_checkpoints.cpp)
 target_link_libraries(test_rheometer PRIVATE granrheo::rheometer granrheo::meanfield)
 add_test(NAME cli_scene_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_scene_bad_input.sh $<TARGET_FILE:granrheo>)
 add_test(NAME cli_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_sweep.sh $<TARGET_FILE:granrheo>)

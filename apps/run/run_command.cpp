@@ -140,7 +140,10 @@ std::string write_result_safely(const std::string& path, const rheometer::RunRec
 
 /// Runs `scene` (resuming from its checkpoint when asked) and writes its result; an
 /// interrupted run writes what it measured beside the result and returns 128 + the signal.
-int run_scene(const rheometer::Scene& scene, bool resume, bool quiet, std::string checkpoint = {}) {
+/// `stored_scene`: the scene text of the checkpoint resumed by `granrheo resume`, which the
+/// result keeps as the uninterrupted run's file has it (where it was read from, the preset).
+int run_scene(const rheometer::Scene& scene, bool resume, bool quiet, std::string checkpoint = {},
+              const std::string& stored_scene = {}) {
   // Fail before the run, not after it, if the result cannot be written.
   const auto parent = std::filesystem::absolute(scene.output.file).parent_path();
   if (!std::filesystem::is_directory(parent))
@@ -159,14 +162,20 @@ int run_scene(const rheometer::Scene& scene, bool resume, bool quiet, std::strin
                        "interrupted); run without --resume to start afresh");
     std::cout << "resuming from " << control.path << "\n";
   }
-  const rheometer::RunOutcome out = rheometer::run_shear_cell(
+  rheometer::RunOutcome out = rheometer::run_shear_cell(
       scene, control, resume, quiet ? std::function<void(const rheometer::RunProgress&)>{} : print_progress);
+  if (!stored_scene.empty()) out.record.scene_toml = stored_scene;
   print_summary(out);
   if (out.interrupted_by != 0) {
     const std::string partial =
         write_result_safely(rheometer::interrupted_path_for(scene.output.file), out.record, control.path);
-    std::cout << "wrote " << partial << " (status interrupted) and the checkpoint " << control.path
-              << "; continue with: granrheo resume " << control.path << "\n";
+    std::error_code ec;
+    if (std::filesystem::exists(control.path, ec))
+      std::cout << "wrote " << partial << " (status interrupted) and the checkpoint " << control.path
+                << "; continue with: granrheo resume " << control.path << "\n";
+    else  // the event-driven engine writes no checkpoints
+      std::cout << "wrote " << partial << " (status interrupted); no checkpoint (the rigid engine "
+                << "writes none): run again to start afresh\n";
     return 128 + out.interrupted_by;
   }
   const std::string written = write_result_safely(scene.output.file, out.record, control.path);
@@ -196,7 +205,7 @@ int resume(const std::string& checkpoint, bool quiet) {
     in("scene", text);
   }
   const rheometer::Scene scene = rheometer::parse_scene(text, checkpoint);
-  return run_scene(scene, true, quiet, checkpoint);
+  return run_scene(scene, true, quiet, checkpoint, text);
 }
 
 void add_run_command(CLI::App& app) {

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Compares two granrheo result files value for value: every dataset (bit for bit) and every
 attribute, except the cost figures, which depend on the machine and the wall clock
-(wall_seconds, cpu_seconds, particle_steps_per_second, checkpoints_written).
+(wall_seconds, cpu_seconds, particle_steps_per_second, collisions_per_second, checkpoints_written).
 
     compare_run_files.py A.h5 B.h5     exit 0 if identical, 1 with the differences listed
 """
@@ -10,7 +10,7 @@ import sys
 import h5py
 import numpy as np
 
-COST = {"wall_seconds", "cpu_seconds", "particle_steps_per_second", "checkpoints_written"}
+COST = {"wall_seconds", "cpu_seconds", "particle_steps_per_second", "collisions_per_second", "checkpoints_written"}
 
 
 def attributes(obj):

@@ -3,13 +3,14 @@
 # (starting afresh when it died before the first one) until it finishes, and checks that the
 # result equals an uninterrupted run's value for value (apps/scripts/compare_run_files.py:
 # every dataset and attribute but the cost figures).
-#   kill_resume_check.sh [--trials N] [--strain S] [--threads T] [--bin PATH] [--seed K]
+#   kill_resume_check.sh [--trials N] [--strain S] [--threads T] [--bin PATH] [--seed K] [--rigid]
 # Defaults: 10 trials, strain 30 (the quick preset's), 2 threads, build/bin/granrheo, seed 1.
+# --rigid: the event-driven engine on the quick cell at imposed volume (phi 0.55, 20 1/s).
 # Prints one line per trial and "N of N identical"; exits non-zero if any differs.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
-bin="$root/build/bin/granrheo" trials=10 strain=30 threads=2 seed=1
+bin="$root/build/bin/granrheo" trials=10 strain=30 threads=2 seed=1 rigid=0
 while (($#)); do
   case "$1" in
     --trials) trials="$2"; shift 2 ;;
@@ -17,7 +18,8 @@ while (($#)); do
     --threads) threads="$2"; shift 2 ;;
     --bin) bin="$2"; shift 2 ;;
     --seed) seed="$2"; shift 2 ;;
-    *) echo "kill_resume_check.sh: unknown option '$1' (allowed --trials --strain --threads --bin --seed)" >&2; exit 2 ;;
+    --rigid) rigid=1; shift ;;
+    *) echo "kill_resume_check.sh: unknown option '$1' (allowed --trials --strain --threads --bin --seed --rigid)" >&2; exit 2 ;;
   esac
 done
 bin="$(realpath "$bin")"
@@ -29,6 +31,8 @@ scene="$root/apps/scenes/quick_coulomb.toml"
 # change the run).
 args=(--set "run.strain=$strain" --set "threads=$threads" --set 'output.file="r.h5"'
       --set output.checkpoint_minutes=0.005 --quiet)
+((rigid)) && args+=(--set 'engine.kind="rigid"' --set 'drive.mode="volume"' --set drive.volume_fraction=0.55
+                    --set drive.shear_rate=20 --set ~drive.pressure --set ~drive.inertial_number)
 
 mkdir "$tmp/reference"
 start=$(date +%s.%N)

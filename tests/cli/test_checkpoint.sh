@@ -2,7 +2,8 @@
 # Checkpoints end to end on a short quick-preset run: SIGKILL at random times and resume gives
 # the uninterrupted result value for value (apps/scripts/kill_resume_check.sh, 2 trials);
 # SIGINT writes an interrupted result and a checkpoint, exits 130, and the resumed run is
-# identical too; a checkpoint of another scene, a damaged one and a missing one are refused
+# identical too (resumed with `run --resume` and with `granrheo resume CHECKPOINT`, and for the
+# rigid engine); a checkpoint of another scene, a damaged one and a missing one are refused
 # with a message and exit 2. Prints "N passed, N failed".
 set -u
 bin=$(realpath "$1")
@@ -69,10 +70,35 @@ check "damaged: one clear line" grep -q "cannot" <<< "$out"
 out=$(cd "$tmp/ref" && "$bin" run "$scene" "${args[@]}" --set 'output.file="none.h5"' --resume 2>&1); rc=$?
 check "missing checkpoint refused, exit 2 (got $rc)" test $rc -eq 2
 
+cp -r "$tmp/int" "$tmp/int2"
 (cd "$tmp/int" && "$bin" run "$scene" "${args[@]}" --resume > log2 2>&1); rc=$?
 check "resume exits 0 (got $rc)" test $rc -eq 0
 check "resumed result identical" "$python" "$root/apps/scripts/compare_run_files.py" "$tmp/ref/r.h5" "$tmp/int/r.h5"
 check "checkpoint and interrupted file removed" test ! -e "$tmp/int/r.checkpoint.h5" -a ! -e "$tmp/int/r.interrupted.h5"
+(cd "$tmp/int2" && "$bin" resume r.checkpoint.h5 --quiet > log3 2>&1); rc=$?
+check "granrheo resume CHECKPOINT exits 0 (got $rc)" test $rc -eq 0
+check "granrheo resume CHECKPOINT: identical result" "$python" "$root/apps/scripts/compare_run_files.py" "$tmp/ref/r.h5" "$tmp/int2/r.h5"
+
+# The rigid engine: SIGINT between samples, resume, the same result bit for bit.
+rigid=(--set 'engine.kind="rigid"' --set 'drive.mode="volume"' --set drive.volume_fraction=0.55
+       --set drive.shear_rate=20 --set ~drive.pressure --set ~drive.inertial_number --set run.strain=6
+       --set run.transient_strain=1 --set 'output.file="r.h5"' --set output.checkpoint_minutes=0
+       --set run.progress_seconds=0.05)
+mkdir "$tmp/rref" "$tmp/rint"
+(cd "$tmp/rref" && "$bin" run "$scene" "${rigid[@]}" > log 2>&1); rc=$?
+check "rigid reference run exits 0 (got $rc)" test $rc -eq 0
+(cd "$tmp/rint" && exec "$bin" run "$scene" "${rigid[@]}" > log 2>&1) &
+pid=$!
+for _ in $(seq 600); do
+  grep -Eq '^\[shear\] strain [2-5]' "$tmp/rint/log" 2>/dev/null && break
+  sleep 0.05
+done
+kill -INT "$pid"; wait "$pid"; rc=$?
+check "rigid: SIGINT exits 130 (got $rc)" test $rc -eq 130
+check "rigid: checkpoint and interrupted result written" test -s "$tmp/rint/r.checkpoint.h5" -a -s "$tmp/rint/r.interrupted.h5"
+(cd "$tmp/rint" && "$bin" resume r.checkpoint.h5 --quiet > log2 2>&1); rc=$?
+check "rigid: resume exits 0 (got $rc)" test $rc -eq 0
+check "rigid: resumed result identical" "$python" "$root/apps/scripts/compare_run_files.py" "$tmp/rref/r.h5" "$tmp/rint/r.h5"
 # The result cannot be written at the end (its directory is gone): it goes to the temporary
 # directory, the message says where, exit 74.
 mkdir "$tmp/vanish"
