@@ -2,8 +2,9 @@
 // overwritten (and some cut short), resumed in-process. Each must resume (the damage hit
 // bytes nothing reads, and then it finishes the run) or be refused with an InputError whose
 // message is one line naming the file; any other exception, a crash under the sanitizer
-// build or a hang fails. The checkpoint is taken 32 steps before the end, so that a resume
-// that succeeds costs little. The default run tries 100 copies; [slow] 2000.
+// build or a hang fails. The checkpoint is taken near the end (32 steps, or one sample of the
+// rigid engine), so that a resume that succeeds costs little. The default run tries 100
+// copies of each engine's checkpoint; [slow] 2000.
 #include <catch2/catch.hpp>
 
 #include <filesystem>
@@ -23,17 +24,17 @@ namespace fs = std::filesystem;
 
 namespace {
 
-void fuzz_checkpoints(std::size_t copies) {
+void fuzz_checkpoints(std::size_t copies, const std::string& engine) {
   const fs::path dir = fs::temp_directory_path() / ("granrheo_fuzz_ckpt_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const Scene scene = parse_scene(
-      "preset = \"quick\"\n[cell]\nlx_d = 6\nly_d = 6\nheight_d = 7\n[drive]\nmode = \"volume\"\n"
-      "volume_fraction = 0.55\nshear_rate = 20.0\n[run]\nstrain = 0.3\ntransient_strain = 0.1\n"
-      "central_exclusion_d = 2\nsample_strain = 0.01\nprogress_seconds = 0\n",
+      "preset = \"quick\"\n[engine]\nkind = \"" + engine + "\"\n[cell]\nlx_d = 6\nly_d = 6\nheight_d = 7\n"
+      "[drive]\nmode = \"volume\"\nvolume_fraction = 0.55\nshear_rate = 20.0\n[run]\nstrain = 0.3\n"
+      "transient_strain = 0.1\ncentral_exclusion_d = 2\nsample_strain = 0.01\nprogress_seconds = 0\n",
       "checkpoint fuzz scene");
   const std::string good = (dir / "good.checkpoint.h5").string(), bad = (dir / "bad.checkpoint.h5").string();
-  // A checkpoint every 32 steps (any positive interval is due at every clock reading): the
-  // last one is at most 32 steps before the end.
+  // A checkpoint every 32 steps or every sample (any positive interval is due at every clock
+  // reading): the last one is close to the end.
   run_shear_cell(scene, {good, 1e-12}, false);
   std::string bytes;
   {
@@ -73,14 +74,18 @@ void fuzz_checkpoints(std::size_t copies) {
   }
   for (const auto& [reason, count] : reasons) WARN(count << " x ..." << reason << "...");
   fs::remove_all(dir);
-  WARN(copies << " damaged checkpoints: " << resumed << " resumed (damage in unread bytes), " << copies - resumed
+  WARN(copies << " damaged checkpoints of the " << engine << " engine: " << resumed << " resumed (damage in unread bytes), " << copies - resumed
               << " refused with a message");
 }
 
 }  // namespace
 
 TEST_CASE("Damaged checkpoints resume or are refused with a one-line message", "[fuzz]") {
-  fuzz_checkpoints(100);
+  fuzz_checkpoints(100, "soft");
+  fuzz_checkpoints(100, "rigid");
 }
 
-TEST_CASE("Damaged checkpoints, long: 2000 copies", "[fuzz][slow]") { fuzz_checkpoints(2000); }
+TEST_CASE("Damaged checkpoints, long: 2000 copies of each engine's", "[fuzz][slow]") {
+  fuzz_checkpoints(2000, "soft");
+  fuzz_checkpoints(2000, "rigid");
+}
