@@ -21,16 +21,23 @@ check "SIGKILL and resume: identical results" bash "$root/apps/scripts/kill_resu
 scene="$root/apps/scenes/quick_coulomb.toml"
 args=(--set run.strain=8 --set run.transient_strain=1 --set threads=2 --set 'output.file="r.h5"'
       --set output.checkpoint_minutes=0 --set run.progress_seconds=0.05)
+# interrupt_at DIR PATTERN ARGS...: runs the scene in DIR and sends SIGINT once its log has a
+# line matching PATTERN; sets rc to the run's exit status.
+interrupt_at() {
+  local dir=$1 pattern=$2 pid
+  shift 2
+  (cd "$dir" && exec "$bin" run "$scene" "$@" > log 2>&1) &
+  pid=$!
+  for _ in $(seq 600); do
+    grep -Eq "$pattern" "$dir/log" 2>/dev/null && break
+    sleep 0.05
+  done
+  kill -INT "$pid"; wait "$pid"; rc=$?
+}
 mkdir "$tmp/ref" "$tmp/int"
 (cd "$tmp/ref" && "$bin" run "$scene" "${args[@]}" > log 2>&1)
-(cd "$tmp/int" && exec "$bin" run "$scene" "${args[@]}" > log 2>&1) &
-pid=$!
 # Ctrl-C once the shear stage is past strain 3 (a few hundred steady samples).
-for _ in $(seq 600); do
-  grep -Eq '^\[shear\] strain ([3-9]|[1-9][0-9])' "$tmp/int/log" 2>/dev/null && break
-  sleep 0.05
-done
-kill -INT "$pid"; wait "$pid"; rc=$?
+interrupt_at "$tmp/int" '^\[shear\] strain ([3-9]|[1-9][0-9])' "${args[@]}"
 check "SIGINT exits 130 (got $rc)" test $rc -eq 130
 check "summary says interrupted" grep -q '^INTERRUPTED by signal 2' "$tmp/int/log"
 check "interrupted result written" test -s "$tmp/int/r.interrupted.h5"
@@ -87,13 +94,7 @@ rigid=(--set 'engine.kind="rigid"' --set 'drive.mode="volume"' --set drive.volum
 mkdir "$tmp/rref" "$tmp/rint"
 (cd "$tmp/rref" && "$bin" run "$scene" "${rigid[@]}" > log 2>&1); rc=$?
 check "rigid reference run exits 0 (got $rc)" test $rc -eq 0
-(cd "$tmp/rint" && exec "$bin" run "$scene" "${rigid[@]}" > log 2>&1) &
-pid=$!
-for _ in $(seq 600); do
-  grep -Eq '^\[shear\] strain [2-5]' "$tmp/rint/log" 2>/dev/null && break
-  sleep 0.05
-done
-kill -INT "$pid"; wait "$pid"; rc=$?
+interrupt_at "$tmp/rint" '^\[shear\] strain [2-5]' "${rigid[@]}"
 check "rigid: SIGINT exits 130 (got $rc)" test $rc -eq 130
 check "rigid: checkpoint and interrupted result written" test -s "$tmp/rint/r.checkpoint.h5" -a -s "$tmp/rint/r.interrupted.h5"
 (cd "$tmp/rint" && "$bin" resume r.checkpoint.h5 --quiet > log2 2>&1); rc=$?

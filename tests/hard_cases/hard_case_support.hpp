@@ -10,6 +10,7 @@
 #include "core/particles.hpp"
 #include "rheometer/scene.hpp"
 #include "rheometer/shear_run.hpp"
+#include "support/error_message.hpp"
 
 namespace granrheo::testing {
 
@@ -24,14 +25,7 @@ inline bool state_is_finite(const core::Particles& p) {
 }
 
 /// The message of the SimulationError that f throws, or "no error".
-inline std::string diagnostic_of(const auto& f) {
-  try {
-    f();
-  } catch (const SimulationError& e) {
-    return e.what();
-  }
-  return "no error";
-}
+inline std::string diagnostic_of(const auto& f) { return message_of<SimulationError>(f); }
 
 /// The largest contact overlap of a run, as a fraction of the smaller diameter: the maximum
 /// over its samples of the time series column max_overlap_fraction.

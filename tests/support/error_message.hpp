@@ -1,15 +1,16 @@
 #pragma once
-// The message of the InputError that f throws, or "no error".
+// The message of the error (InputError unless said) that f throws, or "no error".
 #include <string>
 
 #include "core/errors.hpp"
 
 namespace granrheo::testing {
 
-inline std::string message_of(const auto& f) {
+template <class Error = InputError>
+std::string message_of(const auto& f) {
   try {
     f();
-  } catch (const InputError& e) {
+  } catch (const Error& e) {
     return e.what();
   }
   return "no error";
