@@ -104,8 +104,9 @@ class EventDrivenEngine {
   /// after they were changed from outside (synchronize() first).
   void restart();
   /// Saves or loads the engine's complete state (Archive: rheometer/checkpoint_archive.hpp),
-  /// after synchronize(): loaded into an engine built for the same grains, box and options,
-  /// the run goes on bit for bit as if never stopped. A load checks sizes and indices and
+  /// after synchronize(): loaded into an engine built for the same grains, box and options
+  /// (with Lees-Edwards images, any shear_offset: the saved one is restored), the run goes on
+  /// bit for bit as if never stopped. A load checks sizes and indices and
   /// throws InputError for a malformed state.
   template <class Archive>
   void serialize(Archive& ar);
@@ -314,6 +315,7 @@ void EventDrivenEngine::serialize(Archive& ar) {
   ar("tick_time", tick_time_);
   ar("tick_offset", tick_offset_);
   ar("largest_reach", largest_reach_);
+  ar("initial_shear_offset", options_.shear_offset);  // offset_at() counts from it
   const auto bad = [] { throw InputError("checkpoint: the event-driven engine's state is malformed (damaged file)"); };
   queue_.serialize(ar, n + 1, bad);
   if constexpr (Archive::loading) {

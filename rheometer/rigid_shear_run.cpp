@@ -59,9 +59,17 @@ class RigidRun {
     // Wall-free: the +z image slides at V_top = gamma_dot h; the flow is centred on zero momentum.
     if (cell_.lees_edwards && !resume_from_)
       for (Vec3& v : p_.velocity) v.x -= 0.5 * top_velocity_;
+    // A resumed Lees-Edwards cell starts from the images' offset at the checkpoint (the
+    // grains are mapped into the box with it); the rest of the engine's state is loaded below.
+    double offset = 0.0;  // [m]
+    if (resume_from_) {
+      Scope r(*resume_from_, "run");
+      (*resume_from_)("lees_edwards_offset", offset);
+    }
     core::EventDrivenEngine engine(p_, cell_.box, *rule_,
                                    {.record_collisions = true,
-                                    .shear_velocity = cell_.lees_edwards ? top_velocity_ : 0.0});
+                                    .shear_velocity = cell_.lees_edwards ? top_velocity_ : 0.0,
+                                    .shear_offset = offset});
     const RunSpec& run = scene_.run;
     const double window = run.sample_strain / rate_;  // [s] between samples
     const int bins = std::max(4, static_cast<int>(std::lround(gap / (run.profile_bin_d * cell_.diameter))));
@@ -173,6 +181,8 @@ class RigidRun {
           engine.serialize(out);
         }
         serialize_loop(out);
+        Scope r(out, "run");
+        out("lees_edwards_offset", engine.shear_offset());
       });
       ++checkpoints_written_;
     } catch (const std::exception& e) {

@@ -4,7 +4,10 @@
 // engine choice (`auto`) and its refusals are explained.
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
 #include <string>
 
 #include "core/errors.hpp"
@@ -202,3 +205,29 @@ TEST_CASE("Rigid shear without walls: Lees-Edwards images give homogeneous simpl
   CHECK(choose_engine(automatic).kind == EngineKind::rigid);
 }
 
+
+TEST_CASE("Rigid checkpoints: a resumed run ends bit for bit as the uninterrupted one, plates and Lees-Edwards",
+          "[rheometer][rigid][checkpoint]") {
+  // A checkpoint at every sample (any positive interval is due at every sample); the last one
+  // is taken one sample before the end, and the resume runs that sample's collisions again.
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("granrheo_rigid_ckpt_" + std::to_string(::getpid()) + ".h5")).string();
+  for (const char* boundary : {"plates", "lees_edwards"}) {
+    const Scene scene = parse_scene("preset = \"quick\"\n[engine]\nkind = \"rigid\"\n[drive]\nmode = \"volume\"\n"
+                                    "volume_fraction = 0.55\nshear_rate = 20.0\n[run]\nstrain = 2.0\n"
+                                    "transient_strain = 0.5\nprogress_seconds = 0.0\n",
+                                    "rigid checkpoint scene", {std::string("cell.boundary=\"") + boundary + "\""});
+    const RunOutcome reference = run_shear_cell(scene);
+    const RunOutcome with_checkpoints = run_shear_cell(scene, {path, 1e-12}, false);
+    const RunOutcome resumed = run_shear_cell(scene, {path, 0.0}, true);
+    INFO(boundary << ": " << with_checkpoints.record.numeric_attributes.at("checkpoints_written") << " checkpoints");
+    CHECK(with_checkpoints.record.numeric_attributes.at("checkpoints_written") >= 190);
+    const TimeSeries &a = reference.record.series, &b = with_checkpoints.record.series, &c = resumed.record.series;
+    REQUIRE(a.columns.size() == c.columns.size());
+    bool same = a.columns == b.columns && a.columns == c.columns;
+    CHECK(same);  // every sample of every column, bit for bit
+    CHECK(reference.result("pressure").mean == resumed.result("pressure").mean);
+    CHECK(reference.record.numeric_attributes.at("collisions") == resumed.record.numeric_attributes.at("collisions"));
+  }
+  std::filesystem::remove(path);
+}
