@@ -4,7 +4,8 @@
 // overlap, P/E and phi_c, never go on with garbage; just below jamming it must flow.
 #include <catch2/catch.hpp>
 
-#include <regex>
+#include <cmath>
+#include <cstdlib>
 
 #include "hard_cases/hard_case_support.hpp"
 #include "rheometer/shear_run.hpp"
@@ -21,9 +22,14 @@ rheometer::Scene volume_scene(double phi) {
 
 // The number that follows `key` (and " =", if there) in `text`; NaN if none.
 double number_after(const std::string& text, const std::string& key) {
-  std::smatch m;
-  const std::regex re(std::regex_replace(key, std::regex(R"([()/^.])"), R"(\$&)") + R"((?: =)? ([-+0-9.eE]+))");
-  return std::regex_search(text, m, re) ? std::stod(m[1]) : std::nan("");
+  std::size_t at = text.find(key);
+  if (at == std::string::npos) return std::nan("");
+  at += key.size();
+  if (text.compare(at, 2, " =") == 0) at += 2;
+  const char* start = text.c_str() + at;
+  char* end = nullptr;
+  const double v = std::strtod(start, &end);
+  return end == start ? std::nan("") : v;
 }
 
 }  // namespace
