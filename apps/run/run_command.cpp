@@ -169,13 +169,8 @@ int run_scene(const rheometer::Scene& scene, bool resume, bool quiet, std::strin
   if (out.interrupted_by != 0) {
     const std::string partial =
         write_result_safely(rheometer::interrupted_path_for(scene.output.file), out.record, control.path);
-    std::error_code ec;
-    if (std::filesystem::exists(control.path, ec))
-      std::cout << "wrote " << partial << " (status interrupted) and the checkpoint " << control.path
-                << "; continue with: granrheo resume " << control.path << "\n";
-    else  // the event-driven engine writes no checkpoints
-      std::cout << "wrote " << partial << " (status interrupted); no checkpoint (the rigid engine "
-                << "writes none): run again to start afresh\n";
+    std::cout << "wrote " << partial << " (status interrupted) and the checkpoint " << control.path
+              << "; continue with: granrheo resume " << control.path << "\n";
     return 128 + out.interrupted_by;
   }
   const std::string written = write_result_safely(scene.output.file, out.record, control.path);
