@@ -1,14 +1,23 @@
-add_executable(granrheo granrheo/main.cpp bench/bench_command.cpp bench/rigid_bench.cpp meanfield/meanfield_command.cpp
+# What accuracy costs (docs/accuracy.md): knobs, fronts, binary collisions, error targets; a
+# library so that the tests reach it.
+add_library(granrheo_accuracy STATIC accuracy/knobs.cpp accuracy/accuracy_analysis.cpp accuracy/collision_errors.cpp
+            accuracy/targets.cpp)
+add_library(granrheo::accuracy ALIAS granrheo_accuracy)
+target_include_directories(granrheo_accuracy PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(granrheo_accuracy PUBLIC granrheo::rheometer granrheo::contact)
+target_compile_definitions(granrheo_accuracy PRIVATE GRANRHEO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(granrheo granrheo/main.cpp accuracy/accuracy_command.cpp bench/bench_command.cpp bench/rigid_bench.cpp bench/calibrate.cpp meanfield/meanfield_command.cpp
                meanfield/data_files.cpp
                run/run_command.cpp run/export_lammps.cpp
                network/network_command.cpp network/run_snapshots.cpp network/friction_comparison.cpp
                network/network_file.cpp
-               sweep/sweep_spec.cpp sweep/sweep_runner.cpp sweep/sweep_index.cpp sweep/sweep_estimate.cpp
+               sweep/sweep_spec.cpp sweep/sweep_runner.cpp sweep/sweep_index.cpp
                sweep/sweep_command.cpp sweep/work_queue.cpp common/python.cpp
                figures/figure_data.cpp figures/figure_support.cpp figures/figure_command.cpp
                figures/fig1.cpp figures/fig2.cpp figures/fig3.cpp figures/fig4.cpp figures/fig5.cpp)
 target_include_directories(granrheo PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(granrheo PRIVATE tomlplusplus::tomlplusplus granrheo::contact granrheo::meanfield granrheo::rheometer granrheo::network CLI11::CLI11
+target_link_libraries(granrheo PRIVATE granrheo::accuracy tomlplusplus::tomlplusplus granrheo::contact granrheo::meanfield granrheo::rheometer granrheo::network CLI11::CLI11
                       hdf5::hdf5_cpp hdf5::hdf5)
 target_compile_definitions(granrheo PRIVATE GRANRHEO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

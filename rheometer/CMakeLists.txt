@@ -7,10 +7,10 @@ target_link_libraries(granrheo_rheometer_io PUBLIC granrheo::contact
 
 # The shear cell, its drives and observables.
 add_library(granrheo_rheometer shear_cell.cpp plates.cpp wall_servo.cpp observables.cpp rigid_shear_run.cpp
-            statistics.cpp steady_state.cpp shear_run.cpp restart.cpp interrupt.cpp checkpoint_file.cpp)
+            statistics.cpp steady_state.cpp shear_run.cpp restart.cpp interrupt.cpp checkpoint_file.cpp run_cost.cpp error_model.cpp)
 add_library(granrheo::rheometer ALIAS granrheo_rheometer)
 target_link_libraries(granrheo_rheometer PUBLIC granrheo::rheometer_io granrheo::contact
-                      PRIVATE granrheo::meanfield SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
+                      PRIVATE granrheo::meanfield tomlplusplus::tomlplusplus SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
                               SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
                               SUNDIALS::sunnonlinsolfixedpoint_shared)
 target_compile_definitions(granrheo_rheometer PRIVATE GRANRHEO_VERSION="${GRANRHEO_GIT_VERSION}")

@@ -81,6 +81,41 @@ TimeSeries SampleSeries::table() const {
   return t;
 }
 
+namespace {
+
+/// The scalar columns with their names in the run file (SampleSeries::table).
+template <class Series, class F>
+void for_each_column(Series& s, F&& f) {
+  f("time", s.time), f("strain", s.strain), f("gap", s.gap), f("top_velocity", s.top_velocity);
+  f("shear_stress_top", s.tau_top), f("pressure_top", s.p_top), f("shear_stress_bottom", s.tau_bottom);
+  f("pressure_bottom", s.p_bottom), f("shear_stress_bulk", s.tau_bulk), f("pressure_bulk", s.p_bulk);
+  f("sigma_xx_bulk", s.sigma_xx), f("sigma_yy_bulk", s.sigma_yy), f("kinetic_pressure_bulk", s.kinetic_pressure);
+  f("volume_fraction", s.volume_fraction), f("volume_fraction_global", s.volume_fraction_global);
+  f("shear_rate", s.shear_rate), f("contacts_per_grain", s.contacts_per_grain);
+  f("kinetic_energy", s.kinetic_energy), f("plate_velocity_z", s.plate_velocity_z);
+  f("max_overlap_fraction", s.max_overlap);
+}
+
+}  // namespace
+
+SampleSeries SampleSeries::from_table(const TimeSeries& t) {
+  SampleSeries s;
+  for_each_column(s, [&](const char* name, std::vector<double>& column) {
+    const auto it = std::find(t.names.begin(), t.names.end(), name);
+    if (it == t.names.end()) throw InputError(std::string("run file series: no column ") + name);
+    column = t.columns[static_cast<std::size_t>(it - t.names.begin())];
+  });
+  return s;
+}
+
+SampleSeries SampleSeries::prefix(std::size_t n) const {
+  SampleSeries s = *this;
+  for_each_column(s, [&](const char*, std::vector<double>& column) { column.resize(std::min(n, column.size())); });
+  auto cut = [&](std::vector<std::vector<double>>& p) { p.resize(std::min(n, p.size())); };
+  cut(s.velocity_profile), cut(s.volume_fraction_profile);
+  return s;
+}
+
 std::size_t steady_start(const SampleSeries& s, double transient_strain) {
   if (transient_strain >= 0.0) {
     const auto it = std::lower_bound(s.strain.begin(), s.strain.end(), transient_strain);

@@ -24,6 +24,11 @@ struct SampleSeries {
   std::size_t size() const { return strain.size(); }
   /// The scalar columns as a TimeSeries for the run file.
   TimeSeries table() const;
+  /// The inverse of table(): the scalar columns of a run file's series (no profiles). Throws
+  /// InputError naming a missing column.
+  static SampleSeries from_table(const TimeSeries& t);
+  /// The first `n` samples.
+  SampleSeries prefix(std::size_t n) const;
 };
 
 /// Saves or loads every column (Archive: rheometer/checkpoint_archive.hpp).

@@ -53,3 +53,8 @@ granrheo_test_binary(test_hard_cases main.cpp hard_cases/sharp_friction_transiti
                      hard_cases/non_finite_input.cpp)
 target_link_libraries(test_hard_cases PRIVATE granrheo::rheometer)
 add_test(NAME cli_network COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_network.sh $<TARGET_FILE:granrheo>)
+# What accuracy costs (docs/accuracy.md): error model, cost model, knobs and targets, skin.
+granrheo_test_binary(test_accuracy main.cpp accuracy/test_error_model.cpp accuracy/test_cost_model.cpp
+                     accuracy/test_knobs_and_targets.cpp accuracy/test_skin_invariance.cpp)
+target_link_libraries(test_accuracy PRIVATE granrheo::accuracy granrheo::rheometer)
+add_test(NAME cli_accuracy COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_accuracy.sh $<TARGET_FILE:granrheo>)

@@ -14,12 +14,14 @@
 #include <string>
 #include <vector>
 
+#include "apps/bench/calibrate.hpp"
 #include "apps/common/lammps_data.hpp"
 #include "apps/common/memory.hpp"
 #include "apps/common/output_file.hpp"
 #include "contact/model_choice.hpp"
 #include "core/packing.hpp"
 #include "core/soft_sphere_engine.hpp"
+#include "rheometer/run_cost.hpp"
 
 namespace granrheo::apps {
 
@@ -38,6 +40,8 @@ struct BenchOptions {
   std::vector<int> threads{1, 2};
   std::uint64_t seed = 1;
   std::string lammps_data;          // write the initial state as a LAMMPS data file
+  bool calibrate = false;           // measure the cost model of this machine instead
+  std::string calibration_file;     // where to write it ("" : rheometer::calibration_path())
 };
 
 double translational_energy(const core::Particles& p) {
@@ -47,6 +51,12 @@ double translational_energy(const core::Particles& p) {
 }
 
 int run_bench(const BenchOptions& o) {
+  if (o.calibrate) {
+    std::vector<int> threads = o.threads;
+    if (std::find(threads.begin(), threads.end(), omp_get_num_procs()) == threads.end())
+      threads.push_back(omp_get_num_procs());
+    return calibrate(threads, o.calibration_file.empty() ? rheometer::calibration_path() : o.calibration_file);
+  }
   o.material.validate();
   const double d = o.diameter;
   const double grain_volume = M_PI / 6.0 * d * d * d;
@@ -146,6 +156,11 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--threads", opt->threads, "thread counts to measure")->delimiter(',');
   cmd->add_option("--seed", opt->seed, "random seed");
   cmd->add_option("--write-lammps", opt->lammps_data, "write the initial state as a LAMMPS data file");
+  cmd->add_flag("--calibrate", opt->calibrate,
+                "measure this machine's throughput in the shear cell (each of --threads and all cores) "
+                "and store it for the cost estimates of runs and sweeps (docs/accuracy.md)");
+  cmd->add_option("--calibration-file", opt->calibration_file,
+                  "where --calibrate writes (default: $GRANRHEO_CALIBRATION, else ~/.config/granrheo/calibration.toml)");
   cmd->callback([opt]() { throw CLI::RuntimeError(run_bench(*opt)); });
 }
 

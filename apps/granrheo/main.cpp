@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "apps/accuracy/accuracy_command.hpp"
 #include "apps/bench/bench_command.hpp"
 #include "apps/bench/rigid_bench.hpp"
 #include "apps/figures/figure_command.hpp"
@@ -29,6 +30,7 @@ int main(int argc, char** argv) {
   granrheo::apps::add_network_command(app);
   granrheo::apps::add_sweep_command(app);
   granrheo::apps::add_figure_command(app);
+  granrheo::apps::add_accuracy_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

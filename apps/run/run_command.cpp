@@ -12,6 +12,7 @@
 #include <memory>
 #include <sstream>
 
+#include "apps/accuracy/targets.hpp"
 #include "apps/common/scene_options.hpp"
 #include "core/errors.hpp"
 #include "rheometer/checkpoint_archive.hpp"
@@ -19,6 +20,7 @@
 #include "rheometer/run_file.hpp"
 #include "rheometer/scene.hpp"
 #include "rheometer/rigid_shear_run.hpp"
+#include "rheometer/run_cost.hpp"
 #include "rheometer/shear_run.hpp"
 
 namespace granrheo::apps {
@@ -33,6 +35,10 @@ struct RunOptions {
   SceneOverrides overrides;
   bool quiet = false;
   bool resume = false;
+  bool estimate_only = false;
+  double target_error = 0.0;   ///< with --estimate: the cheapest settings for this relative error
+  double budget_seconds = 0.0; ///< [s] wall, with --target-error
+  std::string fronts;          ///< folder of accuracy_KNOB.csv fronts ("" : the shipped ones)
 };
 
 std::string clock_text(double seconds) {
@@ -138,6 +144,16 @@ std::string write_result_safely(const std::string& path, const rheometer::RunRec
   }
 }
 
+/// The cost the run is expected to take, from this machine's calibration (docs/accuracy.md),
+/// ending with the machine-readable line.
+void print_estimate(const rheometer::Scene& scene) {
+  const auto calibration = rheometer::load_calibration(rheometer::calibration_path());
+  const auto e = rheometer::estimate_cost(scene, calibration, !scene.run.start_from.empty());
+  std::cout << rheometer::describe_estimate(e)
+            << rheometer::estimate_line(e.work.rigid ? 0.0 : e.work.particle_steps(), e.wall_seconds, e.cpu_seconds)
+            << std::endl;
+}
+
 /// Runs `scene` (resuming from its checkpoint when asked) and writes its result; an
 /// interrupted run writes what it measured beside the result and returns 128 + the signal.
 /// `stored_scene`: the scene text of the checkpoint resumed by `granrheo resume`, which the
@@ -152,6 +168,7 @@ int run_scene(const rheometer::Scene& scene, bool resume, bool quiet, std::strin
   std::cout << "# scene as understood (" << scene.source << ")\n" << rheometer::scene_to_toml(scene) << "\n";
   if (scene.engine.kind != rheometer::EngineKind::soft)
     std::cout << rheometer::choose_engine(scene).reason << "\n";
+  print_estimate(scene);
   if (checkpoint.empty()) checkpoint = rheometer::checkpoint_path_for(scene.output.file);
   const rheometer::CheckpointControl control{checkpoint, 60.0 * scene.output.checkpoint_minutes};
   if (resume) {
@@ -185,6 +202,19 @@ int run_scene(const rheometer::Scene& scene, bool resume, bool quiet, std::strin
 int run(const RunOptions& o) {
   catch_interrupts();
   const rheometer::Scene scene = rheometer::load_scene(o.scene, o.overrides.list());
+  if (!o.estimate_only && (o.target_error > 0.0 || o.budget_seconds > 0.0 || !o.fronts.empty()))
+    throw InputError("--target-error, --budget and --fronts are allowed only with --estimate");
+  if (o.estimate_only) {
+    if (o.target_error > 0.0) {
+      const std::string folder = o.fronts.empty() ? default_fronts_folder(scene) : o.fronts;
+      const TargetAnswer a = plan_for_target(scene, load_fronts(folder), o.target_error);
+      std::cout << "fronts: " << folder << "\n" << describe_target(a, o.target_error, o.budget_seconds);
+    } else if (o.budget_seconds > 0.0 || !o.fronts.empty()) {
+      throw InputError("--budget and --fronts need --target-error (a relative error, e.g. 0.01)");
+    }
+    print_estimate(scene);
+    return 0;
+  }
   return run_scene(scene, o.resume, o.quiet);
 }
 
@@ -211,6 +241,18 @@ void add_run_command(CLI::App& app) {
   cmd->add_flag("--quiet", opt->quiet, "no progress lines");
   cmd->add_flag("--resume", opt->resume,
                 "continue from the scene's checkpoint (STEM.checkpoint.h5 beside output.file)");
+  cmd->add_flag("--estimate", opt->estimate_only,
+                "print the particle-steps and the expected wall and CPU time, run nothing "
+                "(docs/accuracy.md)");
+  cmd->add_option("--target-error", opt->target_error,
+                  "with --estimate: the cheapest dt, cell, averaging strain and skin that reach this relative "
+                  "error on mu and phi, from measured fronts (docs/accuracy.md)")
+      ->check(CLI::Range(1e-6, 1.0));
+  cmd->add_option("--budget", opt->budget_seconds, "with --target-error: [s] wall time available; says whether it suffices")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--fronts", opt->fronts,
+                  "with --target-error: folder of `granrheo accuracy` fronts (default: the shipped ones of the "
+                  "quick or paper cell, whichever is closer in size)");
   cmd->callback([opt]() { throw CLI::RuntimeError(run(*opt)); });
 
   auto checkpoint = std::make_shared<std::string>();

@@ -18,10 +18,10 @@
 #include <thread>
 
 #include "apps/sweep/point_files.hpp"
-#include "apps/sweep/sweep_estimate.hpp"
 #include "apps/sweep/sweep_index.hpp"
 #include "apps/sweep/work_queue.hpp"
 #include "core/errors.hpp"
+#include "rheometer/run_cost.hpp"
 #include "rheometer/run_file.hpp"
 #include "rheometer/shear_run.hpp"
 
@@ -100,10 +100,10 @@ class SweepRun {
       if (queue_.rank() == 0) throw InputError(why);
       return 2;
     }
-    select_units();
     const int cores = node_cores();
     jobs_ = opt_.jobs > 0 ? opt_.jobs : (queue_.size() > 1 ? 1 : cores);
     threads_ = opt_.threads > 0 ? opt_.threads : std::max(1, cores / jobs_);
+    select_units();
     if (queue_.rank() == 0) print_plan();
     if (opt_.estimate_only) return 0;
 
@@ -153,9 +153,13 @@ class SweepRun {
         pending = true;
         const SweepPoint& p = spec_.points[static_cast<std::size_t>(k)];
         const bool chained = p.previous >= 0;
-        const double ps = estimate_point(scenes_[static_cast<std::size_t>(k)], chained).particle_steps();
-        estimate_[k] = ps;
-        remaining_ += ps;
+        rheometer::Scene scene = scenes_[static_cast<std::size_t>(k)];
+        scene.threads = threads_;
+        const rheometer::CostEstimate e = rheometer::estimate_cost(scene, calibration_, chained);
+        estimate_[k] = e.cpu_seconds;
+        remaining_ += e.cpu_seconds;
+        particle_steps_ += e.work.rigid ? 0.0 : e.work.particle_steps();
+        point_wall_ += e.wall_seconds;
         ++to_run_;
       }
       if (pending) todo.push_back(static_cast<int>(u));
@@ -170,17 +174,20 @@ class SweepRun {
       done += s == PointStatus::done;
       failed += s == PointStatus::failed;
     }
-    const double rate = to_run_ > 0 ? measure_throughput(scenes_.front()) : 0.0;
-    const double cpu_hours = rate > 0.0 ? remaining_ / rate / 3600.0 : 0.0;
-    const double parallel = std::min<double>(jobs_ * threads_ * queue_.size(), std::max(1, to_run_) * threads_);
+    // Points run jobs at a time on each rank; the slowest unit of chained points bounds it below.
+    const double parallel = std::min<double>(jobs_ * queue_.size(), std::max(1, to_run_));
+    const double wall = point_wall_ / parallel;
     out_ << std::setprecision(3) << "sweep " << spec_.source << ": " << spec_.points.size() << " points in "
          << spec_.units.size() << " units (" << done << " done, " << failed << " failed before)";
     if (opt_.shard > 0) out_ << "; shard " << opt_.shard << "/" << opt_.shards << " holds " << shard_points_;
     out_ << "; " << to_run_ << " to run\n"
-         << "estimate: particle_steps=" << remaining_ << " cpu_hours=" << cpu_hours << " at " << rate
-         << " particle-steps/s per core (measured now" << (to_run_ ? "" : ": nothing to run") << "); about " << clock_text(cpu_hours * 3600.0 / parallel)
-         << " wall with " << jobs_ << " point(s) at once x " << threads_ << " thread(s)"
-         << (queue_.size() > 1 ? " on each of " + std::to_string(queue_.size()) + " ranks" : "") << "\n"
+         << "cost estimate: CPU " << clock_text(remaining_) << ", about " << clock_text(wall) << " wall with "
+         << jobs_ << " point(s) at once x " << threads_ << " thread(s)"
+         << (queue_.size() > 1 ? " on each of " + std::to_string(queue_.size()) + " ranks" : "") << "; "
+         << (calibration_.measured ? "calibrated on " + calibration_.machine + " (" + calibration_.date + ")"
+                                   : "uncalibrated: the development machine's throughput (granrheo bench --calibrate)")
+         << "\n"
+         << rheometer::estimate_line(particle_steps_, wall, remaining_) << "\n"
          << "output: " << spec_.output << "\n"
          << std::flush;
   }
@@ -346,8 +353,10 @@ class SweepRun {
   WorkQueue& queue_;
   PointFiles files_;
   std::vector<rheometer::Scene> scenes_;
-  std::map<int, double> estimate_;  ///< particle-steps of each point to run here
-  double remaining_ = 0.0, done_estimate_ = 0.0;
+  std::map<int, double> estimate_;  ///< [s] estimated CPU of each point to run here
+  double remaining_ = 0.0, done_estimate_ = 0.0;  ///< [s] estimated CPU
+  double particle_steps_ = 0.0, point_wall_ = 0.0;  ///< to run here; [s] sum of the points' wall
+  rheometer::ThroughputCalibration calibration_ = rheometer::load_calibration(rheometer::calibration_path());
   int to_run_ = 0, shard_points_ = 0, finished_here_ = 0, failed_here_ = 0, jobs_ = 1, threads_ = 1;
   std::string exe_;
   std::chrono::steady_clock::time_point start_;

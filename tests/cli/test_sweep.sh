@@ -32,7 +32,7 @@ all_finite() { python3 -c 'import sys,math; v=[float(x) for x in sys.stdin.read(
 out=$("$bin" sweep grid.toml --jobs 2 2>&1); rc=$?
 check "grid sweep exits 0 (got $rc: $out)" test $rc -eq 0
 check "it prints the number of points and the estimate first" grep -q '^sweep grid.toml: 4 points' <<< "$out"
-check "machine-readable estimate" grep -Eq '^estimate: particle_steps=[0-9.e+]+ cpu_hours=' <<< "$out"
+check "machine-readable estimate" grep -Eq '^estimate: particle_steps=[0-9.e+]+ wall_s=[0-9.e+]+ cpu_s=' <<< "$out"
 check "one progress line per point with ETA" test "$(grep -c ' done in .*ETA' <<< "$out")" -eq 4
 check "index.csv has 4 rows" test "$(rows grid/index.csv)" -eq 4
 check "index.h5 written" test -s grid/index.h5

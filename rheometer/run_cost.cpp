@@ -1,0 +1,245 @@
+#include "rheometer/run_cost.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "core/errors.hpp"
+#include "rheometer/rigid_shear_run.hpp"
+#include "rheometer/shear_run.hpp"
+
+namespace granrheo::rheometer {
+
+RunWork run_work(const Scene& s, bool chained) {
+  RunWork w;
+  w.rigid = choose_engine(s).kind == EngineKind::rigid;
+  const double d = s.grains.diameter;
+  const bool volume = s.drive.mode == DriveMode::volume;
+  const double phi = volume ? s.drive.volume_fraction : s.cell.packing_fraction;
+  const double p = s.grains.polydispersity;
+  const double grain_volume = M_PI / 6.0 * (1.0 + p * p);  // [d^3] <(1 + p u)^3>, u uniform in [-1, 1]
+  const double area = s.cell.lx_d * s.cell.ly_d;            // [d^2]
+  w.free_grains = phi * area * s.cell.height_d / grain_volume;
+  // Plates: a slab of the packing each, and the square lattice closing its outer face.
+  const double plate_grains =
+      s.cell.lees_edwards ? 0.0 : 2.0 * (phi * area * s.cell.plate_thickness_d / grain_volume + area);
+  w.grains = w.rigid ? w.free_grains : w.free_grains + plate_grains;
+  w.time_step = scene_time_step(s);
+  w.shear_rate = imposed_shear_rate(s, s.cell.height_d * d);
+  w.strain = s.run.strain;
+  w.transient_strain = s.run.transient_strain >= 0.0 ? s.run.transient_strain : std::min(1.0, 0.5 * s.run.strain);
+  if (w.rigid) return w;  // the rigid engine's work is counted in collisions (estimate_cost)
+  const double shear_steps = s.run.strain / (w.shear_rate * w.time_step);
+  w.transient_steps = shear_steps * w.transient_strain / s.run.strain;
+  w.averaging_steps = shear_steps - w.transient_steps;
+  if (!volume && !chained && s.run.start_from.empty()) {
+    // The plate settles in (0.45 h/d + 2.5) d sqrt(rho/P) of simulated time (measured 2,500
+    // steps on the quick cell and 3,500 on the paper cell at E = 1e7 Pa), in windows of 500.
+    const double settle = (0.45 * s.cell.height_d + 2.5) * d * std::sqrt(s.grains.density / s.drive.pressure);
+    w.compression_steps = 500.0 * std::ceil(settle / w.time_step / 500.0);
+  }
+  return w;
+}
+
+ThroughputCalibration default_calibration() {
+  ThroughputCalibration c;
+  c.machine = "built-in: the development machine (AMD EPYC VM, 2 cores)";
+  c.date = "2026-12-17";
+  c.code_version = "built-in";
+  c.measured = false;
+  c.soft = {{.threads = 1, .grains_small = 1590, .ns_small = 74.0, .grains_large = 10640, .ns_large = 69.0,
+             .cpu_per_wall = 1.0},
+            {.threads = 2, .grains_small = 1590, .ns_small = 39.4, .grains_large = 10640, .ns_large = 36.5,
+             .cpu_per_wall = 1.99}};
+  c.law_factor = {{"none", 0.85}, {"coulomb", 1.0}, {"tanh", 4.3}, {"step", 1.0}};
+  c.setup_ns_per_grain = 2000.0;
+  c.rigid_factor = 1.0;
+  return c;
+}
+
+std::string calibration_path() {
+  if (const char* f = std::getenv("GRANRHEO_CALIBRATION"); f && *f) return f;
+  if (const char* x = std::getenv("XDG_CONFIG_HOME"); x && *x) return std::string(x) + "/granrheo/calibration.toml";
+  const char* home = std::getenv("HOME");
+  return std::string(home && *home ? home : ".") + "/.config/granrheo/calibration.toml";
+}
+
+namespace {
+
+double positive(const toml::table& t, const std::string& key, const std::string& where) {
+  const auto v = t[key].value<double>();
+  if (!v || !std::isfinite(*v) || *v <= 0.0) {
+    std::ostringstream m;
+    m << where << key << " = ";
+    if (const auto* node = t.get(key)) {
+      if (v) m << *v;
+      else if (const auto str = node->value<std::string>()) m << '"' << *str << '"';
+      else m << "(a " << node->type() << ")";
+    } else {
+      m << "(missing)";
+    }
+    m << " is invalid: allowed a number > 0 (rerun granrheo bench --calibrate)";
+    throw InputError(m.str());
+  }
+  return *v;
+}
+
+}  // namespace
+
+ThroughputCalibration parse_calibration(std::string_view text, std::string_view source) {
+  const std::string src(source);
+  toml::table t;
+  try {
+    t = toml::parse(text, src);
+  } catch (const toml::parse_error& e) {
+    throw InputError(src + ": not a calibration file (" + std::string(e.description()) +
+                     "); rerun granrheo bench --calibrate");
+  }
+  ThroughputCalibration c;
+  c.measured = true;
+  c.machine = t["machine"].value_or(std::string{});
+  c.date = t["date"].value_or(std::string{});
+  c.code_version = t["code_version"].value_or(std::string{});
+  const auto* soft = t["soft"].as_array();
+  if (!soft || soft->empty())
+    throw InputError(src + ": soft is missing: allowed an array of tables, one per thread count "
+                           "(rerun granrheo bench --calibrate)");
+  for (std::size_t k = 0; k < soft->size(); ++k) {
+    const auto* row = (*soft)[k].as_table();
+    const std::string where = src + ": soft[" + std::to_string(k) + "].";
+    if (!row) throw InputError(where + " is not a table (rerun granrheo bench --calibrate)");
+    ThroughputPoint p;
+    p.threads = static_cast<int>(positive(*row, "threads", where));
+    p.grains_small = positive(*row, "grains_small", where);
+    p.ns_small = positive(*row, "ns_small", where);
+    p.grains_large = positive(*row, "grains_large", where);
+    p.ns_large = positive(*row, "ns_large", where);
+    p.cpu_per_wall = positive(*row, "cpu_per_wall", where);
+    if (p.grains_large <= p.grains_small)
+      throw InputError(where + "grains_large must exceed grains_small (rerun granrheo bench --calibrate)");
+    c.soft.push_back(p);
+  }
+  std::sort(c.soft.begin(), c.soft.end(), [](const auto& a, const auto& b) { return a.threads < b.threads; });
+  if (const auto* laws = t["law_factor"].as_table())
+    for (const auto& [name, node] : *laws) {
+      (void)node;
+      c.law_factor[std::string(name.str())] = positive(*laws, std::string(name.str()), src + ": law_factor.");
+    }
+  c.law_factor["coulomb"] = 1.0;
+  c.setup_ns_per_grain = positive(t, "setup_ns_per_grain", src + ": ");
+  c.rigid_factor = positive(t, "rigid_factor", src + ": ");
+  return c;
+}
+
+ThroughputCalibration load_calibration(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return default_calibration();
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": the calibration file cannot be read");
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse_calibration(text.str(), path);
+}
+
+std::string calibration_to_toml(const ThroughputCalibration& c) {
+  std::ostringstream o;
+  o << std::setprecision(6);
+  o << "# Throughput of granrheo on this machine, written by `granrheo bench --calibrate`;\n"
+       "# `granrheo run SCENE --estimate` and every run and sweep read it (docs/accuracy.md).\n"
+       "# Rerun the calibration after an upgrade of the machine or of granrheo.\n";
+  o << "machine = " << toml::value<std::string>(c.machine) << "\n";
+  o << "date = " << toml::value<std::string>(c.date) << "\n";
+  o << "code_version = " << toml::value<std::string>(c.code_version) << "\n";
+  o << "setup_ns_per_grain = " << c.setup_ns_per_grain << "  # [ns] packing, plates, lists\n";
+  o << "rigid_factor = " << c.rigid_factor << "  # [-] rigid CPU / the development machine's model\n\n";
+  o << "# [ns] wall time per particle-step of the shear stage (Coulomb grains, I = 0.1)\n";
+  for (const auto& p : c.soft)
+    o << "[[soft]]\nthreads = " << p.threads << "\ngrains_small = " << p.grains_small
+      << "\nns_small = " << p.ns_small << "\ngrains_large = " << p.grains_large << "\nns_large = " << p.ns_large
+      << "\ncpu_per_wall = " << p.cpu_per_wall << "\n\n";
+  o << "[law_factor]  # [-] cost of each friction law / cost of coulomb\n";
+  for (const auto& [name, f] : c.law_factor) o << name << " = " << f << "\n";
+  return o.str();
+}
+
+double soft_ns_per_particle_step(const ThroughputCalibration& c, double grains, int threads) {
+  if (c.soft.empty()) throw InputError("calibration: no soft-engine throughput (rerun granrheo bench --calibrate)");
+  // The calibrated thread count closest from below (else the smallest); more threads than
+  // calibrated scale with that count's parallel efficiency.
+  const ThroughputPoint* p = &c.soft.front();
+  for (const auto& q : c.soft)
+    if (q.threads <= threads) p = &q;
+  // Linear in 1/N between the two cells (per-step costs of the servo, plates and sampling are
+  // spread over N grains, caches fill as N grows); beyond the large cell the cost per
+  // particle-step stays flat (measured 50 ns from 1e4 to 1e5 grains, docs/numerics.md); below
+  // the small one it grows as 1/N where it grew between the cells.
+  const double b = (p->ns_small - p->ns_large) / (1.0 / p->grains_small - 1.0 / p->grains_large);
+  const double a = p->ns_large - b / p->grains_large;
+  double ns = grains >= p->grains_large ? p->ns_large
+              : grains >= p->grains_small || b <= 0.0 ? (grains >= p->grains_small ? a + b / grains : p->ns_small)
+                                                        : a + b / grains;
+  if (threads > p->threads) ns *= static_cast<double>(p->threads) / threads;
+  return std::max(ns, 1e-3);
+}
+
+int scene_threads(const Scene& s) { return s.threads > 0 ? s.threads : omp_get_num_procs(); }
+
+CostEstimate estimate_cost(const Scene& s, const ThroughputCalibration& c, bool chained) {
+  CostEstimate e;
+  e.work = run_work(s, chained);
+  e.threads = e.work.rigid ? 1 : scene_threads(s);
+  e.basis = c.measured ? "calibrated on " + c.machine + " (" + c.date + ")"
+                       : "uncalibrated (" + c.machine + "; run granrheo bench --calibrate for this machine)";
+  if (e.work.rigid) {
+    // The event-driven engine runs on one thread; its CPU per free grain and unit strain is
+    // the measured model auto uses, scaled by this machine's factor.
+    e.cpu_seconds = rigid_cost_model(s).rigid_per_grain_strain * c.rigid_factor * e.work.free_grains * s.run.strain +
+                    1e-9 * c.setup_ns_per_grain * e.work.free_grains;
+    e.wall_seconds = e.cpu_seconds;
+    return e;
+  }
+  const auto law = c.law_factor.find(s.friction.law);
+  const double law_factor = law != c.law_factor.end() ? law->second : 1.0;
+  e.ns_per_particle_step = soft_ns_per_particle_step(c, e.work.grains, e.threads) * law_factor;
+  e.wall_seconds = 1e-9 * (e.ns_per_particle_step * e.work.particle_steps() + c.setup_ns_per_grain * e.work.grains);
+  const ThroughputPoint* p = &c.soft.front();
+  for (const auto& q : c.soft)
+    if (q.threads <= e.threads) p = &q;
+  const double cpu_per_wall = p->cpu_per_wall * (e.threads > p->threads ? double(e.threads) / p->threads : 1.0);
+  e.cpu_seconds = e.wall_seconds * cpu_per_wall;
+  return e;
+}
+
+std::string estimate_line(double particle_steps, double wall_seconds, double cpu_seconds) {
+  std::ostringstream o;
+  o << std::setprecision(4) << "estimate: particle_steps=" << particle_steps << " wall_s=" << wall_seconds
+    << " cpu_s=" << cpu_seconds;
+  return o.str();
+}
+
+std::string describe_estimate(const CostEstimate& e) {
+  std::ostringstream o;
+  o << std::setprecision(3);
+  const RunWork& w = e.work;
+  if (w.rigid) {
+    o << "cost estimate (rigid engine, one thread): " << w.free_grains << " grains over strain " << w.strain
+      << ": CPU " << e.cpu_seconds << " s; " << e.basis << "\n";
+    return o.str();
+  }
+  o << "cost estimate: " << w.grains << " grains x " << w.steps() << " steps = " << w.particle_steps()
+    << " particle-steps (compression " << w.grains * w.compression_steps << ", transient "
+    << w.grains * w.transient_steps << " to strain " << w.transient_strain << ", averaging "
+    << w.grains * w.averaging_steps << "), dt = " << w.time_step << " s, " << e.threads << " thread(s) at "
+    << e.ns_per_particle_step << " ns per particle-step: wall " << e.wall_seconds << " s, CPU " << e.cpu_seconds
+    << " s; " << e.basis << "\n";
+  return o.str();
+}
+
+}  // namespace granrheo::rheometer
