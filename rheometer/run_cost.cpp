@@ -49,18 +49,21 @@ RunWork run_work(const Scene& s, bool chained) {
 }
 
 ThroughputCalibration default_calibration() {
+  // `granrheo bench --calibrate` on the development machine (2026-12-17, 15:50 UTC).
   ThroughputCalibration c;
-  c.machine = "built-in: the development machine (AMD EPYC VM, 2 cores)";
+  c.machine = "built-in: the development machine (Intel Xeon VM, 2 cores)";
   c.date = "2026-12-17";
   c.code_version = "built-in";
   c.measured = false;
-  c.soft = {{.threads = 1, .grains_small = 1590, .ns_small = 74.0, .grains_large = 10640, .ns_large = 69.0,
+  c.soft = {{.threads = 1, .grains_small = 1590, .ns_small = 47.2, .grains_large = 10640, .ns_large = 57.9,
              .cpu_per_wall = 1.0},
-            {.threads = 2, .grains_small = 1590, .ns_small = 39.4, .grains_large = 10640, .ns_large = 36.5,
+            {.threads = 2, .grains_small = 1590, .ns_small = 37.7, .grains_large = 10640, .ns_large = 32.8,
              .cpu_per_wall = 1.99}};
-  c.law_factor = {{"none", 0.85}, {"coulomb", 1.0}, {"tanh", 4.3}, {"step", 1.0}};
-  c.setup_ns_per_grain = 2000.0;
-  c.rigid_factor = 1.0;
+  c.law_factor = {{"none", 0.88}, {"coulomb", 1.0}, {"tanh", 4.3}, {"step", 0.99}};
+  c.setup_ns_per_grain = 1.0;
+  c.rigid_factor = 0.97;
+  c.volume_factor = 0.99;
+  c.rebuild_sensitivity = 6.0;
   return c;
 }
 
@@ -135,6 +138,11 @@ ThroughputCalibration parse_calibration(std::string_view text, std::string_view 
   c.law_factor["coulomb"] = 1.0;
   c.setup_ns_per_grain = positive(t, "setup_ns_per_grain", src + ": ");
   c.rigid_factor = positive(t, "rigid_factor", src + ": ");
+  c.volume_factor = positive(t, "volume_factor", src + ": ");
+  const auto sensitivity = t["rebuild_sensitivity"].value<double>();
+  if (!sensitivity || !std::isfinite(*sensitivity))
+    throw InputError(src + ": rebuild_sensitivity is missing or not a number: allowed a number (rerun granrheo bench --calibrate)");
+  c.rebuild_sensitivity = *sensitivity;
   return c;
 }
 
@@ -158,7 +166,10 @@ std::string calibration_to_toml(const ThroughputCalibration& c) {
   o << "date = " << toml::value<std::string>(c.date) << "\n";
   o << "code_version = " << toml::value<std::string>(c.code_version) << "\n";
   o << "setup_ns_per_grain = " << c.setup_ns_per_grain << "  # [ns] packing, plates, lists\n";
-  o << "rigid_factor = " << c.rigid_factor << "  # [-] rigid CPU / the development machine's model\n\n";
+  o << "rigid_factor = " << c.rigid_factor << "  # [-] rigid CPU / the development machine's model\n";
+  o << "volume_factor = " << c.volume_factor << "  # [-] imposed volume / imposed pressure, same rate\n";
+  o << "rebuild_sensitivity = " << c.rebuild_sensitivity
+    << "  # [-] relative cost per unit of gamma_dot h dt / skin (list rebuilds)\n\n";
   o << "# [ns] wall time per particle-step of the shear stage (Coulomb grains, I = 0.1)\n";
   for (const auto& p : c.soft)
     o << "[[soft]]\nthreads = " << p.threads << "\ngrains_small = " << p.grains_small
@@ -189,6 +200,18 @@ double soft_ns_per_particle_step(const ThroughputCalibration& c, double grains, 
   return std::max(ns, 1e-3);
 }
 
+double affine_displacement_number(const RunWork& w, const Scene& s) {
+  return w.shear_rate * s.cell.height_d * s.grains.diameter * w.time_step / (s.time.skin_d * s.grains.diameter);
+}
+
+double calibration_displacement_number(const Scene& scene) {
+  static const double per_height = [] {  // [1/m] gamma_dot dt / skin of the calibration's drive
+    const Scene s = parse_scene("preset = \"quick\"\n", "calibration");
+    return affine_displacement_number(run_work(s), s) / (s.cell.height_d * s.grains.diameter);
+  }();
+  return per_height * scene.cell.height_d * scene.grains.diameter;
+}
+
 int scene_threads(const Scene& s) { return s.threads > 0 ? s.threads : omp_get_num_procs(); }
 
 CostEstimate estimate_cost(const Scene& s, const ThroughputCalibration& c, bool chained) {
@@ -207,7 +230,12 @@ CostEstimate estimate_cost(const Scene& s, const ThroughputCalibration& c, bool 
   }
   const auto law = c.law_factor.find(s.friction.law);
   const double law_factor = law != c.law_factor.end() ? law->second : 1.0;
-  e.ns_per_particle_step = soft_ns_per_particle_step(c, e.work.grains, e.threads) * law_factor;
+  // From the calibration's state (imposed P, I = 0.1) to the scene's: the drive, and the
+  // list rebuilds as the top grains move faster or slower per step relative to the skin.
+  const double drive = s.drive.mode == DriveMode::volume ? c.volume_factor : 1.0;
+  const double rebuilds = std::max(
+      0.3, 1.0 + c.rebuild_sensitivity * (affine_displacement_number(e.work, s) - calibration_displacement_number(s)));
+  e.ns_per_particle_step = soft_ns_per_particle_step(c, e.work.grains, e.threads) * law_factor * drive * rebuilds;
   e.wall_seconds = 1e-9 * (e.ns_per_particle_step * e.work.particle_steps() + c.setup_ns_per_grain * e.work.grains);
   const ThroughputPoint* p = &c.soft.front();
   for (const auto& q : c.soft)

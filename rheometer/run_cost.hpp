@@ -53,7 +53,21 @@ struct ThroughputCalibration {
   std::map<std::string, double> law_factor;  ///< cost of a friction law / cost of "coulomb"
   double setup_ns_per_grain = 0.0;  ///< [ns] packing, plates and lists before the first step
   double rigid_factor = 1.0;  ///< measured rigid CPU / rigid_cost_model() of the development machine
+  /// Imposed volume: cost per particle-step / that of the calibration's imposed pressure at the
+  /// same rate (no servo ODE each step, a slightly looser layer).
+  double volume_factor = 1.0;
+  /// Relative change of the cost per particle-step per unit of the affine displacement number
+  /// gamma_dot h dt / skin (list rebuilds: the top grains cross the skin in skin / (gamma_dot h dt)
+  /// steps), measured between two rates at imposed volume.
+  double rebuild_sensitivity = 0.0;
 };
+
+/// [-] gamma_dot h dt / skin: how far the top grains move per step, in skins; the list
+/// rebuild rate grows with it.
+double affine_displacement_number(const RunWork& w, const Scene& scene);
+/// The same for the calibration's drive (P = 1000 Pa, I = 0.1, E = 1e7 Pa, skin 0.1 d) in a
+/// cell of the scene's height (the calibration's two cells measured their own heights).
+double calibration_displacement_number(const Scene& scene);
 
 /// What the development machine measured (AMD EPYC VM, 2 cores, 2026-12-17), used when this
 /// machine has no calibration file.

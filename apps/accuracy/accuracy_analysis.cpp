@@ -137,7 +137,10 @@ std::vector<ObservableFront> knob_fronts(const KnobPlan& plan, const std::vector
       if (!a.empty()) f.law = rheometer::PowerLaw{a[a.size() / 2], -0.5, 0.0, a.size()};
     } else if (x.size() >= 2 && plan.knob != Knob::skin) {
       try {
-        f.law = rheometer::fit_power_law(x, y, s);
+        // A law only where one describes the points: with three or more, an exponent known
+        // to a quarter of its value (a breakdown at one end, e.g. dt = 0.3 t_R, is no law).
+        const rheometer::PowerLaw law = rheometer::fit_power_law(x, y, s);
+        if (law.points == 2 || law.exponent_error < 0.25 * std::abs(law.exponent)) f.law = law;
       } catch (const InputError&) {
       }
     }

@@ -132,14 +132,13 @@ std::vector<std::string> findings(const KnobPlan& plan, const std::vector<KnobRo
       if (plan.knob == Knob::dt) s << "; exceeds 0.5% at dt/t_R = " << at;
       if (plan.knob == Knob::stiffness) s << "; exceeds 0.5% below E/P = " << 1.0 / at;
       if (plan.knob == Knob::cell) s << "; exceeds 0.5% below L = " << 1.0 / at << " d";
-    } else if (fr.resolved > 0) {
-      for (const auto& r : rows)
-        if (!r.reference && !r.rigid && r.errors[o].resolved())
-          s << "; " << percent(r.errors[o].systematic) << " +- " << percent(r.errors[o].systematic_error) << " at "
-            << r.value;
-    } else {
+    } else if (fr.resolved == 0) {
       s << "; none resolved: |systematic| below " << percent(fr.largest_upper_bound) << " (95% bound) at every value";
     }
+    for (const auto& r : rows)
+      if (!r.reference && !r.rigid && r.errors[o].resolved())
+        s << "; " << percent(r.errors[o].systematic) << " +- " << percent(r.errors[o].systematic_error) << " at "
+          << r.value;
     line(s);
   }
   // Cost, and the estimate made before each run.
@@ -235,7 +234,9 @@ int accuracy(const AccuracyOptions& o) {
     if (!p.name.empty() && files.status(p.name) == PointStatus::failed) {
       std::string why = files.failure_message(p.name);
       if (why.size() > 160) why = why.substr(0, 157) + "...";
-      found.push_back("value " + (p.rigid ? std::string("rigid") : std::to_string(p.value)) + " did not finish: " + why);
+      std::ostringstream v;
+      v << std::setprecision(4) << p.value;
+      found.push_back("value " + (p.rigid ? std::string("rigid") : v.str()) + " did not finish: " + why);
     }
   write_atomically(stem + ".txt", [&](std::ostream& s) {
     s << plan.question << "\n";

@@ -116,6 +116,21 @@ int calibrate(const std::vector<int>& thread_counts, const std::string& path) {
     c.law_factor[name] = time_soft(calibration_scene("quick", 2.0, most, {law})).ns_per_particle_step / coulomb;
     std::cout << "friction law " << name << ": " << c.law_factor[name] << " x the cost of coulomb\n";
   }
+  // Imposed volume at the calibration's rate, then at a sixth of it: the servo's share and
+  // the list rebuilds' sensitivity to gamma_dot h dt / skin.
+  {
+    const std::string fast = "drive={mode=\"volume\", volume_fraction=0.57, shear_rate=63.2}";
+    const std::string slow = "drive={mode=\"volume\", volume_fraction=0.57, shear_rate=10.5}";
+    const rheometer::Scene sf = calibration_scene("quick", 2.0, most, {fast});
+    const rheometer::Scene ss = calibration_scene("quick", 0.4, most, {slow});
+    const double ns_fast = time_soft(sf).ns_per_particle_step, ns_slow = time_soft(ss).ns_per_particle_step;
+    c.volume_factor = ns_fast / coulomb;
+    const double xf = rheometer::affine_displacement_number(rheometer::run_work(sf), sf);
+    const double xs = rheometer::affine_displacement_number(rheometer::run_work(ss), ss);
+    c.rebuild_sensitivity = (ns_fast - ns_slow) / ns_fast / (xf - xs);
+    std::cout << "imposed volume: " << c.volume_factor << " x the cost of imposed pressure; "
+              << c.rebuild_sensitivity << " relative change per unit of gamma_dot h dt / skin\n";
+  }
   // The rigid engine against the development machine's model, on the volume-imposed quick cell.
   {
     rheometer::Scene s = calibration_scene("quick", 3.0, 1, {"engine.kind=\"rigid\"",

@@ -47,7 +47,7 @@ TEST_CASE("A calibration file round-trips, and a damaged one is refused naming t
   CHECK(back.soft[1].ns_large == Approx(c.soft[1].ns_large));
   CHECK(back.law_factor.at("tanh") == Approx(c.law_factor.at("tanh")));
   std::string text = calibration_to_toml(c);
-  const auto at = text.find("ns_small = ");
+  const auto at = text.find("\nns_small = ") + 1;
   text.replace(at, text.find('\n', at) - at, "ns_small = -3");
   const std::string m = testing::message_of<InputError>([&] { parse_calibration(text, "cal.toml"); });
   CHECK_THAT(m, Catch::Contains("cal.toml: soft[0].ns_small = -3 is invalid"));

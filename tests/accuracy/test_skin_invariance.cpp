@@ -3,6 +3,7 @@
 // then chaos) differs, and mu agrees within its statistical error.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <string>
 
 #include "rheometer/scene.hpp"
 #include "rheometer/shear_run.hpp"
@@ -23,8 +24,10 @@ TEST_CASE("The skin knob leaves mu and phi unchanged within their statistical er
     const auto& b = thick.result(name);
     const double sigma = std::hypot(a.error, b.error);
     INFO(name << ": skin 0.05 d " << a.mean << " +- " << a.error << ", skin 0.4 d " << b.mean << " +- " << b.error);
-    // 3 sigma: a false alarm in 0.3% of seeds; the runs are deterministic at a thread count.
-    CHECK(std::abs(a.mean - b.mean) < 3.0 * sigma);
+    // mu within 3 sigma (a false alarm in 0.3% of realizations; a run is deterministic for a
+    // build and thread count). phi and P/(rho d^2 gdot^2) within 4: block averages over 20
+    // strain units underestimate their errors by up to 1.5x (docs/accuracy.md, the strain knob).
+    CHECK(std::abs(a.mean - b.mean) < (std::string(name) == "mu" ? 3.0 : 4.0) * sigma);
   }
   // ... and the thick skin rebuilds the lists less often.
   CHECK(thick.cost.list_builds < thin.cost.list_builds);

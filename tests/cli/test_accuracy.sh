@@ -40,7 +40,7 @@ out=$("$bin" run tiny.toml --quiet 2>&1); rc=$?
 check "a run prints the estimate before it starts" grep -q '^estimate: particle_steps=' <<< "$out"
 check "... and runs (rc $rc)" test $rc -eq 0 -a -s tiny.h5
 
-echo 'soft = [ {threads = 1} ]' > "$GRANRHEO_CALIBRATION"
+echo 'soft = [ {threads = 0} ]' > "$GRANRHEO_CALIBRATION"
 out=$("$bin" run tiny.toml --estimate 2>&1); rc=$?
 check "a damaged calibration file: exit 2 (got $rc)" test $rc -eq 2
 check "... naming the file and the key" grep -q "calibration.toml: soft\[0\].threads" <<< "$out"
