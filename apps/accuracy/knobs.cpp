@@ -90,13 +90,19 @@ KnobPlan plan_knob(Knob k, const rheometer::Scene& scene, std::vector<double> va
       const double unit = volume ? rho * d * d * rate * rate : scene.drive.pressure;  // [Pa]
       plan.axis = volume ? "E / (rho d^2 gamma_dot^2)" : "E / P";
       plan.question = "how far from the rigid limit: the error of each observable against the stiffest grains";
+      // With the rigid point every run starts from the same hard-sphere packing (1e-8 d
+      // overlaps, what the rigid engine needs), so that all share plates and bulk phi.
+      const bool with_rigid = volume && !scene.cell.lees_edwards;
+      const std::string packing = "cell.packing_overlap_d=" + number(with_rigid ? 1e-8 : scene.cell.packing_overlap_d);
       for (double v : values) {
         require_in("stiffness", v, 0.0, 1e300, "E/P > 0");
-        add(v, "stiffness-" + number(v), {"material.youngs_modulus=" + number(v * unit)});
+        std::vector<std::string> set = {"material.youngs_modulus=" + number(v * unit)};
+        if (with_rigid) set.push_back(packing);
+        add(v, "stiffness-" + number(v), set);
       }
       plan.reference = plan.points.size() - 1;
-      if (volume && !scene.cell.lees_edwards) {
-        add(INFINITY, "stiffness-rigid", {"engine.kind=\"rigid\""});
+      if (with_rigid) {
+        add(INFINITY, "stiffness-rigid", {"engine.kind=\"rigid\"", packing});
         plan.points.back().rigid = true;
       }
       break;
