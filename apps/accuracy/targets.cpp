@@ -65,7 +65,9 @@ std::optional<KnobTable> read_table(const std::string& path) {
     t.cpu.push_back(need("cpu_seconds"));
     std::vector<double> up, st;
     for (const auto& o : target_observables()) {
-      up.push_back(need("reference") != 0.0 ? 0.0 : need(o + "_upper"));
+      // The reference's own error is not measured: it is bounded by what its noise hides,
+      // twice its statistical error (not zero, which would make it free of bias).
+      up.push_back(need("reference") != 0.0 ? 2.0 * need(o + "_statistical") : need(o + "_upper"));
       st.push_back(need(o + "_statistical"));
     }
     t.upper.push_back(up);

@@ -83,8 +83,9 @@ TEST_CASE("The cheapest setting for a target inverts the measured laws", "[accur
   REQUIRE(a.cheapest);
   const Setting& s = *a.cheapest;
   // At the chosen dt the bias b = 0.1 dt uses part of the 1% and the averaging strain pays the
-  // rest: 0.03 / sqrt(s) = sqrt(0.01^2 - b^2) on mu (the limiting observable).
-  const double b = s.dt_fraction == 0.02 ? 0.0 : 0.1 * s.dt_fraction;
+  // rest: 0.03 / sqrt(s) = sqrt(0.01^2 - b^2) on mu (the limiting observable); the reference
+  // dt = 0.02 is bounded by twice its statistical error, 2 x 0.5%.
+  const double b = s.dt_fraction == 0.02 ? 0.01 : 0.1 * s.dt_fraction;
   CHECK(s.averaging_strain == Approx(std::pow(0.03 / std::sqrt(1e-4 - b * b), 2.0)).epsilon(1e-6));
   CHECK(s.error[0] == Approx(0.01).epsilon(1e-6));
   CHECK(s.error[1] < 0.01);
