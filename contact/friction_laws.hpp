@@ -49,9 +49,8 @@ struct TanhFriction {
   }
   template <class T>
   GRANRHEO_INLINE T mu(const T& fn) const {
-    using std::tanh;  // the SIMD overload is found by argument-dependent lookup
     return 0.5 * (mu_high + mu_low) +
-           0.5 * (mu_high - mu_low) * tanh((fn - critical_force) * (1.0 / transition_width));
+           0.5 * (mu_high - mu_low) * simd::tanh((fn - critical_force) * (1.0 / transition_width));
   }
 };
 

@@ -24,6 +24,39 @@ GRANRHEO_INLINE Pack select(const Pack::mask_type& m, const Pack& a, Pack b) {
 /// 1/sqrt(x) for x > 0.
 GRANRHEO_INLINE double rsqrt(double x) { return 1.0 / std::sqrt(x); }
 
+/// tanh(x). The pack version runs in every lane at once, to within 3e-16 absolute of std::tanh
+/// (tests/contact/test_laws.cpp): libstdc++ 12 evaluates stdx::tanh lane by lane through the
+/// scalar function, which made the tanh law of Eq. (1) cost four times the Coulomb law.
+GRANRHEO_INLINE double tanh(double x) { return std::tanh(x); }
+GRANRHEO_INLINE Pack tanh(const Pack& x) {
+  // tanh|x| = (1 - e) / (1 + e) with e = exp(-2|x|); beyond |x| = 20, tanh rounds to 1.
+  const Pack y = -2.0 * stdx::min(stdx::abs(x), Pack(20.0));  // [-40, 0]
+  // exp(y) = 2^n exp(r): n = round(y / ln 2) (adding 1.5 * 2^52 rounds to an integer), r by
+  // Cody and Waite's two-part ln 2, |r| <= ln(2) / 2.
+  constexpr double shifter = 6755399441055744.0, inv_ln2 = 1.4426950408889634;
+  constexpr double ln2_hi = 6.93147180369123816490e-01, ln2_lo = 1.90821492927058770002e-10;
+  const Pack n = (y * inv_ln2 + shifter) - shifter;  // in [-58, 0]
+  const Pack r = (y - n * ln2_hi) - n * ln2_lo;
+  // exp(r): Taylor series to r^12 (remainder below 2e-16 for |r| <= 0.347), Horner.
+  constexpr double c[13] = {1.0, 1.0, 1.0 / 2, 1.0 / 6, 1.0 / 24, 1.0 / 120, 1.0 / 720, 1.0 / 5040, 1.0 / 40320,
+                            1.0 / 362880, 1.0 / 3628800, 1.0 / 39916800, 1.0 / 479001600};
+  Pack p(c[12]);
+  for (int k = 11; k >= 0; --k) p = p * r + c[k];
+  // 2^n for n = -m, m in [0, 58]: the product of 2^(-2^i) over the bits of m.
+  constexpr double half_powers[6] = {0.5, 0.25, 0.0625, 0.00390625, 1.52587890625e-05, 2.3283064365386963e-10};
+  Pack m = -n, scale(1.0);
+  for (int i = 5; i >= 0; --i) {
+    const double bit = static_cast<double>(1 << i);
+    const auto on = m >= bit;
+    stdx::where(on, m) -= bit;
+    stdx::where(on, scale) *= half_powers[i];
+  }
+  const Pack e = p * scale;
+  Pack t = (1.0 - e) / (1.0 + e);
+  stdx::where(x < 0.0, t) = -t;
+  return t;
+}
+
 }  // namespace granrheo::simd
 
 #if defined(__AVX512F__) && defined(__AVX512VL__)

@@ -59,7 +59,7 @@ ThroughputCalibration default_calibration() {
              .cpu_per_wall = 1.0},
             {.threads = 2, .grains_small = 1590, .ns_small = 37.7, .grains_large = 10640, .ns_large = 32.8,
              .cpu_per_wall = 1.99}};
-  c.law_factor = {{"none", 0.88}, {"coulomb", 1.0}, {"tanh", 4.3}, {"step", 0.99}};
+  c.law_factor = {{"none", 0.88}, {"coulomb", 1.0}, {"tanh", 1.08}, {"step", 0.99}};
   c.setup_ns_per_grain = 1.0;
   c.rigid_factor = 0.97;
   c.volume_factor = 0.99;

@@ -147,3 +147,24 @@ TEST_CASE("Model choice builds every law by name", "[contact][variant]") {
   STATIC_REQUIRE(std::is_empty_v<FrictionlessModel::History>);
   STATIC_REQUIRE(FrictionalModel<TanhFriction>::needs_rotation);
 }
+
+TEST_CASE("The lane-parallel tanh of the tanh law equals std::tanh to round-off", "[contact][friction]") {
+  // Every argument from -30 to 30 in steps of 1e-3, plus tiny, huge and signed zeros: within
+  // 3e-16 absolute (about one ulp of 1), the same sign, and +-1 exactly beyond |x| = 20.
+  using granrheo::simd::Pack;
+  std::vector<double> xs = {0.0, -0.0, 1e-300, -1e-300, 1e-17, -1e-12, 1e-8, 19.999, 20.0, 25.0, -1e3, 1e300};
+  for (int k = -30000; k <= 30000; ++k) xs.push_back(1e-3 * k + 1e-7);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < xs.size(); i += Pack::size()) {
+    Pack x([&](auto l) { return xs[std::min(i + l, xs.size() - 1)]; });
+    const Pack t = granrheo::simd::tanh(x);
+    for (std::size_t l = 0; l < Pack::size(); ++l) {
+      const double exact = std::tanh(x[l]);
+      worst = std::max(worst, std::abs(t[l] - exact));
+      if (exact != 0.0) CHECK(std::signbit(t[l]) == std::signbit(exact));
+      if (std::abs(x[l]) >= 20.0) CHECK(std::abs(t[l]) == 1.0);
+    }
+  }
+  INFO("largest |error| " << worst);
+  CHECK(worst <= 3e-16);
+}
