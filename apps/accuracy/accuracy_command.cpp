@@ -1,6 +1,7 @@
 #include "apps/accuracy/accuracy_command.hpp"
 
 #include <omp.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -171,18 +172,30 @@ int accuracy(const AccuracyOptions& o) {
   const KnobPlan plan = plan_knob(knob, scene, o.values);
   const std::string dir = o.out.empty() ? "accuracy_" + knob_name(knob) : o.out;
   std::cout << "granrheo accuracy --knob " << knob_name(knob) << " (" << scene.source << "): " << plan.question << "\n";
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir))
-    throw InputError("--out " + dir + " cannot be created: allowed a folder this user can create and write");
-  const std::string base = rheometer::scene_to_toml(scene);
   // One folder may hold every knob: each writes its own base scene and sweep file, and its
-  // points' names start with the knob.
-  write_atomically((fs::path(dir) / (knob_name(knob) + "_base.toml")).string(), [&](std::ostream& s) { s << base; });
+  // points' names start with the knob. --estimate writes nothing there: its files go to a
+  // temporary folder, removed at the end.
+  const std::string files_dir =
+      o.sweep.estimate_only
+          ? (fs::temp_directory_path() / ("granrheo-accuracy-" + std::to_string(::getpid()))).string()
+          : dir;
+  std::error_code ec;
+  fs::create_directories(files_dir, ec);
+  if (ec || !fs::is_directory(files_dir))
+    throw InputError("--out " + files_dir + " cannot be created: allowed a folder this user can create and write");
+  struct Cleanup {
+    std::string path;
+    ~Cleanup() {
+      std::error_code ignored;
+      if (!path.empty()) fs::remove_all(path, ignored);
+    }
+  } cleanup{o.sweep.estimate_only ? files_dir : ""};
+  const std::string base = rheometer::scene_to_toml(scene);
+  write_atomically((fs::path(files_dir) / (knob_name(knob) + "_base.toml")).string(), [&](std::ostream& s) { s << base; });
   const std::string text = sweep_text(plan);
-  const std::string sweep_file = (fs::path(dir) / (knob_name(knob) + "_sweep.toml")).string();
+  const std::string sweep_file = (fs::path(files_dir) / (knob_name(knob) + "_sweep.toml")).string();
   write_atomically(sweep_file, [&](std::ostream& s) { s << text; });
-  const SweepSpec spec = parse_sweep(text, sweep_file, dir, dir);
+  const SweepSpec spec = parse_sweep(text, sweep_file, files_dir, dir);
 
   // What each run is expected to cost, with the threads the sweep will give it.
   const int cores = omp_get_num_procs();

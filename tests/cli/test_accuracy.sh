@@ -46,6 +46,10 @@ check "a damaged calibration file: exit 2 (got $rc)" test $rc -eq 2
 check "... naming the file and the key" grep -q "calibration.toml: soft\[0\].threads" <<< "$out"
 rm -f "$GRANRHEO_CALIBRATION"
 
+out=$("$bin" accuracy tiny.toml --knob skin --values 0.1,0.3 --out acc --estimate 2>&1); rc=$?
+check "accuracy --estimate exits 0 (got $rc)" test $rc -eq 0
+check "... prints the estimate" grep -q '^estimate: particle_steps=' <<< "$out"
+check "... and writes nothing" test ! -e acc
 out=$("$bin" accuracy tiny.toml --knob skin --values 0.1,0.3 --out acc --jobs 2 --threads 1 2>&1); rc=$?
 check "accuracy --knob skin exits 0 (got $rc)" test $rc -eq 0
 check "... writes the CSV with a row per value" test "$(grep -vc '^#' acc/accuracy_skin.csv 2>/dev/null)" -eq 3
