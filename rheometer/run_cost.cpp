@@ -180,23 +180,32 @@ std::string calibration_to_toml(const ThroughputCalibration& c) {
   return o.str();
 }
 
-double soft_ns_per_particle_step(const ThroughputCalibration& c, double grains, int threads) {
+namespace {
+
+/// The calibrated thread count closest from below (else the smallest).
+const ThroughputPoint& calibrated_point(const ThroughputCalibration& c, int threads) {
   if (c.soft.empty()) throw InputError("calibration: no soft-engine throughput (rerun granrheo bench --calibrate)");
-  // The calibrated thread count closest from below (else the smallest); more threads than
-  // calibrated scale with that count's parallel efficiency.
   const ThroughputPoint* p = &c.soft.front();
   for (const auto& q : c.soft)
     if (q.threads <= threads) p = &q;
+  return *p;
+}
+
+}  // namespace
+
+double soft_ns_per_particle_step(const ThroughputCalibration& c, double grains, int threads) {
+  const ThroughputPoint& p = calibrated_point(c, threads);
   // Linear in 1/N between the two cells (per-step costs of the servo, plates and sampling are
   // spread over N grains, caches fill as N grows); beyond the large cell the cost per
   // particle-step stays flat (measured 50 ns from 1e4 to 1e5 grains, docs/numerics.md); below
-  // the small one it grows as 1/N where it grew between the cells.
-  const double b = (p->ns_small - p->ns_large) / (1.0 / p->grains_small - 1.0 / p->grains_large);
-  const double a = p->ns_large - b / p->grains_large;
-  double ns = grains >= p->grains_large ? p->ns_large
-              : grains >= p->grains_small || b <= 0.0 ? (grains >= p->grains_small ? a + b / grains : p->ns_small)
-                                                        : a + b / grains;
-  if (threads > p->threads) ns *= static_cast<double>(p->threads) / threads;
+  // the small one it grows as 1/N where it grew between the cells, else it stays flat.
+  const double b = (p.ns_small - p.ns_large) / (1.0 / p.grains_small - 1.0 / p.grains_large);
+  const double a = p.ns_large - b / p.grains_large;
+  double ns = a + b / grains;
+  if (grains >= p.grains_large) ns = p.ns_large;
+  else if (grains < p.grains_small && b <= 0.0) ns = p.ns_small;
+  // More threads than calibrated scale with that count's parallel efficiency.
+  if (threads > p.threads) ns *= static_cast<double>(p.threads) / threads;
   return std::max(ns, 1e-3);
 }
 
@@ -237,10 +246,8 @@ CostEstimate estimate_cost(const Scene& s, const ThroughputCalibration& c, bool 
       0.3, 1.0 + c.rebuild_sensitivity * (affine_displacement_number(e.work, s) - calibration_displacement_number(s)));
   e.ns_per_particle_step = soft_ns_per_particle_step(c, e.work.grains, e.threads) * law_factor * drive * rebuilds;
   e.wall_seconds = 1e-9 * (e.ns_per_particle_step * e.work.particle_steps() + c.setup_ns_per_grain * e.work.grains);
-  const ThroughputPoint* p = &c.soft.front();
-  for (const auto& q : c.soft)
-    if (q.threads <= e.threads) p = &q;
-  const double cpu_per_wall = p->cpu_per_wall * (e.threads > p->threads ? double(e.threads) / p->threads : 1.0);
+  const ThroughputPoint& p = calibrated_point(c, e.threads);
+  const double cpu_per_wall = p.cpu_per_wall * (e.threads > p.threads ? double(e.threads) / p.threads : 1.0);
   e.cpu_seconds = e.wall_seconds * cpu_per_wall;
   return e;
 }

@@ -24,7 +24,7 @@ struct RunWork {
   double transient_strain = 0.0;   ///< [-] run.transient_strain, or the estimate used for "auto"
   double time_step = 0.0;          ///< [s]
   double shear_rate = 0.0;         ///< [1/s] imposed
-  double steps() const { return compression_steps + transient_steps + averaging_steps; }
+  double steps() const { return compression_steps + transient_steps + averaging_steps; }  ///< 0 when rigid
   double particle_steps() const { return grains * steps(); }
 };
 

@@ -51,56 +51,37 @@ void profile_mean(const std::vector<std::vector<double>>& per_sample, std::size_
 
 }  // namespace
 
-TimeSeries SampleSeries::table() const {
-  TimeSeries t;
-  auto add = [&](const char* name, const char* unit, const std::vector<double>& c) {
-    t.names.emplace_back(name);
-    t.units.emplace_back(unit);
-    t.columns.push_back(c);
-  };
-  add("time", "s", time);
-  add("strain", "-", strain);
-  add("gap", "m", gap);
-  add("top_velocity", "m/s", top_velocity);
-  add("shear_stress_top", "Pa", tau_top);
-  add("pressure_top", "Pa", p_top);
-  add("shear_stress_bottom", "Pa", tau_bottom);
-  add("pressure_bottom", "Pa", p_bottom);
-  add("shear_stress_bulk", "Pa", tau_bulk);
-  add("pressure_bulk", "Pa", p_bulk);
-  add("sigma_xx_bulk", "Pa", sigma_xx);
-  add("sigma_yy_bulk", "Pa", sigma_yy);
-  add("kinetic_pressure_bulk", "Pa", kinetic_pressure);
-  add("volume_fraction", "-", volume_fraction);
-  add("volume_fraction_global", "-", volume_fraction_global);
-  add("shear_rate", "1/s", shear_rate);
-  add("contacts_per_grain", "-", contacts_per_grain);
-  add("kinetic_energy", "J", kinetic_energy);
-  add("plate_velocity_z", "m/s", plate_velocity_z);
-  add("max_overlap_fraction", "-", max_overlap);
-  return t;
-}
-
 namespace {
 
-/// The scalar columns with their names in the run file (SampleSeries::table).
+/// The scalar columns with their names and units in the run file.
 template <class Series, class F>
 void for_each_column(Series& s, F&& f) {
-  f("time", s.time), f("strain", s.strain), f("gap", s.gap), f("top_velocity", s.top_velocity);
-  f("shear_stress_top", s.tau_top), f("pressure_top", s.p_top), f("shear_stress_bottom", s.tau_bottom);
-  f("pressure_bottom", s.p_bottom), f("shear_stress_bulk", s.tau_bulk), f("pressure_bulk", s.p_bulk);
-  f("sigma_xx_bulk", s.sigma_xx), f("sigma_yy_bulk", s.sigma_yy), f("kinetic_pressure_bulk", s.kinetic_pressure);
-  f("volume_fraction", s.volume_fraction), f("volume_fraction_global", s.volume_fraction_global);
-  f("shear_rate", s.shear_rate), f("contacts_per_grain", s.contacts_per_grain);
-  f("kinetic_energy", s.kinetic_energy), f("plate_velocity_z", s.plate_velocity_z);
-  f("max_overlap_fraction", s.max_overlap);
+  f("time", "s", s.time), f("strain", "-", s.strain), f("gap", "m", s.gap), f("top_velocity", "m/s", s.top_velocity);
+  f("shear_stress_top", "Pa", s.tau_top), f("pressure_top", "Pa", s.p_top);
+  f("shear_stress_bottom", "Pa", s.tau_bottom), f("pressure_bottom", "Pa", s.p_bottom);
+  f("shear_stress_bulk", "Pa", s.tau_bulk), f("pressure_bulk", "Pa", s.p_bulk);
+  f("sigma_xx_bulk", "Pa", s.sigma_xx), f("sigma_yy_bulk", "Pa", s.sigma_yy);
+  f("kinetic_pressure_bulk", "Pa", s.kinetic_pressure), f("volume_fraction", "-", s.volume_fraction);
+  f("volume_fraction_global", "-", s.volume_fraction_global), f("shear_rate", "1/s", s.shear_rate);
+  f("contacts_per_grain", "-", s.contacts_per_grain), f("kinetic_energy", "J", s.kinetic_energy);
+  f("plate_velocity_z", "m/s", s.plate_velocity_z), f("max_overlap_fraction", "-", s.max_overlap);
 }
 
 }  // namespace
 
+TimeSeries SampleSeries::table() const {
+  TimeSeries t;
+  for_each_column(*this, [&](const char* name, const char* unit, const std::vector<double>& c) {
+    t.names.emplace_back(name);
+    t.units.emplace_back(unit);
+    t.columns.push_back(c);
+  });
+  return t;
+}
+
 SampleSeries SampleSeries::from_table(const TimeSeries& t) {
   SampleSeries s;
-  for_each_column(s, [&](const char* name, std::vector<double>& column) {
+  for_each_column(s, [&](const char* name, const char*, std::vector<double>& column) {
     const auto it = std::find(t.names.begin(), t.names.end(), name);
     if (it == t.names.end()) throw InputError(std::string("run file series: no column ") + name);
     column = t.columns[static_cast<std::size_t>(it - t.names.begin())];
@@ -110,7 +91,7 @@ SampleSeries SampleSeries::from_table(const TimeSeries& t) {
 
 SampleSeries SampleSeries::prefix(std::size_t n) const {
   SampleSeries s = *this;
-  for_each_column(s, [&](const char*, std::vector<double>& column) { column.resize(std::min(n, column.size())); });
+  for_each_column(s, [&](const char*, const char*, std::vector<double>& column) { column.resize(std::min(n, column.size())); });
   auto cut = [&](std::vector<std::vector<double>>& p) { p.resize(std::min(n, p.size())); };
   cut(s.velocity_profile), cut(s.volume_fraction_profile);
   return s;

@@ -95,6 +95,9 @@ double bound_at(const KnobTable& t, double v, std::size_t o) {
   return t.upper[order.back()][o];
 }
 
+/// [d] the side of the cube of the scene's cell volume.
+double cell_size_d(const rheometer::Scene& s) { return std::cbrt(s.cell.lx_d * s.cell.ly_d * s.cell.height_d); }
+
 double central_volume_d3(const rheometer::Scene& s) {
   return s.cell.lx_d * s.cell.ly_d * std::max(s.cell.height_d - 2.0 * s.run.central_exclusion_d, 1.0);
 }
@@ -138,7 +141,7 @@ Setting evaluate(const rheometer::Scene& scene, const Fronts& f, const Statistic
   Setting s{dt, cell, strain, skin, {}, {}, {}, 0.0, 0.0};
   rheometer::Scene x = scene;
   x.time.dt_fraction = dt, x.time.time_step = 0.0, x.time.skin_d = skin;
-  const double scale = cell / std::cbrt(scene.cell.lx_d * scene.cell.ly_d * scene.cell.height_d);
+  const double scale = cell / cell_size_d(scene);
   x.cell.lx_d *= scale, x.cell.ly_d *= scale, x.cell.height_d *= scale;
   x.run.strain = scene_transient(scene, f) + strain;
   // mu from the plates' stresses, phi from the central region (Fronts).
@@ -194,7 +197,7 @@ Fronts load_fronts(const std::string& folder) {
 }
 
 std::string default_fronts_folder(const rheometer::Scene& scene) {
-  const double size = std::cbrt(scene.cell.lx_d * scene.cell.ly_d * scene.cell.height_d);
+  const double size = cell_size_d(scene);
   return std::string(GRANRHEO_SOURCE_DIR) + (size >= 15.0 ? "/docs/accuracy/paper" : "/docs/accuracy/quick");
 }
 
@@ -202,7 +205,7 @@ TargetAnswer plan_for_target(const rheometer::Scene& scene, const Fronts& f, dou
   TargetAnswer a;
   const auto cal = rheometer::load_calibration(rheometer::calibration_path());
   const StatisticalModel stat = statistical_model(f);
-  const double own_cell = std::cbrt(scene.cell.lx_d * scene.cell.ly_d * scene.cell.height_d);
+  const double own_cell = cell_size_d(scene);
   a.as_given = evaluate(scene, f, stat, scene_dt_fraction(scene), own_cell,
                         std::max(scene.run.strain - scene_transient(scene, f), 1e-3), scene.time.skin_d, cal);
   std::vector<double> dts = f.dt ? f.dt->values : std::vector<double>{scene_dt_fraction(scene)};

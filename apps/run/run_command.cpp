@@ -150,7 +150,7 @@ void print_estimate(const rheometer::Scene& scene) {
   const auto calibration = rheometer::load_calibration(rheometer::calibration_path());
   const auto e = rheometer::estimate_cost(scene, calibration, !scene.run.start_from.empty());
   std::cout << rheometer::describe_estimate(e)
-            << rheometer::estimate_line(e.work.rigid ? 0.0 : e.work.particle_steps(), e.wall_seconds, e.cpu_seconds)
+            << rheometer::estimate_line(e.work.particle_steps(), e.wall_seconds, e.cpu_seconds)
             << std::endl;
 }
 

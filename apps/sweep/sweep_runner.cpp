@@ -158,7 +158,7 @@ class SweepRun {
         const rheometer::CostEstimate e = rheometer::estimate_cost(scene, calibration_, chained);
         estimate_[k] = e.cpu_seconds;
         remaining_ += e.cpu_seconds;
-        particle_steps_ += e.work.rigid ? 0.0 : e.work.particle_steps();
+        particle_steps_ += e.work.particle_steps();  // 0 for the rigid engine: it counts no steps
         point_wall_ += e.wall_seconds;
         ++to_run_;
       }
