@@ -49,9 +49,9 @@ void Plates::set_velocity(core::Particles& p, Body plate, const Vec3& v) const {
   for (std::uint32_t i : plate == Body::top_plate ? top_ : bottom_) p.velocity[i] = v;
 }
 
-LayerResponse Plates::top_response(const core::Particles& p, const core::Box& box, double force_z) const {
+LayerResponse Plates::top_response(const core::Particles& p, const core::Box& box, double force, int axis) const {
   LayerResponse r;
-  r.force = force_z;
+  r.force = force;
   for (std::size_t k = 0; k < top_pair_i_.size(); ++k) {
     const std::uint32_t i = top_pair_i_[k], j = top_pair_j_[k];
     const Vec3 d = box.minimum_image(p.position[i] - p.position[j]);
@@ -60,7 +60,7 @@ LayerResponse Plates::top_response(const core::Particles& p, const core::Box& bo
     const double delta = rsum - dist;
     const double r_eff = p.radius[i] * p.radius[j] / rsum;
     const double a = std::sqrt(r_eff * delta);
-    const double nz2 = d.z * d.z / (dist * dist);
+    const double nz2 = d[axis] * d[axis] / (dist * dist);  // n_a^2
     const double kn = 2.0 * effective_modulus_ * a;  // dF_ne/d delta
     const double eta_n = alpha_ * std::sqrt(p.mass[j] * 4.0 / 3.0 * effective_modulus_ * a);
     r.stiffness += kn * nz2;

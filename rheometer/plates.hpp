@@ -28,9 +28,10 @@ class Plates {
   /// Sets the velocity of every grain of a plate [m/s].
   void set_velocity(core::Particles& p, Body plate, const core::Vec3& v) const;
 
-  /// Stiffness -dF_z/dz and damping -dF_z/dz' of the contacts on the top plate (Hertz
-  /// tangent stiffness 2 E* a along n_z^2, Mindlin 8 G* a across it), with the held force.
-  LayerResponse top_response(const core::Particles& p, const core::Box& box, double force_z) const;
+  /// Stiffness -dF_a/da and damping -dF_a/da' of the contacts on the top plate along axis a
+  /// (2: z, the pressure servo; 0: x, the shear-stress servo): Hertz tangent stiffness 2 E* a
+  /// along n_a^2, Mindlin 8 G* a across it; with the held force F_a.
+  LayerResponse top_response(const core::Particles& p, const core::Box& box, double force, int axis = 2) const;
 
  private:
   const ShearCell& cell_;

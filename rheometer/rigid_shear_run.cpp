@@ -304,6 +304,10 @@ EngineChoice choose_engine(const Scene& s) {
     why << "engine auto: soft, because the rigid engine imposes the volume only (drive.mode = \"pressure\")";
     return {EngineKind::soft, why.str()};
   }
+  if (s.drive.stress_imposed()) {
+    why << "engine auto: soft, because the rigid engine imposes the shear rate only (drive.shear_stress)";
+    return {EngineKind::soft, why.str()};
+  }
   if (s.cell.lees_edwards) {
     why << "engine auto: rigid, because cell.boundary = \"lees_edwards\" exists in the rigid engine only";
     return {EngineKind::rigid, why.str()};

@@ -188,7 +188,8 @@ const std::vector<TableSchema>& schema() {
         "transition_width_ratio"},
        {}},
       {"cell", {"lx_d", "ly_d", "height_d", "plate_thickness_d", "packing_fraction", "boundary", "packing_overlap_d"}, {}},
-      {"drive", {"mode", "pressure", "volume_fraction", "top_velocity", "inertial_number", "shear_rate"},
+      {"drive", {"mode", "pressure", "volume_fraction", "top_velocity", "inertial_number", "shear_rate",
+                 "shear_stress", "initial_shear_rate"},
        {"servo"}},
       {"drive.servo", {"integrator", "mass_ratio", "damping_ratio", "layer_stiffness", "relative_tolerance"}, {}},
       {"time", {"dt_fraction", "time_step", "skin_d"}, {}},
@@ -597,9 +598,10 @@ void read_drive(const Reader& r, Scene& s) {
     if (r.has("inertial_number"))
       r.fail({"inertial_number", "mode"}, r.assignment("inertial_number") + " contradicts " + mode_text +
                                     ": allowed in volume mode drive.top_velocity or drive.shear_rate");
-    if (r.has("servo"))
+    if (r.has("servo") && !r.has("shear_stress"))
       r.fail({"servo", "mode"}, "[drive.servo] contradicts " + mode_text +
-                          ": the top plate does not move vertically in volume mode (pressure mode only)");
+                          ": the top plate does not move vertically in volume mode (pressure mode, or "
+                          "drive.shear_stress for the plate's horizontal motion)");
     d.volume_fraction = r.number("volume_fraction", d.volume_fraction, Range::co(0.3, 0.63));
   } else {
     if (r.has("volume_fraction"))
@@ -611,7 +613,8 @@ void read_drive(const Reader& r, Scene& s) {
   const std::vector<std::pair<std::string, RateControl>> rates = {
       {"top_velocity", RateControl::top_velocity},
       {"inertial_number", RateControl::inertial_number},
-      {"shear_rate", RateControl::shear_rate}};
+      {"shear_rate", RateControl::shear_rate},
+      {"shear_stress", RateControl::shear_stress}};
   std::vector<std::pair<std::string, RateControl>> given;
   for (const auto& rate : rates)
     if (r.has(rate.first)) given.push_back(rate);
@@ -621,7 +624,7 @@ void read_drive(const Reader& r, Scene& s) {
   }
   if (given.empty()) {
     if (volume)
-      r.fail("mode", mode_text + " needs a shear rate: give drive.top_velocity or drive.shear_rate");
+      r.fail("mode", mode_text + " needs a shear rate: give drive.top_velocity, drive.shear_rate or drive.shear_stress");
     d.rate = RateControl::inertial_number;
     d.rate_value = 0.1;
   } else {
@@ -630,8 +633,22 @@ void read_drive(const Reader& r, Scene& s) {
     if (!Range::gt(0).contains(*v)) r.out_of_range(given[0].first, "> 0");
     d.rate_value = *v;
   }
+  // Imposed shear stress: the plate's speed is servoed; it starts from a given shear rate.
+  if (d.stress_imposed()) {
+    if (!r.has("initial_shear_rate"))
+      r.fail("shear_stress", r.assignment("shear_stress") + " needs drive.initial_shear_rate [1/s], the rate of the "
+                             "starting linear profile (and of the sample interval); the plate's speed then follows its ODE");
+    d.initial_shear_rate = r.number("initial_shear_rate", 0.0, Range::gt(0));
+    if (!(d.initial_shear_rate > 0.0)) r.out_of_range("initial_shear_rate", "> 0");
+  } else if (r.has("initial_shear_rate")) {
+    r.fail("initial_shear_rate", r.assignment("initial_shear_rate") + " is used only with drive.shear_stress "
+                                 "(an imposed rate needs no starting rate)");
+  }
 
-  if (!volume) read_servo(r.table("servo"), s);
+  if (!volume || d.stress_imposed()) read_servo(r.table("servo"), s);
+  if (volume && r.table("servo").has("damping_ratio"))
+    r.fail("servo", "drive.servo.damping_ratio damps the plate's vertical motion, which is fixed with " + mode_text +
+                    "; allowed under imposed volume: integrator, mass_ratio, layer_stiffness, relative_tolerance");
 }
 
 void read_friction(const Reader& r, Scene& s) {
@@ -780,6 +797,12 @@ void read_engine(const Reader& r, Scene& s) {
     r.fail({"kind", "cell.packing_overlap_d"},
            "cell.packing_overlap_d = " + format_double(s.cell.packing_overlap_d) +
                " is out of range with engine.kind = \"" + kind + "\": allowed <= 1e-8 (hard spheres must start apart)");
+  if (s.drive.stress_imposed() && e.kind == EngineKind::rigid)
+    r.fail({"kind", "drive.shear_stress"}, "drive.shear_stress needs engine.kind = \"soft\" or \"auto\": the rigid "
+                                          "engine imposes the shear rate only");
+  if (s.drive.stress_imposed() && s.cell.lees_edwards)
+    r.fail({"drive.shear_stress", "cell.boundary"}, "drive.shear_stress needs cell.boundary = \"plates\": the "
+                                                   "stress is imposed on the top plate");
   if (s.cell.lees_edwards && e.kind == EngineKind::soft)
     r.fail({"kind", "cell.boundary"}, "cell.boundary = \"lees_edwards\" needs engine.kind = \"rigid\" or "
                                       "\"auto\": the soft engine has plates only");
@@ -904,15 +927,19 @@ std::string scene_to_toml(const Scene& s) {
     case RateControl::top_velocity: o << "top_velocity = " << num(s.drive.rate_value) << "  # [m/s]\n"; break;
     case RateControl::inertial_number: o << "inertial_number = " << num(s.drive.rate_value) << "\n"; break;
     case RateControl::shear_rate: o << "shear_rate = " << num(s.drive.rate_value) << "  # [1/s]\n"; break;
+    case RateControl::shear_stress:
+      o << "shear_stress = " << num(s.drive.rate_value) << "  # [Pa]\n";
+      o << "initial_shear_rate = " << num(s.drive.initial_shear_rate) << "  # [1/s]\n";
+      break;
   }
-  if (!volume) {
+  if (!volume || s.drive.stress_imposed()) {
     o << "\n[drive.servo]\n";
     const char* integrator = s.servo.integrator == ServoIntegrator::adams             ? "adams"
                              : s.servo.integrator == ServoIntegrator::explicit_verlet ? "explicit"
                                                                                       : "bdf";
     o << "integrator = " << quote(integrator) << "\n";
     o << "mass_ratio = " << num(s.servo.mass_ratio) << "\n";
-    o << "damping_ratio = " << num(s.servo.damping_ratio) << "\n";
+    if (!volume) o << "damping_ratio = " << num(s.servo.damping_ratio) << "\n";
     o << "layer_stiffness = " << yes(s.servo.layer_stiffness) << "\n";
     o << "relative_tolerance = " << num(s.servo.relative_tolerance) << "\n";
   }

@@ -13,9 +13,11 @@
 namespace granrheo::rheometer {
 
 enum class DriveMode { pressure, volume };
-/// How the top plate's horizontal speed is chosen.
-enum class RateControl { top_velocity, inertial_number, shear_rate };
-/// How the top plate's vertical ODE is integrated (pressure mode).
+/// How the top plate's horizontal speed is chosen: imposed (a velocity, an inertial number, a
+/// shear rate) or servoed so that the layer's shear stress on the plate equals an imposed one.
+enum class RateControl { top_velocity, inertial_number, shear_rate, shear_stress };
+/// How the top plate's ODEs are integrated (vertical under imposed pressure, horizontal under
+/// imposed shear stress).
 enum class ServoIntegrator { bdf, adams, explicit_verlet };
 
 struct GrainSpec {
@@ -56,7 +58,11 @@ struct DriveSpec {
   double pressure = 1000.0;        ///< [Pa] imposed normal stress (pressure mode)
   double volume_fraction = 0.55;   ///< [-] global phi of the layer (volume mode)
   RateControl rate = RateControl::inertial_number;
-  double rate_value = 0.1;         ///< [m/s], [-] or [1/s] by `rate`
+  double rate_value = 0.1;         ///< [m/s], [-], [1/s] or [Pa] (shear_stress) by `rate`
+  /// [1/s] shear_stress only: the shear rate of the starting linear profile (and of the sample
+  /// interval, run.sample_strain at this rate); the plate's speed then follows its ODE.
+  double initial_shear_rate = 0.0;
+  bool stress_imposed() const { return rate == RateControl::shear_stress; }
 };
 
 struct ServoSpec {

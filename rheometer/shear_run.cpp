@@ -69,6 +69,7 @@ double imposed_shear_rate(const Scene& s, double gap) {
       return dr.rate_value * std::sqrt(dr.pressure / s.grains.density) / s.grains.diameter;
     case RateControl::shear_rate: return dr.rate_value;
     case RateControl::top_velocity: return dr.rate_value / gap;
+    case RateControl::shear_stress: return dr.initial_shear_rate;  // where the servoed plate starts
   }
   return 0.0;
 }
@@ -192,6 +193,7 @@ class ShearRun {
         restart_(restart),
         checkpoints_(std::move(checkpoints)) {
     top_plane_ = cell_.top_plane;
+    if (scene_.drive.stress_imposed()) make_shear_servo(0.0);  // restarted at the shear's start
     plates_.refresh(p_, engine_.neighbor_list().pairs(), engine_.list_builds());
     top_force_now_ = plates_.force(p_, Body::top_plate);
     start_wall_ = std::chrono::steady_clock::now();
@@ -251,6 +253,10 @@ class ShearRun {
       Scope servo(ar, "servo");
       servo_->serialize(ar);
     }
+    if (shear_servo_) {
+      Scope servo(ar, "shear_servo");
+      shear_servo_->serialize(ar);
+    }
     Scope run(ar, "run");
     ar("stage", stage_);
     ar("window_start", window_start_);
@@ -262,6 +268,8 @@ class ShearRun {
     ar("next_check", next_check_);
     ar("top_plane", top_plane_);
     ar("top_velocity", top_velocity_);
+    ar("next_stall_check", next_stall_check_);
+    ar("strain_at_stall_check", strain_at_stall_check_);
     ar("plate_vz", plate_vz_);
     ar("time", time_);
     ar("top_force", top_force_);
@@ -372,8 +380,33 @@ class ShearRun {
                                          s.layer_stiffness);
   }
 
+  // Imposed shear stress tau: the plate's horizontal motion M_w x'' = F_x + tau Lx Ly, the same
+  // ODE as the vertical servo's with the load -tau A (SPEC §3; docs/rheometer.md), starting at
+  // the speed v [m/s].
+  void make_shear_servo(double v) {
+    const ServoSpec& s = scene_.servo;
+    shear_servo_ = std::make_unique<WallServo>(s.integrator, s.mass_ratio * cell_.top_mass,
+                                               -scene_.drive.rate_value * cell_.area, 0.0, 0.0, v,
+                                               s.relative_tolerance, cell_.diameter, s.layer_stiffness);
+  }
+
   // One DEM step with the plates moved as rigid bodies; accumulates their forces.
   void step() {
+    if (shear_servo_ && stage_ == Stage::shear) {
+      // The held force with the contacts' damping only: the plate slides past the grains it
+      // touches, and many of those contacts slide, so their Mindlin stiffness (8 G* a) does not
+      // resist its steady motion. Taken as a stiffness it would drag the plate by k (V - v) dt/2
+      // every step, a bias of the imposed stress (measured: 5 Pa of 14 in the quick cell).
+      // The held force alone is stable while sqrt(M_w / k) >> dt, true for any plate heavier
+      // than about one grain per contact it makes.
+      const double fx = top_force_now_.x;
+      LayerResponse layer{fx, 0.0, 0.0};
+      if (scene_.servo.layer_stiffness) layer.damping = plates_.top_response(p_, engine_.box(), fx, 0).damping;
+      const double x0 = shear_servo_->position();
+      shear_servo_->advance(dt_, layer);
+      top_velocity_ = (shear_servo_->position() - x0) / dt_;
+      check_plate_step(top_velocity_, "v_x");
+    }
     double vz = 0.0;
     if (servo_) {
       const double fz = top_force_now_.z;
@@ -399,12 +432,12 @@ class ShearRun {
 
   // The plate may move no farther in a step than a grain may (max_step_fraction radii): a
   // plate that does is an unstable servo, stopped here before it crushes the layer.
-  void check_plate_step(double vz) const {
+  void check_plate_step(double vz, const char* component = "v_z") const {
     const double limit = engine_options().max_step_fraction * 0.5 * cell_.diameter;  // [m]
     if (std::abs(vz) * dt_ <= limit) return;
     std::ostringstream msg;
     msg << "wall servo: the top plate moved " << std::abs(vz) * dt_ / (0.5 * cell_.diameter)
-        << " radii in one step at step " << steps_ << " (v_z = " << vz << " m/s, limit max_step_fraction = "
+        << " radii in one step at step " << steps_ << " (" << component << " = " << vz << " m/s, limit max_step_fraction = "
         << engine_options().max_step_fraction << " radii); the servo is unstable for this plate mass and "
            "layer stiffness: use drive.servo.integrator = \"bdf\" or a larger drive.servo.mass_ratio";
     throw SimulationError(msg.str());
@@ -469,6 +502,7 @@ class ShearRun {
     }
     plates_.set_velocity(p_, Body::top_plate, {top_velocity_, 0.0, 0.0});
     engine_.set_affine_flow(top_velocity_ / gap(), cell_.bottom_plane);
+    if (shear_servo_) make_shear_servo(top_velocity_);
     shear_start_wall_ = wall_seconds();
     shear_start_steps_ = steps_;
     stage_ = Stage::shear;
@@ -478,6 +512,8 @@ class ShearRun {
         1, static_cast<std::size_t>(std::llround(scene_.run.sample_strain / (rate * dt_))));
     bins_ = std::max(4, static_cast<int>(std::lround(gap() / (scene_.run.profile_bin_d * cell_.diameter))));
     strain_ = next_snapshot_ = next_check_ = 0.0;
+    strain_at_stall_check_ = 0.0;
+    next_stall_check_ = scene_.drive.stress_imposed() ? 1.0 / scene_.drive.initial_shear_rate : 0.0;
     top_force_ = bottom_force_ = {};
     force_samples_ = 0;
     stop_reason_ = "strain reached";
@@ -487,7 +523,9 @@ class ShearRun {
   // holds where they were (checkpoint_point).
   void shear() {
     const RunSpec& run = scene_.run;
-    while (strain_ < run.strain) {
+    // A window begun before a checkpoint is finished after the resume even if its strain has
+    // passed run.strain already (as the uninterrupted run finishes it).
+    while (strain_ < run.strain || window_step_ > 0) {
       for (; window_step_ < sample_every_; ++window_step_) {
         checkpoint_point();
         if (window_step_ + 1 == sample_every_) engine_.record_contacts_at_next_evaluation();
@@ -498,6 +536,7 @@ class ShearRun {
       window_step_ = 0;
       sample(strain_, bins_);
       check_bounds();
+      if (shear_servo_) follow_servoed_rate();
       if (scene_.output.snapshot_strain > 0.0 && strain_ >= next_snapshot_) {
         snapshot(strain_);
         next_snapshot_ += scene_.output.snapshot_strain;
@@ -512,6 +551,36 @@ class ShearRun {
       report_shear(strain_);
     }
   }
+
+  // Imposed shear stress: the rebuild test follows the plate's current speed (any affine rate
+  // keeps the list exact; the closer, the rarer the rebuilds), and a layer that stopped
+  // flowing (a stress at or below its yield stress) ends the run instead of running forever:
+  // once per time of one strain unit at the initial rate, it must have sheared by 0.01; and it
+  // must reach run.strain within 20 times the time the initial rate needs.
+  void follow_servoed_rate() {
+    engine_.set_affine_flow(top_velocity_ / gap(), cell_.bottom_plane);
+    const double unit = 1.0 / scene_.drive.initial_shear_rate;  // [s] one strain unit at the initial rate
+    const double elapsed = static_cast<double>(steps_ - shear_start_steps_) * dt_;
+    const bool too_long = elapsed >= stalled_time_factor * scene_.run.strain * unit;
+    if (elapsed < next_stall_check_ && !too_long) return;
+    const bool stopped = strain_ - strain_at_stall_check_ < 0.01;
+    next_stall_check_ = elapsed + unit;
+    strain_at_stall_check_ = strain_;
+    if (!stopped && !too_long) return;
+    std::ostringstream msg;
+    msg << "under drive.shear_stress = " << scene_.drive.rate_value << " Pa the layer ";
+    if (stopped)
+      msg << "stopped flowing: it sheared by less than 0.01 in the last " << unit << " s (one strain unit at "
+          << "drive.initial_shear_rate = " << scene_.drive.initial_shear_rate << " 1/s)";
+    else
+      msg << "sheared to strain " << strain_ << " of run.strain = " << scene_.run.strain << " in " << stalled_time_factor
+          << " times the time drive.initial_shear_rate = " << scene_.drive.initial_shear_rate << " 1/s needs";
+    msg << "; the plate's shear rate V_top/h is now " << top_velocity_ / gap()
+        << " 1/s: the imposed stress is at or below the layer's yield stress (it jammed), or "
+           "drive.initial_shear_rate is far above the rate this stress gives";
+    throw SimulationError(msg.str());
+  }
+  static constexpr double stalled_time_factor = 20.0;
 
   struct Interrupted {};
 
@@ -679,6 +748,10 @@ class ShearRun {
     RunRecord& r = out.record;
     auto& a = r.numeric_attributes;
     r.text_attributes["engine"] = "soft";
+    if (scene_.drive.stress_imposed()) {
+      r.text_attributes["rate_control"] = "shear_stress";
+      a["imposed_shear_stress"] = scene_.drive.rate_value;
+    }
     a["time_step"] = dt_;
     a["compression_steps"] = static_cast<double>(compression_steps_);
 
@@ -689,7 +762,7 @@ class ShearRun {
     c.grains = p_.size();
     c.particle_steps_per_second = static_cast<double>(steps_) * p_.size() / c.wall_seconds;
     c.list_builds = engine_.list_builds();
-    c.servo_evaluations = servo_ ? servo_->rhs_evaluations() : 0;
+    c.servo_evaluations = (servo_ ? servo_->rhs_evaluations() : 0) + (shear_servo_ ? shear_servo_->rhs_evaluations() : 0);
     c.threads = omp_get_max_threads();
     c.shear_steps = stage_ == Stage::shear ? steps_ - shear_start_steps_ : 0;
     c.shear_wall_seconds = stage_ == Stage::shear ? wall_seconds() - shear_start_wall_ : 0.0;
@@ -709,7 +782,8 @@ class ShearRun {
   std::function<void(const RunProgress&)> progress_;
   std::optional<RestartState> restart_;
   CheckpointControl checkpoints_;
-  std::unique_ptr<WallServo> servo_;
+  std::unique_ptr<WallServo> servo_;        // vertical, imposed pressure
+  std::unique_ptr<WallServo> shear_servo_;  // horizontal, imposed shear stress
   // Where the run is: the stage, the compression's finished steps and the current window's,
   // the shear stage's steps per sample and profile bins, its strain and next events.
   enum class Stage : int { compression = 0, shear = 1 };
@@ -721,6 +795,7 @@ class ShearRun {
   std::size_t steps_since_clock_ = 0, checkpoints_written_ = 0;
   double wall_before_ = 0.0, cpu_before_ = 0.0;  // [s] spent before the last resume
   double top_plane_ = 0.0, top_velocity_ = 0.0, plate_vz_ = 0.0, time_ = 0.0;
+  double next_stall_check_ = 0.0, strain_at_stall_check_ = 0.0;  // [s] of shear, [-]: imposed stress only
   Vec3 top_force_{}, bottom_force_{};  // [N] sums since the last sample
   Vec3 top_force_now_{};                // [N] the grains' force on the top plate, last evaluation
   std::size_t force_samples_ = 0, steps_ = 0, compression_steps_ = 0, shear_start_steps_ = 0;

@@ -76,6 +76,19 @@ scene pressure_phi '[drive]\nvolume_fraction = 0.58'
 expect "$tmp/pressure_phi.toml" 'drive.volume_fraction = 0.58 contradicts drive.mode = "pressure"'
 scene volume_servo '[drive]\nmode = "volume"\nshear_rate = 1\n[drive.servo]\nmass_ratio = 2'
 expect "$tmp/volume_servo.toml" '[drive.servo] contradicts drive.mode = "volume"'
+# Imposed shear stress: its starting rate is required, and only there; soft engine, plates.
+scene stress_no_start '[drive]\nmode = "volume"\nshear_stress = 10'
+expect "$tmp/stress_no_start.toml" "drive.shear_stress = 10 needs drive.initial_shear_rate [1/s]"
+scene start_no_stress '[drive]\nmode = "volume"\nshear_rate = 10\ninitial_shear_rate = 5'
+expect "$tmp/start_no_stress.toml" "drive.initial_shear_rate = 5 is used only with drive.shear_stress"
+scene stress_two '[drive]\nmode = "volume"\nshear_rate = 10\nshear_stress = 5\ninitial_shear_rate = 5'
+expect "$tmp/stress_two.toml" "drive.shear_rate and drive.shear_stress both set the shear rate: give only one"
+scene stress_negative '[drive]\nmode = "volume"\nshear_stress = -3\ninitial_shear_rate = 5'
+expect "$tmp/stress_negative.toml" "drive.shear_stress = -3 is out of range: allowed > 0"
+scene stress_rigid '[drive]\nmode = "volume"\nshear_stress = 3\ninitial_shear_rate = 5\n[engine]\nkind = "rigid"'
+expect "$tmp/stress_rigid.toml" 'drive.shear_stress needs engine.kind = "soft" or "auto"'
+scene stress_damping '[drive]\nmode = "volume"\nshear_stress = 3\ninitial_shear_rate = 5\n[drive.servo]\ndamping_ratio = 0.5'
+expect "$tmp/stress_damping.toml" "drive.servo.damping_ratio damps the plate's vertical motion"
 scene volume_rate '[drive]\nmode = "volume"\nvolume_fraction = 0.58'
 expect "$tmp/volume_rate.toml" 'drive.mode = "volume" needs a shear rate'
 scene tanh_mu '[friction]\nlaw = "tanh"\nmu = 0.5\ncritical_force = 1e-3'
