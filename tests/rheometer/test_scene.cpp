@@ -300,7 +300,7 @@ TEST_CASE("contradictory drive settings are errors naming both", "[scene]") {
   CHECK_THAT(error_of("[drive]\nmode = \"volume\"\nshear_rate = 1\n[cell]\npacking_fraction = 0.5"),
              Contains("cell.packing_fraction = 0.5 contradicts drive.mode = \"volume\""));
   CHECK_THAT(error_of("[drive]\nmode = \"volume\"\nvolume_fraction = 0.58"),
-             Contains("drive.mode = \"volume\" needs a shear rate: give drive.top_velocity or drive.shear_rate"));
+             Contains("drive.mode = \"volume\" needs a shear rate: give drive.top_velocity, drive.shear_rate or drive.shear_stress"));
   CHECK_THAT(error_of("[time]\ndt_fraction = 0.1\ntime_step = 1e-6"),
              Contains("time.dt_fraction and time.time_step both set the time step: give only one"));
 
