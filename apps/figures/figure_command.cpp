@@ -26,6 +26,8 @@ const std::vector<FigureApp>& figure_apps() {
       {"fig4", "constant mu_p from 0.05 to 0.9: mu(I), phi(I), fitted mu_c, mu_inf, phi_c, phi_m", fig4_plan, fig4_build},
       {"fig5", "P(Fn) and <Fn>/(P d^2) against I with Eq. (8); P/E against the reduced rate with Eq. (9)", fig5_plan,
        fig5_build},
+      {"s-curve", "beyond the paper: imposed shear stress on the unstable middle branch of the S-curve, beside "
+                  "rate-imposed up/down sweeps and the mean field", s_curve_plan, s_curve_build},
   };
   return apps;
 }

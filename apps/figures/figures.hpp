@@ -47,6 +47,11 @@ FigureData fig3_build(const SweepSpec& spec, FigurePreset p);
 FigurePlan fig5_plan(FigurePreset p, FigureStages&);
 FigureData fig5_build(const SweepSpec& spec, FigurePreset p);
 
+/// s-curve (beyond the paper): rate-imposed up/down sweeps across DST at imposed volume, then
+/// imposed shear stresses across their folds, on the middle branch, beside the mean field.
+FigurePlan s_curve_plan(FigurePreset p, FigureStages& stages);
+FigureData s_curve_build(const SweepSpec& spec, FigurePreset p);
+
 const std::vector<FigureApp>& figure_apps();
 
 }  // namespace granrheo::apps
