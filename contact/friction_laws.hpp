@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "contact/monotone_cubic.hpp"
 #include "core/errors.hpp"
 #include "core/simd.hpp"
 
@@ -78,35 +79,11 @@ struct TableFriction {
   static constexpr std::string_view name = "table";
 
   TableFriction(std::vector<double> normal_forces, std::vector<double> coefficients)
-      : forces_(std::move(normal_forces)), values_(std::move(coefficients)) {
-    require(forces_.size() >= 2, "friction.table.points", forces_.size(), ">= 2");
-    require(values_.size() == forces_.size(), "friction.table.mu values", values_.size(),
-            "as many as forces (" + std::to_string(forces_.size()) + ")");
-    for (std::size_t k = 0; k < forces_.size(); ++k) {
-      require(std::isfinite(forces_[k]) && forces_[k] >= 0.0,
-              "friction.table.force[" + std::to_string(k) + "]", forces_[k], ">= 0 N, finite");
-      require(std::isfinite(values_[k]) && values_[k] >= 0.0,
-              "friction.table.mu[" + std::to_string(k) + "]", values_[k], ">= 0, finite");
-      if (k > 0)
-        require(forces_[k] > forces_[k - 1], "friction.table.force[" + std::to_string(k) + "]",
-                forces_[k], "> the previous force " + std::to_string(forces_[k - 1]) +
-                                " N (strictly increasing)");
-    }
-    slopes_ = fritsch_carlson_slopes(forces_, values_);
-  }
+      : curve_(std::move(normal_forces), std::move(coefficients),
+               {.table = "friction.table", .x = "force", .y = "mu", .x_unit = "N", .y_min = 0.0}) {}
 
   /// [-] mu_p at the normal force fn [N].
-  double mu(double fn) const {
-    if (!(fn > forces_.front())) return values_.front();
-    if (fn >= forces_.back()) return values_.back();
-    const std::size_t k =
-        static_cast<std::size_t>(std::upper_bound(forces_.begin(), forces_.end(), fn) - forces_.begin()) - 1;
-    const double h = forces_[k + 1] - forces_[k];
-    const double t = (fn - forces_[k]) / h;
-    const double t2 = t * t, t3 = t2 * t;
-    return (2 * t3 - 3 * t2 + 1) * values_[k] + (t3 - 2 * t2 + t) * h * slopes_[k] +
-           (-2 * t3 + 3 * t2) * values_[k + 1] + (t3 - t2) * h * slopes_[k + 1];
-  }
+  double mu(double fn) const { return curve_(fn); }
   /// Lane by lane for a SIMD pack of forces.
   template <class Pack>
     requires requires { Pack::size(); }
@@ -116,40 +93,11 @@ struct TableFriction {
     return out;
   }
 
-  const std::vector<double>& forces() const { return forces_; }        ///< [N] table abscissae
-  const std::vector<double>& coefficients() const { return values_; }  ///< [-] mu_p there
+  const std::vector<double>& forces() const { return curve_.x(); }        ///< [N] table abscissae
+  const std::vector<double>& coefficients() const { return curve_.y(); }  ///< [-] mu_p there
 
  private:
-  /// Fritsch & Carlson (1980): three-point tangents, zero at local extrema and on flat
-  /// intervals, limited to alpha^2 + beta^2 <= 9 so each cubic piece stays monotone.
-  static std::vector<double> fritsch_carlson_slopes(const std::vector<double>& f,
-                                                    const std::vector<double>& m) {
-    const std::size_t n = f.size();
-    std::vector<double> secant(n - 1), slope(n);
-    for (std::size_t k = 0; k + 1 < n; ++k) secant[k] = (m[k + 1] - m[k]) / (f[k + 1] - f[k]);
-    slope.front() = secant.front();
-    slope.back() = secant.back();
-    for (std::size_t k = 1; k + 1 < n; ++k)
-      slope[k] = secant[k - 1] * secant[k] > 0.0 ? 0.5 * (secant[k - 1] + secant[k]) : 0.0;
-    for (std::size_t k = 0; k + 1 < n; ++k) {
-      if (secant[k] == 0.0) {
-        slope[k] = slope[k + 1] = 0.0;
-        continue;
-      }
-      const double alpha = slope[k] / secant[k], beta = slope[k + 1] / secant[k];
-      const double r2 = alpha * alpha + beta * beta;
-      if (r2 > 9.0) {
-        const double tau = 3.0 / std::sqrt(r2);
-        slope[k] = tau * alpha * secant[k];
-        slope[k + 1] = tau * beta * secant[k];
-      }
-    }
-    return slope;
-  }
-
-  std::vector<double> forces_;  ///< [N] strictly increasing
-  std::vector<double> values_;  ///< [-] mu_p at forces_
-  std::vector<double> slopes_;  ///< [1/N] d mu_p / d Fn at forces_
+  MonotoneCubic curve_;
 };
 
 }  // namespace granrheo::contact

@@ -101,7 +101,14 @@ struct MindlinTangential {
     const T eta_t = damping_ratio * eta_n;
     BasicVec3<T> ft = -kt * xi - eta_t * vt;
     const T fn_abs = abs(fn);
-    const T limit = law.mu(fn_abs) * fn_abs;
+    T mu_p;
+    if constexpr (requires { L::speed_dependent; }) {
+      using std::sqrt;
+      mu_p = law.mu(fn_abs, sqrt(core::norm2(vt)));  // the sliding speed |v_t| [m/s]
+    } else {
+      mu_p = law.mu(fn_abs);
+    }
+    const T limit = mu_p * fn_abs;
     const T ft2 = core::norm2(ft);
     const auto slides = ft2 > limit * limit;
     const T factor = simd::select(slides, limit * simd::rsqrt(simd::select(slides, ft2, T(1.0))), T(1.0));

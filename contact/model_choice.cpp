@@ -1,5 +1,8 @@
 #include "contact/model_choice.hpp"
 
+#include <limits>
+
+#include "contact/monotone_cubic.hpp"
 #include "core/errors.hpp"
 
 namespace granrheo::contact {
@@ -8,16 +11,37 @@ AnyContactModel make_contact_model(const Material& material, const FrictionSpec&
                                    double time_step) {
   material.validate();
   require(time_step > 0.0, "time_step", time_step, "> 0 s");
+  const bool speed = f.speed_law != "none";
+  const SpeedTable table = speed ? make_speed_table(f) : SpeedTable{};
   auto frictional = [&](const auto& law) -> AnyContactModel {
+    if (speed) return make_frictional_model(material, SpeedDependentFriction(law, table, f.speed_combination), time_step);
     return make_frictional_model(material, law, time_step);
   };
-  if (f.law == "none") return make_frictionless_model(material);
+  if (f.law == "none") {
+    require(!speed, "friction.speed_law", f.speed_law, "none with friction.law = \"none\" (no friction to modulate)");
+    return make_frictionless_model(material);
+  }
   if (f.law == "coulomb") return frictional(CoulombFriction(f.mu));
   if (f.law == "tanh")
     return frictional(TanhFriction(f.mu1, f.mu2, f.critical_force, f.transition_width));
   if (f.law == "step") return frictional(StepFriction(f.mu1, f.mu2, f.critical_force));
   throw InputError("friction.law = \"" + f.law +
                    "\" is invalid: allowed none, coulomb, tanh, step");
+}
+
+SpeedTable make_speed_table(const FrictionSpec& f) {
+  const bool factor = f.speed_combination == SpeedCombination::product;
+  if (f.speed_law == "log") {
+    const LogSpeedLaw law(f.speed_a, f.speed_v0, factor);
+    return SpeedTable([&](double v) { return law(v); }, f.speed_max);
+  }
+  if (f.speed_law == "table") {
+    const MonotoneCubic curve(f.speed_table_v, f.speed_table_value,
+                              {.table = "friction.speed_table", .x = "v", .y = "value", .x_unit = "m/s",
+                               .y_min = factor ? 0.0 : -std::numeric_limits<double>::infinity()});
+    return SpeedTable([&](double v) { return curve(v); }, f.speed_max);
+  }
+  throw InputError("friction.speed_law = \"" + f.speed_law + "\" is invalid: allowed none, log, table");
 }
 
 std::string friction_law_name(const AnyContactModel& model) {

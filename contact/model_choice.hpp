@@ -7,12 +7,16 @@
 #include "contact/contact_model.hpp"
 #include "contact/material.hpp"
 #include "contact/restitution.hpp"
+#include "contact/speed_friction.hpp"
 
 namespace granrheo::contact {
 
 using AnyContactModel =
     std::variant<FrictionlessModel, FrictionalModel<CoulombFriction>,
-                 FrictionalModel<TanhFriction>, FrictionalModel<StepFriction>>;
+                 FrictionalModel<TanhFriction>, FrictionalModel<StepFriction>,
+                 FrictionalModel<SpeedDependentFriction<CoulombFriction>>,
+                 FrictionalModel<SpeedDependentFriction<TanhFriction>>,
+                 FrictionalModel<SpeedDependentFriction<StepFriction>>>;
 
 /// Friction law chosen by name with its parameters (SPEC §2).
 struct FrictionSpec {
@@ -22,7 +26,17 @@ struct FrictionSpec {
   double mu2 = 0.7;             ///< [-] tanh/step high-force limit
   double critical_force = 1.0;  ///< [N] F*
   double transition_width = 0.1;  ///< [N] S* (tanh)
+  /// Speed dependence (speed_friction.hpp): none | log | table.
+  std::string speed_law = "none";
+  SpeedCombination speed_combination = SpeedCombination::product;
+  double speed_a = 0.0;       ///< [-] log law
+  double speed_v0 = 1e-3;     ///< [m/s] log law
+  std::vector<double> speed_table_v = {}, speed_table_value = {};  ///< [m/s], [-] table law (monotone cubic)
+  double speed_max = 10.0;    ///< [m/s] tabulation range; constant beyond
 };
+
+/// The speed law of a friction choice, tabulated; throws InputError for bad parameters.
+SpeedTable make_speed_table(const FrictionSpec& friction);
 
 /// Hertz-Mindlin model with friction law `law` for a material and time step dt [s].
 template <FrictionLaw L>

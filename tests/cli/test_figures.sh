@@ -33,6 +33,7 @@ figure fig2 'branch position f' '(a)=16' '(b)=16' 'lines=400'
 figure fig3 'mean-field DST onset' '(a)=6' '(b)=2' '(c)=4' 'lines=100'
 figure fig4 'mu_p=0.4: mu_c' '(a)=9' '(b)=9' '(c)=3' '(d)=3' '(e)=3' '(f)=3' 'lines=100'
 figure fig5 'Eq. (8): rms relative difference' '(a)=10' '(b)=3' '(c)=2' 'lines=100'
+figure s-curve 'force balance: the plate' '(a)=7' '(b)=7' 'lines=100'
 if [[ $plots == 1 ]]; then
   check "fig1's section of the cell holds plate and flowing grains" bash "$root/apps/scripts/granrheo-python" -c '
 import h5py, sys
@@ -46,7 +47,7 @@ out=$("$bin" figure fig1 --preset smoke --out fig1 --no-plot 2>&1)
 check "a second run reuses the finished points" grep -q '1 done, 0 failed before); 0 to run' <<< "$out"
 err=$("$bin" figure fig9 --preset smoke 2>&1); rc=$?
 check "unknown figure: exit 2 ($err)" test $rc -eq 2
-check "unknown figure: named with the allowed ones" grep -q 'figure fig9 is not a known figure: allowed fig1, fig2, fig3, fig4, fig5' <<< "$err"
+check "unknown figure: named with the allowed ones" grep -q 'figure fig9 is not a known figure: allowed fig1, fig2, fig3, fig4, fig5, s-curve' <<< "$err"
 err=$("$bin" figure fig1 --preset fast --out nothing 2>&1); rc=$?
 check "unknown preset: exit 2 and nothing written ($err)" test $rc -eq 2 -a ! -e nothing
 check "unknown preset: named" grep -q -- '--preset fast is not a known preset: allowed smoke, quick, paper' <<< "$err"
