@@ -37,7 +37,7 @@ SpeedTable make_speed_table(const FrictionSpec& f) {
   }
   if (f.speed_law == "table") {
     const MonotoneCubic curve(f.speed_table_v, f.speed_table_value,
-                              {.table = "friction.speed_table", .x = "v", .y = "value", .x_unit = "m/s",
+                              {.table = "friction", .x = "speed_table_v", .y = "speed_table_value", .x_unit = "m/s",
                                .y_min = factor ? 0.0 : -std::numeric_limits<double>::infinity()});
     return SpeedTable([&](double v) { return curve(v); }, f.speed_max);
   }

@@ -16,6 +16,7 @@
 #include <toml++/toml.h>
 #include <utility>
 
+#include "contact/model_choice.hpp"
 #include "core/errors.hpp"
 
 namespace granrheo::rheometer {
@@ -185,7 +186,8 @@ const std::vector<TableSchema>& schema() {
       {"material", {"youngs_modulus", "poisson_ratio", "restitution", "tangential_damping_ratio"}, {}},
       {"friction",
        {"law", "mu", "mu1", "mu2", "critical_force", "critical_force_pd2", "critical_force_ed2",
-        "transition_width_ratio"},
+        "transition_width_ratio", "speed_law", "speed_combine", "speed_a", "speed_v0", "speed_table_v",
+        "speed_table_value", "speed_max"},
        {}},
       {"cell", {"lx_d", "ly_d", "height_d", "plate_thickness_d", "packing_fraction", "boundary", "packing_overlap_d"}, {}},
       {"drive", {"mode", "pressure", "volume_fraction", "top_velocity", "inertial_number", "shear_rate",
@@ -278,6 +280,7 @@ struct Range {
   static Range oc(double a, double b) { return {open, closed, a, b}; }    ///< (a, b]
   static Range co(double a, double b) { return {closed, open, a, b}; }    ///< [a, b)
   static Range oo(double a, double b) { return {open, open, a, b}; }      ///< (a, b)
+  static Range finite() { return {none, none, 0.0, 0.0}; }                 ///< any finite number
 
   bool contains(double v) const {
     if (!std::isfinite(v)) return false;
@@ -288,6 +291,7 @@ struct Range {
     return true;
   }
   std::string text() const {
+    if (upper == none && lower == none) return "a finite number";
     if (upper == none) return (lower == open ? "> " : ">= ") + format_double(lo);
     if (lower == none) return (upper == open ? "< " : "<= ") + format_double(hi);
     return std::string("in ") + (lower == open ? "(" : "[") + format_double(lo) + ", " + format_double(hi) +
@@ -366,6 +370,20 @@ class Reader {
     if (!n) return fallback;
     if (const auto* b = n->as_boolean()) return b->get();
     wrong_type(name, "a boolean (true or false)");
+  }
+  /// An array of numbers (integers accepted), or nothing when absent.
+  std::optional<std::vector<double>> numbers(std::string_view name) const {
+    const toml::node* n = node(name);
+    if (!n) return std::nullopt;
+    const auto* a = n->as_array();
+    if (!a) wrong_type(name, "an array of numbers");
+    std::vector<double> out;
+    for (const auto& e : *a) {
+      if (const auto* i = e.as_integer()) out.push_back(static_cast<double>(i->get()));
+      else if (const auto* f = e.as_floating_point()) out.push_back(f->get());
+      else wrong_type(name, "an array of numbers");
+    }
+    return out;
   }
   /// One of `allowed` (a string), or `fallback` when absent.
   std::string choice(std::string_view name, std::string_view what, const std::vector<std::string>& allowed,
@@ -651,12 +669,62 @@ void read_drive(const Reader& r, Scene& s) {
                     "; allowed under imposed volume: integrator, mass_ratio, layer_stiffness, relative_tolerance");
 }
 
+/// The sliding-speed dependence of the friction (contact/speed_friction.hpp), any force law.
+void read_speed_law(const Reader& r, Scene& s) {
+  auto& f = s.friction;
+  f.speed_law = r.choice("speed_law", "friction speed law", {"none", "log", "table"}, "none");
+  const std::string law_text = "friction.speed_law = " + quote(f.speed_law) + (r.has("speed_law") ? "" : " (the default)");
+  std::vector<std::string> allowed = {"speed_law"};
+  if (f.speed_law != "none") allowed.insert(allowed.end(), {"speed_combine", "speed_max"});
+  if (f.speed_law == "log") allowed.insert(allowed.end(), {"speed_a", "speed_v0"});
+  if (f.speed_law == "table") allowed.insert(allowed.end(), {"speed_table_v", "speed_table_value"});
+  for (const char* k : {"speed_combine", "speed_a", "speed_v0", "speed_table_v", "speed_table_value", "speed_max"})
+    if (r.has(k) && std::find(allowed.begin(), allowed.end(), k) == allowed.end())
+      r.fail({k, "speed_law"}, r.assignment(k) + " contradicts " + law_text + ": allowed with it only " + join(allowed));
+  if (f.speed_law == "none") return;
+  if (f.law == "none")
+    r.fail({"speed_law", "law"}, r.assignment("speed_law") + " contradicts friction.law = \"none\": there is no friction to modulate");
+  f.speed_product = r.choice("speed_combine", "friction speed combination", {"product", "sum"}, "product") == "product";
+  f.speed_max = r.number("speed_max", f.speed_max, Range::gt(0));
+  if (f.speed_law == "log") {
+    if (!r.has("speed_a") || !r.has("speed_v0"))
+      r.fail("speed_law", law_text + " needs friction.speed_a [-] and friction.speed_v0 [m/s]: mu_p = f(Fn) (1 + a ln(1 + v/v0)) "
+                                     "(speed_combine = \"product\") or f(Fn) + a ln(1 + v/v0) (\"sum\")");
+    f.speed_a = r.number("speed_a", 0.0, Range::finite());
+    f.speed_v0 = r.number("speed_v0", 0.0, Range::gt(0));
+  } else {
+    const auto v = r.numbers("speed_table_v"), g = r.numbers("speed_table_value");
+    if (!v || !g)
+      r.fail("speed_law", law_text + " needs friction.speed_table_v [m/s] and friction.speed_table_value [-] (arrays of "
+                                     "equal length, speeds strictly increasing from >= 0)");
+    f.speed_table_v = *v;
+    f.speed_table_value = *g;
+  }
+  // Tabulated here as for the run, so that a bad table or a factor below 0 is refused now.
+  contact::FrictionSpec spec;
+  spec.speed_law = f.speed_law;
+  spec.speed_combination = f.speed_product ? contact::SpeedCombination::product : contact::SpeedCombination::sum;
+  spec.speed_a = f.speed_a, spec.speed_v0 = f.speed_v0, spec.speed_max = f.speed_max;
+  spec.speed_table_v = f.speed_table_v, spec.speed_table_value = f.speed_table_value;
+  contact::SpeedTable table;
+  try {
+    table = contact::make_speed_table(spec);
+  } catch (const InputError& e) {
+    r.fail("speed_law", law_text + ": " + e.what());
+  }
+  if (f.speed_product && table.min_value() < 0.0)
+      r.fail({"speed_law", "speed_combine"}, law_text + " with speed_combine = \"product\" makes the speed factor " +
+                                                 format_double(table.min_value()) + " somewhere up to friction.speed_max = " +
+                                                 format_double(f.speed_max) + " m/s: allowed a factor >= 0 (mu_p >= 0)");
+}
+
 void read_friction(const Reader& r, Scene& s) {
   auto& f = s.friction;
   f.law = r.choice("law", "friction law", {"none", "coulomb", "tanh", "step"}, "coulomb");
   const std::string law_text = "friction.law = " + quote(f.law) + (r.has("law") ? "" : " (the default)");
 
-  std::vector<std::string> allowed = {"law"};
+  std::vector<std::string> allowed = {"law", "speed_law", "speed_combine", "speed_a", "speed_v0", "speed_table_v",
+                                      "speed_table_value", "speed_max"};
   if (f.law == "coulomb") allowed.push_back("mu");
   if (f.law == "tanh" || f.law == "step")
     allowed.insert(allowed.end(), {"mu1", "mu2", "critical_force", "critical_force_pd2", "critical_force_ed2"});
@@ -667,6 +735,7 @@ void read_friction(const Reader& r, Scene& s) {
                   join(allowed));
   }
 
+  read_speed_law(r, s);
   if (f.law == "coulomb") f.mu = r.number("mu", f.mu, Range::ge(0));
   if (f.law != "tanh" && f.law != "step") return;
 
@@ -901,6 +970,21 @@ std::string scene_to_toml(const Scene& s) {
     if (f.critical_force_ed2 > 0.0) o << ", from critical_force_ed2 = " << num(f.critical_force_ed2) << " (F*/(E d^2))";
     o << "\n";
     if (f.law == "tanh") o << "transition_width_ratio = " << num(f.transition_width_ratio) << "\n";
+  }
+  if (f.speed_law != "none") {
+    o << "speed_law = " << quote(f.speed_law) << "\n";
+    o << "speed_combine = " << (f.speed_product ? "\"product\"" : "\"sum\"") << "\n";
+    if (f.speed_law == "log") o << "speed_a = " << num(f.speed_a) << "\nspeed_v0 = " << num(f.speed_v0) << "  # [m/s]\n";
+    if (f.speed_law == "table") {
+      const auto list = [&](const std::vector<double>& v) {
+        std::string t = "[";
+        for (std::size_t k = 0; k < v.size(); ++k) t += (k ? ", " : "") + num(v[k]);
+        return t + "]";
+      };
+      o << "speed_table_v = " << list(f.speed_table_v) << "  # [m/s]\n";
+      o << "speed_table_value = " << list(f.speed_table_value) << "\n";
+    }
+    o << "speed_max = " << num(f.speed_max) << "  # [m/s] tabulated up to here, constant beyond\n";
   }
 
   const bool volume = s.drive.mode == DriveMode::volume;

@@ -37,6 +37,13 @@ struct FrictionSceneSpec {
   double critical_force_pd2 = 0.0;  ///< [-] F*/(P d^2) as given (0 if not given)
   double critical_force_ed2 = 0.0;  ///< [-] F*/(E d^2) as given (0 if not given)
   double transition_width_ratio = 0.1;  ///< [-] S*/F* (tanh)
+  /// Sliding-speed dependence (any force law): mu_p = f(Fn) g(v_t) or f(Fn) + g(v_t).
+  std::string speed_law = "none";  ///< none | log | table
+  bool speed_product = true;       ///< speed_combine = product (true) or sum
+  double speed_a = 0.0;            ///< [-] log: a of a ln(1 + v/v0)
+  double speed_v0 = 1e-3;          ///< [m/s] log: v0
+  std::vector<double> speed_table_v, speed_table_value;  ///< [m/s], [-] table: g at those speeds
+  double speed_max = 10.0;         ///< [m/s] the speed law is tabulated up to here, constant beyond
 };
 
 struct CellSpec {

@@ -47,6 +47,13 @@ contact::FrictionSpec scene_friction(const Scene& s) {
   f.mu2 = s.friction.mu2;
   f.critical_force = s.friction.critical_force;
   f.transition_width = s.friction.transition_width_ratio * s.friction.critical_force;
+  f.speed_law = s.friction.speed_law;
+  f.speed_combination = s.friction.speed_product ? contact::SpeedCombination::product : contact::SpeedCombination::sum;
+  f.speed_a = s.friction.speed_a;
+  f.speed_v0 = s.friction.speed_v0;
+  f.speed_table_v = s.friction.speed_table_v;
+  f.speed_table_value = s.friction.speed_table_value;
+  f.speed_max = s.friction.speed_max;
   return f;
 }
 
@@ -688,7 +695,18 @@ class ShearRun {
     r.normal_force = fn;
     r.tangential_force = norm(ft);
     if constexpr (Model::has_friction) {
-      r.friction_coefficient = engine_.model().tangential.law.mu(std::abs(fn));
+      const auto& law = engine_.model().tangential.law;
+      if constexpr (requires { law.speed; }) {
+        // The sliding speed as the model saw it: relative velocity at the mid-overlap contact
+        // point, its tangential part (contact/contact_model.hpp).
+        const double delta = p_.radius[c.i] + p_.radius[c.j] - dist;
+        const double arm_i = p_.radius[c.i] - 0.5 * delta, arm_j = p_.radius[c.j] - 0.5 * delta;
+        const Vec3 vrel = p_.velocity[c.i] - p_.velocity[c.j] -
+                          cross(arm_i * p_.angular_velocity[c.i] + arm_j * p_.angular_velocity[c.j], n);
+        r.friction_coefficient = law.mu(std::abs(fn), norm(vrel - dot(vrel, n) * n));
+      } else {
+        r.friction_coefficient = law.mu(std::abs(fn));
+      }
       r.sliding = r.tangential_force >= (1.0 - 1e-9) * r.friction_coefficient * std::abs(fn) &&
                   r.tangential_force > 0.0;
     }

@@ -17,7 +17,8 @@ endfunction()
 granrheo_test_binary(test_core main.cpp core/test_box_and_lists.cpp core/test_engine.cpp
                      core/test_event_driven.cpp core/test_event_queue.cpp core/test_packing.cpp)
 granrheo_test_binary(test_contact main.cpp contact/test_laws.cpp contact/test_collisions.cpp
-                     contact/test_table_friction.cpp contact/test_rough_collision.cpp)
+                     contact/test_table_friction.cpp contact/test_rough_collision.cpp
+                     contact/test_speed_friction.cpp)
 granrheo_test_binary(test_meanfield main.cpp meanfield/test_coulombian_laws.cpp
                      meanfield/test_effective_friction.cpp meanfield/test_volume_imposed.cpp
                      meanfield/test_soft_particles.cpp meanfield/test_fit.cpp)
@@ -53,7 +54,7 @@ granrheo_test_binary(test_hard_cases main.cpp hard_cases/sharp_friction_transiti
                      hard_cases/non_finite_input.cpp)
 target_link_libraries(test_hard_cases PRIVATE granrheo::rheometer)
 # Beyond the paper's drives: imposed shear stress (tests/drives/).
-granrheo_test_binary(test_drives main.cpp drives/test_stress_imposed.cpp)
+granrheo_test_binary(test_drives main.cpp drives/test_stress_imposed.cpp drives/test_speed_dependent_friction.cpp)
 target_link_libraries(test_drives PRIVATE granrheo::rheometer)
 add_test(NAME cli_network COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_network.sh $<TARGET_FILE:granrheo>)
 # What accuracy costs (docs/accuracy.md): error model, cost model, knobs and targets, skin.

@@ -76,6 +76,17 @@ scene pressure_phi '[drive]\nvolume_fraction = 0.58'
 expect "$tmp/pressure_phi.toml" 'drive.volume_fraction = 0.58 contradicts drive.mode = "pressure"'
 scene volume_servo '[drive]\nmode = "volume"\nshear_rate = 1\n[drive.servo]\nmass_ratio = 2'
 expect "$tmp/volume_servo.toml" '[drive.servo] contradicts drive.mode = "volume"'
+# Speed-dependent friction: its keys only with their law, complete, and mu_p >= 0.
+scene speed_orphan '[friction]\nspeed_a = 0.1'
+expect "$tmp/speed_orphan.toml" 'friction.speed_a = 0.1 contradicts friction.speed_law = "none" (the default)'
+scene speed_log_half '[friction]\nspeed_law = "log"\nspeed_a = 0.1'
+expect "$tmp/speed_log_half.toml" 'friction.speed_law = "log" needs friction.speed_a [-] and friction.speed_v0 [m/s]'
+scene speed_negative '[friction]\nspeed_law = "log"\nspeed_a = -0.5\nspeed_v0 = 0.001'
+expect "$tmp/speed_negative.toml" 'makes the speed factor -3.6'
+scene speed_table '[friction]\nspeed_law = "table"\nspeed_table_v = [0, 0.1, 0.05]\nspeed_table_value = [1, 1, 1]'
+expect "$tmp/speed_table.toml" 'friction.speed_table_v[2] = 0.05 is invalid'
+scene speed_none '[friction]\nlaw = "none"\nspeed_law = "log"\nspeed_a = 0.1\nspeed_v0 = 0.01'
+expect "$tmp/speed_none.toml" 'contradicts friction.law = "none"'
 # Imposed shear stress: its starting rate is required, and only there; soft engine, plates.
 scene stress_no_start '[drive]\nmode = "volume"\nshear_stress = 10'
 expect "$tmp/stress_no_start.toml" "drive.shear_stress = 10 needs drive.initial_shear_rate [1/s]"

@@ -1,0 +1,93 @@
+// Friction depending on the sliding speed (contact/speed_friction.hpp): the tabulated speed
+// law against its formula within the interpolation bound, its limits, the pack path equal to
+// the scalar one, the two combinations, and bad parameters refused.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "contact/model_choice.hpp"
+#include "contact/speed_friction.hpp"
+#include "core/errors.hpp"
+#include "support/error_message.hpp"
+
+using namespace granrheo::contact;
+using granrheo::InputError;
+
+TEST_CASE("the log speed law is tabulated within its interpolation bound", "[contact][speed]") {
+  const double a = 0.3, v0 = 1e-2, v_max = 10.0;
+  const LogSpeedLaw law(a, v0, true);
+  const SpeedTable table([&](double v) { return law(v); }, v_max);
+  // Linear in w = sqrt(v/v_max) with N - 1 = 4096 steps: error <= h^2/8 max|g''(w)|. With
+  // g = a ln(1 + v_max w^2/v0), |g''(w)| <= 2 a v_max/v0 (at w = 0), so the bound is
+  // a v_max / (4 (N-1)^2 v0) = 4.5e-6 here.
+  const double steps = static_cast<double>(table.nodes() - 1);
+  const double bound = a * v_max / (4.0 * steps * steps * v0);
+  double worst = 0.0;
+  for (double v = 0.0; v <= v_max; v += v_max / 99991.0) worst = std::max(worst, std::abs(table(v) - law(v)));
+  INFO("worst " << worst << ", bound " << bound);
+  CHECK(worst <= bound);
+  CHECK(worst > 0.0);  // it is a table, not the formula
+  // Limits: exact at v = 0 (factor 1), constant beyond v_max, negative speeds read as 0.
+  CHECK(table(0.0) == 1.0);
+  CHECK(table(v_max) == Approx(law(v_max)).epsilon(1e-12));
+  CHECK(table(100.0 * v_max) == table(v_max));
+  CHECK(table(-1.0) == 1.0);
+}
+
+TEST_CASE("the pack path of a speed law equals the scalar one", "[contact][speed]") {
+  const LogSpeedLaw law(-0.2, 5e-3, false);
+  const SpeedTable table([&](double v) { return law(v); }, 2.0);
+  using granrheo::simd::Pack;
+  Pack v([](auto l) { return 0.37 * static_cast<double>(l) * static_cast<double>(l) + 1e-4; });
+  const Pack g = table(v);
+  for (int l = 0; l < granrheo::simd::width; ++l) CHECK(g[l] == table(static_cast<double>(v[l])));
+}
+
+TEST_CASE("force and speed laws combine as product or sum, never below zero", "[contact][speed]") {
+  const TanhFriction force(0.2, 0.7, 1.0, 0.1);
+  const LogSpeedLaw strengthening(0.5, 1e-2, true);
+  const SpeedDependentFriction product(force, SpeedTable([&](double v) { return strengthening(v); }, 10.0),
+                                       SpeedCombination::product);
+  // At rest the force law itself; at speed the factor 1 + a ln(1 + v/v0) on it.
+  CHECK(product.mu(0.0) == Approx(force.mu(0.0)).epsilon(1e-14));
+  CHECK(product.mu(5.0, 0.0) == Approx(force.mu(5.0)).epsilon(1e-14));
+  CHECK(product.mu(5.0, 0.1) == Approx(force.mu(5.0) * (1.0 + 0.5 * std::log1p(10.0))).epsilon(1e-6));
+  CHECK(product.mu(0.0, 0.1) > product.mu(0.0, 0.01));
+  // Weakening as a sum: mu_2 - 0.3 ln(1 + v/v0) is floored at 0.
+  const LogSpeedLaw weakening(-0.3, 1e-3, false);
+  const SpeedDependentFriction sum(force, SpeedTable([&](double v) { return weakening(v); }, 10.0), SpeedCombination::sum);
+  CHECK(sum.mu(5.0, 1e-3) == Approx(force.mu(5.0) - 0.3 * std::log(2.0)).epsilon(1e-6));
+  CHECK(sum.mu(5.0, 5.0) == 0.0);
+  // A factor that turns negative is refused when the law is made.
+  const LogSpeedLaw too_weak(-0.5, 1e-3, true);
+  CHECK_THROWS_AS(SpeedDependentFriction(force, SpeedTable([&](double v) { return too_weak(v); }, 10.0),
+                                         SpeedCombination::product),
+                  InputError);
+}
+
+TEST_CASE("a speed table law reproduces its table and refuses bad ones", "[contact][speed]") {
+  FrictionSpec f;
+  f.law = "coulomb";
+  f.speed_law = "table";
+  f.speed_table_v = {0.0, 0.01, 0.1, 1.0};
+  f.speed_table_value = {1.0, 1.2, 1.5, 1.6};
+  const SpeedTable t = make_speed_table(f);
+  for (std::size_t k = 0; k < f.speed_table_v.size(); ++k)
+    CHECK(t(f.speed_table_v[k]) == Approx(f.speed_table_value[k]).epsilon(2e-4));
+  CHECK(t(5.0) == Approx(1.6));  // constant beyond the last speed
+  // Monotone table, monotone law (no overshoot of the cubic, no wiggle of the grid).
+  double last = 0.0;
+  for (double v = 0.0; v < 2.0; v += 1e-4) {
+    CHECK(t(v) >= last - 1e-12);
+    last = t(v);
+  }
+  f.speed_table_value = {1.0, 1.2, 1.5};
+  CHECK_THAT(granrheo::testing::message_of([&] { make_speed_table(f); }),
+             Catch::Contains("friction.speed_table_value values = 3"));
+  f.speed_table_value = {1.0, 1.2, 1.5, 1.6};
+  f.speed_table_v = {0.0, 0.1, 0.01, 1.0};
+  CHECK_THAT(granrheo::testing::message_of([&] { make_speed_table(f); }),
+             Catch::Contains("friction.speed_table_v[2] = 0.01") && Catch::Contains("strictly increasing"));
+  f.speed_law = "cubic";
+  CHECK_THROWS_AS(make_speed_table(f), InputError);
+}
