@@ -25,8 +25,12 @@ AnyContactModel make_contact_model(const Material& material, const FrictionSpec&
   if (f.law == "tanh")
     return frictional(TanhFriction(f.mu1, f.mu2, f.critical_force, f.transition_width));
   if (f.law == "step") return frictional(StepFriction(f.mu1, f.mu2, f.critical_force));
+  if (f.law == "table2d") {
+    require(!speed, "friction.speed_law", f.speed_law, "none with friction.law = \"table2d\" (the table has its speeds)");
+    return make_frictional_model(material, Table2DFriction(f.table_forces, f.table_speeds, f.table_mu), time_step);
+  }
   throw InputError("friction.law = \"" + f.law +
-                   "\" is invalid: allowed none, coulomb, tanh, step");
+                   "\" is invalid: allowed none, coulomb, tanh, step, table2d");
 }
 
 SpeedTable make_speed_table(const FrictionSpec& f) {

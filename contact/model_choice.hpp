@@ -16,11 +16,11 @@ using AnyContactModel =
                  FrictionalModel<TanhFriction>, FrictionalModel<StepFriction>,
                  FrictionalModel<SpeedDependentFriction<CoulombFriction>>,
                  FrictionalModel<SpeedDependentFriction<TanhFriction>>,
-                 FrictionalModel<SpeedDependentFriction<StepFriction>>>;
+                 FrictionalModel<SpeedDependentFriction<StepFriction>>, FrictionalModel<Table2DFriction>>;
 
 /// Friction law chosen by name with its parameters (SPEC §2).
 struct FrictionSpec {
-  std::string law = "coulomb";  ///< none | coulomb | tanh | step
+  std::string law = "coulomb";  ///< none | coulomb | tanh | step | table2d
   double mu = 0.5;              ///< [-] coulomb
   double mu1 = 0.2;             ///< [-] tanh/step low-force limit
   double mu2 = 0.7;             ///< [-] tanh/step high-force limit
@@ -33,6 +33,9 @@ struct FrictionSpec {
   double speed_v0 = 1e-3;     ///< [m/s] log law
   std::vector<double> speed_table_v = {}, speed_table_value = {};  ///< [m/s], [-] table law (monotone cubic)
   double speed_max = 10.0;    ///< [m/s] tabulation range; constant beyond
+  /// table2d: mu_p at forces [N] x speeds [m/s], one row per force.
+  std::vector<double> table_forces = {}, table_speeds = {};
+  std::vector<std::vector<double>> table_mu = {};
 };
 
 /// The speed law of a friction choice, tabulated; throws InputError for bad parameters.

@@ -10,6 +10,7 @@
 #include <functional>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include "contact/friction_laws.hpp"
@@ -117,6 +118,110 @@ struct LogSpeedLaw {
     require(std::isfinite(v0_) && v0_ > 0.0, "friction.speed_v0", v0_, "> 0 m/s");
   }
   double operator()(double v) const { return (factor ? 1.0 : 0.0) + a * std::log1p(v / v0); }
+};
+
+}  // namespace granrheo::contact
+
+namespace granrheo::contact {
+
+/// mu_p(Fn, v_t) from a 2-D table: the scene's mu at forces F_i [N] and speeds v_j [m/s],
+/// bilinear between them and constant beyond the last force and speed. Resampled once, at
+/// load, on a grid uniform in sqrt(Fn / F_last) and sqrt(v / v_last) (257 x 257 nodes, dense
+/// where both are small), which the force loop interpolates bilinearly with gathers.
+struct Table2DFriction {
+  static constexpr std::string_view name = "table2d";
+  static constexpr bool speed_dependent = true;
+  static constexpr int nodes = 257;
+
+  /// mu[i][j] at forces[i], speeds[j]: >= 2 of each, strictly increasing from >= 0, mu >= 0
+  /// finite; throws InputError naming the entry otherwise.
+  Table2DFriction(std::vector<double> forces, std::vector<double> speeds, std::vector<std::vector<double>> mu)
+      : forces_(std::move(forces)), speeds_(std::move(speeds)), mu_(std::move(mu)) {
+    check_axis(forces_, "friction.table_forces", "N");
+    check_axis(speeds_, "friction.table_speeds", "m/s");
+    require(mu_.size() == forces_.size(), "friction.table_mu rows", mu_.size(),
+            "one per force (" + std::to_string(forces_.size()) + ")");
+    for (std::size_t i = 0; i < mu_.size(); ++i) {
+      require(mu_[i].size() == speeds_.size(), "friction.table_mu[" + std::to_string(i) + "] entries", mu_[i].size(),
+              "one per speed (" + std::to_string(speeds_.size()) + ")");
+      for (std::size_t j = 0; j < mu_[i].size(); ++j)
+        require(std::isfinite(mu_[i][j]) && mu_[i][j] >= 0.0,
+                "friction.table_mu[" + std::to_string(i) + "][" + std::to_string(j) + "]", mu_[i][j], ">= 0, finite");
+    }
+    f_max_ = forces_.back(), v_max_ = speeds_.back();
+    grid_.resize(static_cast<std::size_t>(nodes) * nodes + nodes + 1);
+    const double steps = nodes - 1;
+    for (int a = 0; a < nodes; ++a)
+      for (int b = 0; b < nodes; ++b)
+        grid_[static_cast<std::size_t>(a) * nodes + b] =
+            exact(f_max_ * (a / steps) * (a / steps), v_max_ * (b / steps) * (b / steps));
+    for (std::size_t k = static_cast<std::size_t>(nodes) * nodes; k < grid_.size(); ++k) grid_[k] = grid_[k - nodes];
+  }
+
+  /// [-] bilinear on the scene's table itself (what the resampled grid approximates).
+  double exact(double fn, double v) const {
+    const auto locate = [](const std::vector<double>& x, double q, std::size_t& k, double& t) {
+      if (!(q > x.front())) { k = 0, t = 0.0; return; }
+      if (q >= x.back()) { k = x.size() - 2, t = 1.0; return; }
+      k = static_cast<std::size_t>(std::upper_bound(x.begin(), x.end(), q) - x.begin()) - 1;
+      t = (q - x[k]) / (x[k + 1] - x[k]);
+    };
+    std::size_t i, j;
+    double s, t;
+    locate(forces_, fn, i, s);
+    locate(speeds_, v, j, t);
+    return (1 - s) * ((1 - t) * mu_[i][j] + t * mu_[i][j + 1]) + s * ((1 - t) * mu_[i + 1][j] + t * mu_[i + 1][j + 1]);
+  }
+
+  /// [-] mu_p at normal force fn [N] and sliding speed v [m/s] (scalar or pack).
+  template <class T>
+  GRANRHEO_INLINE T mu(const T& fn, const T& v) const {
+    using std::sqrt;
+    constexpr double steps = nodes - 1;
+    const auto unit = [](const T& q, double top) {
+      return simd::select(q > 0.0, simd::select(q < top, q * (1.0 / top), T(1.0)), T(0.0));
+    };
+    const T x = sqrt(unit(fn, f_max_)) * steps, y = sqrt(unit(v, v_max_)) * steps;
+    if constexpr (std::is_same_v<T, double>) {
+      const double a = std::min(std::floor(x), steps - 1), b = std::min(std::floor(y), steps - 1);
+      const std::size_t k = static_cast<std::size_t>(a) * nodes + static_cast<std::size_t>(b);
+      const double s = x - a, t = y - b;
+      return (1 - s) * ((1 - t) * grid_[k] + t * grid_[k + 1]) + s * ((1 - t) * grid_[k + nodes] + t * grid_[k + nodes + 1]);
+    } else {
+      alignas(64) std::uint32_t k[simd::width];
+      alignas(64) double a[simd::width], b[simd::width];
+      for (int l = 0; l < simd::width; ++l) {
+        a[l] = std::min(std::floor(static_cast<double>(x[l])), steps - 1);
+        b[l] = std::min(std::floor(static_cast<double>(y[l])), steps - 1);
+        k[l] = static_cast<std::uint32_t>(a[l]) * nodes + static_cast<std::uint32_t>(b[l]);
+      }
+      const T s = x - T(a, std::experimental::vector_aligned), t = y - T(b, std::experimental::vector_aligned);
+      const double* g = grid_.data();
+      const T g00 = simd::gather(g, k, 1), g01 = simd::gather(g + 1, k, 1);
+      const T g10 = simd::gather(g + nodes, k, 1), g11 = simd::gather(g + nodes + 1, k, 1);
+      return (1.0 - s) * ((1.0 - t) * g00 + t * g01) + s * ((1.0 - t) * g10 + t * g11);
+    }
+  }
+  /// [-] mu_p at rest.
+  template <class T>
+  GRANRHEO_INLINE T mu(const T& fn) const { return mu(fn, T(0.0)); }
+
+  const std::vector<double>& forces() const { return forces_; }  ///< [N]
+  const std::vector<double>& speeds() const { return speeds_; }  ///< [m/s]
+
+ private:
+  static void check_axis(const std::vector<double>& x, const std::string& key, const std::string& unit) {
+    require(x.size() >= 2, key + " entries", x.size(), ">= 2");
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      require(std::isfinite(x[k]) && x[k] >= 0.0, key + "[" + std::to_string(k) + "]", x[k], ">= 0 " + unit + ", finite");
+      if (k > 0) require(x[k] > x[k - 1], key + "[" + std::to_string(k) + "]", x[k], "strictly increasing");
+    }
+  }
+
+  std::vector<double> forces_, speeds_;
+  std::vector<std::vector<double>> mu_;
+  std::vector<double> grid_;  // nodes x nodes, row-major in force, plus a padding row
+  double f_max_ = 1.0, v_max_ = 1.0;
 };
 
 }  // namespace granrheo::contact

@@ -304,6 +304,10 @@ EngineChoice choose_engine(const Scene& s) {
     why << "engine auto: soft, because the rigid engine imposes the volume only (drive.mode = \"pressure\")";
     return {EngineKind::soft, why.str()};
   }
+  if (s.friction.speed_law != "none" || s.friction.law == "table2d") {
+    why << "engine auto: soft, because the rigid engine takes mu_p of the normal force alone (speed-dependent friction)";
+    return {EngineKind::soft, why.str()};
+  }
   if (s.drive.stress_imposed()) {
     why << "engine auto: soft, because the rigid engine imposes the shear rate only (drive.shear_stress)";
     return {EngineKind::soft, why.str()};

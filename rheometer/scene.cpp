@@ -187,7 +187,7 @@ const std::vector<TableSchema>& schema() {
       {"friction",
        {"law", "mu", "mu1", "mu2", "critical_force", "critical_force_pd2", "critical_force_ed2",
         "transition_width_ratio", "speed_law", "speed_combine", "speed_a", "speed_v0", "speed_table_v",
-        "speed_table_value", "speed_max"},
+        "speed_table_value", "speed_max", "table_forces", "table_speeds", "table_mu"},
        {}},
       {"cell", {"lx_d", "ly_d", "height_d", "plate_thickness_d", "packing_fraction", "boundary", "packing_overlap_d"}, {}},
       {"drive", {"mode", "pressure", "volume_fraction", "top_velocity", "inertial_number", "shear_rate",
@@ -382,6 +382,25 @@ class Reader {
       if (const auto* i = e.as_integer()) out.push_back(static_cast<double>(i->get()));
       else if (const auto* f = e.as_floating_point()) out.push_back(f->get());
       else wrong_type(name, "an array of numbers");
+    }
+    return out;
+  }
+  /// An array of arrays of numbers (a table's rows), or nothing when absent.
+  std::optional<std::vector<std::vector<double>>> number_rows(std::string_view name) const {
+    const toml::node* n = node(name);
+    if (!n) return std::nullopt;
+    const auto* a = n->as_array();
+    if (!a) wrong_type(name, "an array of arrays of numbers");
+    std::vector<std::vector<double>> out;
+    for (const auto& row : *a) {
+      const auto* ra = row.as_array();
+      if (!ra) wrong_type(name, "an array of arrays of numbers");
+      out.emplace_back();
+      for (const auto& e : *ra) {
+        if (const auto* i = e.as_integer()) out.back().push_back(static_cast<double>(i->get()));
+        else if (const auto* x = e.as_floating_point()) out.back().push_back(x->get());
+        else wrong_type(name, "an array of arrays of numbers");
+      }
     }
     return out;
   }
@@ -669,6 +688,22 @@ void read_drive(const Reader& r, Scene& s) {
                     "; allowed under imposed volume: integrator, mass_ratio, layer_stiffness, relative_tolerance");
 }
 
+/// friction.law = "table2d": mu_p at table_forces [N] x table_speeds [m/s], one row per force.
+void read_table2d(const Reader& r, Scene& s) {
+  auto& f = s.friction;
+  const auto forces = r.numbers("table_forces"), speeds = r.numbers("table_speeds");
+  const auto rows = r.number_rows("table_mu");
+  if (!forces || !speeds || !rows)
+    r.fail("law", "friction.law = \"table2d\" needs friction.table_forces [N], friction.table_speeds [m/s] and "
+                  "friction.table_mu (one row of mu_p per force, one entry per speed)");
+  f.table_forces = *forces, f.table_speeds = *speeds, f.table_mu = *rows;
+  try {
+    contact::Table2DFriction check(f.table_forces, f.table_speeds, f.table_mu);
+  } catch (const InputError& e) {
+    r.fail("law", std::string("friction.law = \"table2d\": ") + e.what());
+  }
+}
+
 /// The sliding-speed dependence of the friction (contact/speed_friction.hpp), any force law.
 void read_speed_law(const Reader& r, Scene& s) {
   auto& f = s.friction;
@@ -720,7 +755,7 @@ void read_speed_law(const Reader& r, Scene& s) {
 
 void read_friction(const Reader& r, Scene& s) {
   auto& f = s.friction;
-  f.law = r.choice("law", "friction law", {"none", "coulomb", "tanh", "step"}, "coulomb");
+  f.law = r.choice("law", "friction law", {"none", "coulomb", "tanh", "step", "table2d"}, "coulomb");
   const std::string law_text = "friction.law = " + quote(f.law) + (r.has("law") ? "" : " (the default)");
 
   std::vector<std::string> allowed = {"law", "speed_law", "speed_combine", "speed_a", "speed_v0", "speed_table_v",
@@ -729,12 +764,16 @@ void read_friction(const Reader& r, Scene& s) {
   if (f.law == "tanh" || f.law == "step")
     allowed.insert(allowed.end(), {"mu1", "mu2", "critical_force", "critical_force_pd2", "critical_force_ed2"});
   if (f.law == "tanh") allowed.push_back("transition_width_ratio");
+  if (f.law == "table2d") {
+    allowed = {"law", "table_forces", "table_speeds", "table_mu"};  // the table has its own speeds
+  }
   for (const auto& k : schema_of("friction")->keys) {
     if (!r.has(k) || std::find(allowed.begin(), allowed.end(), k) != allowed.end()) continue;
     r.fail({k, "law"}, r.assignment(k) + " contradicts " + law_text + ": allowed with " + f.law + " only " +
                   join(allowed));
   }
 
+  if (f.law == "table2d") return read_table2d(r, s);
   read_speed_law(r, s);
   if (f.law == "coulomb") f.mu = r.number("mu", f.mu, Range::ge(0));
   if (f.law != "tanh" && f.law != "step") return;
@@ -866,6 +905,10 @@ void read_engine(const Reader& r, Scene& s) {
     r.fail({"kind", "cell.packing_overlap_d"},
            "cell.packing_overlap_d = " + format_double(s.cell.packing_overlap_d) +
                " is out of range with engine.kind = \"" + kind + "\": allowed <= 1e-8 (hard spheres must start apart)");
+  if ((s.friction.speed_law != "none" || s.friction.law == "table2d") && e.kind == EngineKind::rigid)
+    r.fail({"kind", "friction.law"}, "engine.kind = \"rigid\" takes mu_p of the normal force alone (friction.law none, "
+                                     "coulomb, tanh or step, friction.speed_law = \"none\"): a speed-dependent friction "
+                                     "needs engine.kind = \"soft\" or \"auto\"");
   if (s.drive.stress_imposed() && e.kind == EngineKind::rigid)
     r.fail({"kind", "drive.shear_stress"}, "drive.shear_stress needs engine.kind = \"soft\" or \"auto\": the rigid "
                                           "engine imposes the shear rate only");
@@ -971,16 +1014,23 @@ std::string scene_to_toml(const Scene& s) {
     o << "\n";
     if (f.law == "tanh") o << "transition_width_ratio = " << num(f.transition_width_ratio) << "\n";
   }
+  const auto list = [&](const std::vector<double>& v) {
+    std::string t = "[";
+    for (std::size_t k = 0; k < v.size(); ++k) t += (k ? ", " : "") + num(v[k]);
+    return t + "]";
+  };
+  if (f.law == "table2d") {
+    o << "table_forces = " << list(f.table_forces) << "  # [N]\n";
+    o << "table_speeds = " << list(f.table_speeds) << "  # [m/s]\n";
+    o << "table_mu = [";
+    for (std::size_t k = 0; k < f.table_mu.size(); ++k) o << (k ? ", " : "") << list(f.table_mu[k]);
+    o << "]  # one row per force\n";
+  }
   if (f.speed_law != "none") {
     o << "speed_law = " << quote(f.speed_law) << "\n";
     o << "speed_combine = " << (f.speed_product ? "\"product\"" : "\"sum\"") << "\n";
     if (f.speed_law == "log") o << "speed_a = " << num(f.speed_a) << "\nspeed_v0 = " << num(f.speed_v0) << "  # [m/s]\n";
     if (f.speed_law == "table") {
-      const auto list = [&](const std::vector<double>& v) {
-        std::string t = "[";
-        for (std::size_t k = 0; k < v.size(); ++k) t += (k ? ", " : "") + num(v[k]);
-        return t + "]";
-      };
       o << "speed_table_v = " << list(f.speed_table_v) << "  # [m/s]\n";
       o << "speed_table_value = " << list(f.speed_table_value) << "\n";
     }

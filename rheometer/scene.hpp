@@ -29,7 +29,7 @@ struct GrainSpec {
 /// Friction law by name (SPEC §2). The critical force F* may be given in newtons or reduced
 /// by P d^2 (pressure mode) or E d^2; exactly one of the three.
 struct FrictionSceneSpec {
-  std::string law = "coulomb";  ///< none | coulomb | tanh | step
+  std::string law = "coulomb";  ///< none | coulomb | tanh | step | table2d
   double mu = 0.5;              ///< [-] coulomb
   double mu1 = 0.2;             ///< [-] tanh/step, Fn << F*
   double mu2 = 0.7;             ///< [-] tanh/step, Fn >> F*
@@ -44,6 +44,9 @@ struct FrictionSceneSpec {
   double speed_v0 = 1e-3;          ///< [m/s] log: v0
   std::vector<double> speed_table_v, speed_table_value;  ///< [m/s], [-] table: g at those speeds
   double speed_max = 10.0;         ///< [m/s] the speed law is tabulated up to here, constant beyond
+  /// table2d: mu_p at table_forces [N] x table_speeds [m/s], one row per force.
+  std::vector<double> table_forces, table_speeds;
+  std::vector<std::vector<double>> table_mu;
 };
 
 struct CellSpec {

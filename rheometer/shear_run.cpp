@@ -54,6 +54,9 @@ contact::FrictionSpec scene_friction(const Scene& s) {
   f.speed_table_v = s.friction.speed_table_v;
   f.speed_table_value = s.friction.speed_table_value;
   f.speed_max = s.friction.speed_max;
+  f.table_forces = s.friction.table_forces;
+  f.table_speeds = s.friction.table_speeds;
+  f.table_mu = s.friction.table_mu;
   return f;
 }
 

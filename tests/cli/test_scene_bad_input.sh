@@ -87,6 +87,10 @@ scene speed_table '[friction]\nspeed_law = "table"\nspeed_table_v = [0, 0.1, 0.0
 expect "$tmp/speed_table.toml" 'friction.speed_table_v[2] = 0.05 is invalid'
 scene speed_none '[friction]\nlaw = "none"\nspeed_law = "log"\nspeed_a = 0.1\nspeed_v0 = 0.01'
 expect "$tmp/speed_none.toml" 'contradicts friction.law = "none"'
+scene table2d_short '[friction]\nlaw = "table2d"\ntable_forces = [0, 1]\ntable_speeds = [0, 0.1]\ntable_mu = [[0.2, 0.3], [0.4]]'
+expect "$tmp/table2d_short.toml" 'friction.table_mu[1] entries = 1 is invalid: allowed one per speed (2)'
+scene table2d_rigid '[drive]\nmode = "volume"\nshear_rate = 10\n[friction]\nlaw = "table2d"\ntable_forces = [0, 1]\ntable_speeds = [0, 0.1]\ntable_mu = [[0.2, 0.3], [0.4, 0.5]]\n[engine]\nkind = "rigid"'
+expect "$tmp/table2d_rigid.toml" 'engine.kind = "rigid" takes mu_p of the normal force alone'
 # Imposed shear stress: its starting rate is required, and only there; soft engine, plates.
 scene stress_no_start '[drive]\nmode = "volume"\nshear_stress = 10'
 expect "$tmp/stress_no_start.toml" "drive.shear_stress = 10 needs drive.initial_shear_rate [1/s]"

@@ -91,3 +91,44 @@ TEST_CASE("a speed table law reproduces its table and refuses bad ones", "[conta
   f.speed_law = "cubic";
   CHECK_THROWS_AS(make_speed_table(f), InputError);
 }
+
+TEST_CASE("a 2-D table mu_p(Fn, v_t) is its bilinear table within the resampling bound", "[contact][speed]") {
+  const std::vector<double> forces = {0.0, 0.5, 2.0}, speeds = {0.0, 0.01, 0.1};
+  const std::vector<std::vector<double>> mu = {{0.2, 0.25, 0.3}, {0.3, 0.36, 0.4}, {0.6, 0.65, 0.72}};
+  const Table2DFriction law(forces, speeds, mu);
+  // The resampled grid is bilinear in w = sqrt(x / x_last) with h = 1/256: a grid cell spans at
+  // most 2h of each axis' range, so the error is at most the table's steepest slopes times that.
+  double slope_f = 0.0, slope_v = 0.0;
+  for (std::size_t i = 0; i + 1 < forces.size(); ++i)
+    for (std::size_t j = 0; j < speeds.size(); ++j)
+      slope_f = std::max(slope_f, std::abs(mu[i + 1][j] - mu[i][j]) / (forces[i + 1] - forces[i]));
+  for (std::size_t i = 0; i < forces.size(); ++i)
+    for (std::size_t j = 0; j + 1 < speeds.size(); ++j)
+      slope_v = std::max(slope_v, std::abs(mu[i][j + 1] - mu[i][j]) / (speeds[j + 1] - speeds[j]));
+  const double h = 1.0 / (Table2DFriction::nodes - 1);
+  const double bound = 2.0 * h * (slope_f * forces.back() + slope_v * speeds.back());
+  double worst = 0.0;
+  for (double f = 0.0; f <= 2.5; f += 2.5 / 613)
+    for (double v = 0.0; v <= 0.12; v += 0.12 / 587) worst = std::max(worst, std::abs(law.mu(f, v) - law.exact(f, v)));
+  INFO("worst " << worst << ", bound " << bound);
+  CHECK(worst <= bound);
+  // The table's own nodes and its limits: constant beyond the last force and speed.
+  CHECK(law.mu(0.0, 0.0) == Approx(0.2).epsilon(1e-12));
+  CHECK(law.mu(2.0, 0.1) == Approx(0.72).epsilon(1e-12));
+  CHECK(law.mu(50.0, 7.0) == Approx(0.72).epsilon(1e-12));
+  CHECK(law.exact(0.5, 0.01) == Approx(0.36));
+  CHECK(law.mu(0.5, 0.01) == Approx(0.36).margin(bound));
+  // Packs as scalars.
+  using granrheo::simd::Pack;
+  const Pack fn([](auto l) { return 0.3 * static_cast<double>(l); }), vt([](auto l) { return 0.013 * static_cast<double>(l); });
+  const Pack m = law.mu(fn, vt);
+  for (int l = 0; l < granrheo::simd::width; ++l)  // the same sums, contracted differently
+    CHECK(m[l] == Approx(law.mu(static_cast<double>(fn[l]), static_cast<double>(vt[l]))).epsilon(1e-14));
+  // Bad tables name the entry.
+  CHECK_THAT(granrheo::testing::message_of([&] { Table2DFriction({0.0, 1.0}, {0.0, 0.1}, {{0.2, 0.3}, {0.4}}); }),
+             Catch::Contains("friction.table_mu[1] entries = 1"));
+  CHECK_THAT(granrheo::testing::message_of([&] { Table2DFriction({0.0, 1.0}, {0.1, 0.1}, {{0.2, 0.3}, {0.4, 0.5}}); }),
+             Catch::Contains("friction.table_speeds[1] = 0.1") && Catch::Contains("strictly increasing"));
+  CHECK_THAT(granrheo::testing::message_of([&] { Table2DFriction({0.0, 1.0}, {0.0, 0.1}, {{0.2, -0.3}, {0.4, 0.5}}); }),
+             Catch::Contains("friction.table_mu[0][1] = -0.3"));
+}
