@@ -87,15 +87,25 @@ int CellList::neighbour_runs(int c, std::array<std::array<std::uint32_t, 2>, 18>
     }
   }
   int m = 0;
-  for (int a = 0; a < nz; ++a)
+  for (int a = 0; a < nz; ++a) {
+    // With Lees-Edwards images a row across the z faces is shifted by the offset along x:
+    // take all of it (the minimum image then finds the pairs).
+    const bool across = box_.sheared() && std::abs(zs[a] - cz) > 1;
+    const bool two_layers = box_.sheared() && dims_[2] <= 2;
     for (int b = 0; b < ny; ++b) {
       const int row = (zs[a] * dims_[1] + ys[b]) * nx;
+      if (across || two_layers) {
+        const std::uint32_t begin = start_[static_cast<std::size_t>(row)], end = start_[static_cast<std::size_t>(row + nx)];
+        if (end > begin) out[static_cast<std::size_t>(m++)] = {begin, end};
+        continue;
+      }
       for (int r = 0; r < nranges; ++r) {
         const std::uint32_t begin = start_[static_cast<std::size_t>(row + ranges[r][0])];
         const std::uint32_t end = start_[static_cast<std::size_t>(row + ranges[r][1])];
         if (end > begin) out[static_cast<std::size_t>(m++)] = {begin, end};
       }
     }
+  }
   return m;
 }
 

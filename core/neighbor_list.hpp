@@ -154,7 +154,7 @@ void NeighborList<History>::rebuild(Particles& p, const Box& box, bool resort) {
 #pragma omp parallel num_threads(nthreads)
   {
     const int t = omp_get_thread_num();
-    for (std::size_t i = block(t); i < block(t + 1); ++i) box.wrap(p.position[i], p.image[i]);
+    for (std::size_t i = block(t); i < block(t + 1); ++i) box.wrap(p.position[i], p.image[i], &p.velocity[i]);
     // Active contacts of the thread's rows, keyed by grain index before any re-sort; counted
     // first so that the list is held at its exact size.
     auto& mine = active_[static_cast<std::size_t>(t)];

@@ -87,6 +87,13 @@ class SoftSphereEngine {
   const Particles& particles() const { return p_; }
   Particles& particles() { return p_; }
   const Box& box() const { return box_; }
+  /// Lees-Edwards images along z moving at velocity [m/s] along x, the +z image now at offset
+  /// [m] (Box::set_lees_edwards); the images then move with every step, and a contact across
+  /// the z faces sees the image's velocity. Rebuilds the list (the pairs across the faces change).
+  void set_lees_edwards(double velocity, double offset) {
+    box_.set_lees_edwards(velocity, offset);
+    rebuild(false);
+  }
   const Model& model() const { return model_; }
   const EngineOptions& options() const { return opt_; }
   const NeighborList<History>& neighbor_list() const { return list_; }
@@ -118,6 +125,14 @@ class SoftSphereEngine {
     ar("steps_since_build", steps_since_build_);
     ar("builds_seen", builds_seen_);
     ar("affine_rate", affine_rate_);
+    bool sheared = box_.sheared();
+    ar("lees_edwards", sheared);
+    if (sheared) {
+      double offset = box_.shear_offset(), velocity = box_.shear_velocity();
+      ar("lees_edwards_offset", offset);
+      ar("lees_edwards_velocity", velocity);
+      if constexpr (Archive::loading) box_.set_lees_edwards(velocity, offset);
+    }
     ar("affine_origin_z", affine_origin_z_);
     ar("max_displacement2", max_displacement2_);
     ar("record_next", record_next_);
@@ -170,16 +185,19 @@ class SoftSphereEngine {
   static constexpr bool rotation = Model::needs_rotation;
 
   bool pair_input(std::size_t i, std::size_t j, PairInput& in) const {
-    const Vec3 d = box_.minimum_image(p_.position[i] - p_.position[j]);
+    const Vec3 raw = p_.position[i] - p_.position[j];
+    const Vec3 d = box_.minimum_image(raw);
     const double rsum = p_.radius[i] + p_.radius[j];
     const double r2 = norm2(d);
     if (r2 >= rsum * rsum) return false;
-    fill_pair_input(i, j, d, r2, in);
+    fill_pair_input(i, j, d, r2, in, box_.sheared() ? box_.z_image(raw.z) : 0.0);
     return true;
   }
 
-  /// PairInput of an overlapping pair with minimum-image separation d, r2 = |d|^2.
-  void fill_pair_input(std::size_t i, std::size_t j, const Vec3& d, double r2, PairInput& in) const {
+  /// PairInput of an overlapping pair with minimum-image separation d, r2 = |d|^2; z_image:
+  /// which Lees-Edwards image of j (Box::z_image), whose velocity is v_j + z_image U e_x.
+  void fill_pair_input(std::size_t i, std::size_t j, const Vec3& d, double r2, PairInput& in,
+                       double z_image = 0.0) const {
     const double r = std::sqrt(r2);
     in.distance = r;
     in.normal = (1.0 / r) * d;
@@ -188,6 +206,7 @@ class SoftSphereEngine {
     in.overlap = in.radius_i + in.radius_j - r;
     in.effective_mass = 1.0 / (p_.inv_mass[i] + p_.inv_mass[j]);
     in.relative_velocity = p_.velocity[i] - p_.velocity[j];
+    in.relative_velocity.x -= z_image * box_.shear_velocity();
     if constexpr (rotation) {
       in.omega_i = p_.angular_velocity[i];
       in.omega_j = p_.angular_velocity[j];
@@ -233,6 +252,7 @@ class SoftSphereEngine {
       disp2 = std::max(disp2, norm2(rho));
     }
     max_displacement2_ = disp2;
+    if (box_.sheared()) box_.advance_shear(dt);  // the images where the positions now are
     if (fast < n) report_fast_grain(fast);
   }
 
@@ -262,6 +282,7 @@ class SoftSphereEngine {
     static constexpr int size = 256;
     std::uint32_t i[size], j[size], k[size];
     double dx[size], dy[size], dz[size], distance2[size], overlap[size];
+    double z_image[size];  ///< Lees-Edwards image of j (Box::z_image), only with sheared boxes
     double fx[size], fy[size], fz[size];
     double tix[size], tiy[size], tiz[size], tjx[size], tjy[size], tjz[size];
     Vec3 force(int c) const { return {fx[c], fy[c], fz[c]}; }
@@ -298,6 +319,7 @@ class SoftSphereEngine {
       in.relative_velocity = {simd::gather(v, bi, 3) - simd::gather(v, bj, 3),
                               simd::gather(v + 1, bi, 3) - simd::gather(v + 1, bj, 3),
                               simd::gather(v + 2, bi, 3) - simd::gather(v + 2, bj, 3)};
+      if (box_.sheared()) in.relative_velocity.x -= Pack(b.z_image + c, aligned) * box_.shear_velocity();
       if constexpr (rotation) {
         in.omega_i = {simd::gather(w, bi, 3), simd::gather(w + 1, bi, 3), simd::gather(w + 2, bi, 3)};
         in.omega_j = {simd::gather(w, bj, 3), simd::gather(w + 1, bj, 3), simd::gather(w + 2, bj, 3)};
@@ -331,7 +353,8 @@ class SoftSphereEngine {
     }
     for (; c < nc; ++c) {
       PairInput in;
-      fill_pair_input(b.i[c], b.j[c], {b.dx[c], b.dy[c], b.dz[c]}, b.distance2[c], in);
+      fill_pair_input(b.i[c], b.j[c], {b.dx[c], b.dy[c], b.dz[c]}, b.distance2[c], in,
+                      box_.sheared() ? b.z_image[c] : 0.0);
       History no_history{};
       History& h = [&]() -> History& {
         if constexpr (NeighborList<History>::has_history) return history[b.k[c]];
@@ -442,6 +465,7 @@ class SoftSphereEngine {
         nc = 0;
       };
       const double* x = &p_.position[0].x;
+      const bool sheared = box_.sheared();
       const std::uint32_t k_end = start[last];
       std::uint32_t k = start[first];
       alignas(64) std::uint32_t lane_k[W];
@@ -449,10 +473,10 @@ class SoftSphereEngine {
         if (nc > ContactBatch::size - W) flush();
         const std::uint32_t* oi = owner + k;
         const std::uint32_t* oj = j_of + k;
-        const BasicVec3<Pack> d = box_.minimum_image(BasicVec3<Pack>{
-            simd::gather(x, oi, 3) - simd::gather(x, oj, 3),
-            simd::gather(x + 1, oi, 3) - simd::gather(x + 1, oj, 3),
-            simd::gather(x + 2, oi, 3) - simd::gather(x + 2, oj, 3)});
+        const BasicVec3<Pack> raw{simd::gather(x, oi, 3) - simd::gather(x, oj, 3),
+                                  simd::gather(x + 1, oi, 3) - simd::gather(x + 1, oj, 3),
+                                  simd::gather(x + 2, oi, 3) - simd::gather(x + 2, oj, 3)};
+        const BasicVec3<Pack> d = box_.minimum_image(raw);
         const Pack r2 = norm2(d);
         const Pack rsum = simd::gather(p_.radius.data(), oi, 1) + simd::gather(p_.radius.data(), oj, 1);
         const unsigned touching = simd::less_bits(r2, rsum * rsum);
@@ -463,6 +487,7 @@ class SoftSphereEngine {
         simd::compress_store(batch.dx + nc, touching, d.x);
         simd::compress_store(batch.dy + nc, touching, d.y);
         simd::compress_store(batch.dz + nc, touching, d.z);
+        if (sheared) simd::compress_store(batch.z_image + nc, touching, box_.z_image(raw.z));
         nc += simd::compress_store(batch.distance2 + nc, touching, r2);
         if constexpr (NeighborList<History>::has_history) {
           // Pairs that touched at the last evaluation and no longer do lose their history.
@@ -477,7 +502,8 @@ class SoftSphereEngine {
       }
       for (; k < k_end; ++k) {
         if (nc == ContactBatch::size) flush();
-        const Vec3 d = box_.minimum_image(p_.position[owner[k]] - p_.position[j_of[k]]);
+        const Vec3 raw = p_.position[owner[k]] - p_.position[j_of[k]];
+        const Vec3 d = box_.minimum_image(raw);
         const double rsum = p_.radius[owner[k]] + p_.radius[j_of[k]];
         const double r2 = norm2(d);
         if (r2 < rsum * rsum) {
@@ -485,6 +511,7 @@ class SoftSphereEngine {
           batch.j[nc] = j_of[k];
           batch.k[nc] = k;
           batch.dx[nc] = d.x, batch.dy[nc] = d.y, batch.dz[nc] = d.z;
+          if (sheared) batch.z_image[nc] = box_.z_image(raw.z);
           batch.distance2[nc] = r2;
           ++nc;
           if constexpr (NeighborList<History>::has_history) touch[k] = 1;

@@ -312,10 +312,6 @@ EngineChoice choose_engine(const Scene& s) {
     why << "engine auto: soft, because the rigid engine imposes the shear rate only (drive.shear_stress)";
     return {EngineKind::soft, why.str()};
   }
-  if (s.cell.lees_edwards) {
-    why << "engine auto: rigid, because cell.boundary = \"lees_edwards\" exists in the rigid engine only";
-    return {EngineKind::rigid, why.str()};
-  }
   const RigidCostModel m = rigid_cost_model(s);
   const bool given = s.engine.auto_rigid_below > 0.0;
   const double below = given ? s.engine.auto_rigid_below : m.crossover;

@@ -888,6 +888,9 @@ void read_run(const Reader& r, Scene& s) {
   u.profile_bin_d = r.number("profile_bin_d", u.profile_bin_d, Range::gt(0));
   u.progress_seconds = r.number("progress_seconds", u.progress_seconds, Range::ge(0));
   if (auto from = r.string("start_from")) u.start_from = *from;
+  if (!u.start_from.empty() && s.cell.lees_edwards)
+    r.fail({"start_from", "cell.boundary"}, r.assignment("start_from") + " is not offered with cell.boundary = "
+                                            "\"lees_edwards\": a restart carries the plates' state only");
 }
 
 void read_engine(const Reader& r, Scene& s) {
@@ -915,9 +918,6 @@ void read_engine(const Reader& r, Scene& s) {
   if (s.drive.stress_imposed() && s.cell.lees_edwards)
     r.fail({"drive.shear_stress", "cell.boundary"}, "drive.shear_stress needs cell.boundary = \"plates\": the "
                                                    "stress is imposed on the top plate");
-  if (s.cell.lees_edwards && e.kind == EngineKind::soft)
-    r.fail({"kind", "cell.boundary"}, "cell.boundary = \"lees_edwards\" needs engine.kind = \"rigid\" or "
-                                      "\"auto\": the soft engine has plates only");
 }
 
 void read_output(const Reader& r, Scene& s) {

@@ -512,6 +512,8 @@ class ShearRun {
     }
     plates_.set_velocity(p_, Body::top_plate, {top_velocity_, 0.0, 0.0});
     engine_.set_affine_flow(top_velocity_ / gap(), cell_.bottom_plane);
+    // Wall-free shear: the images above move at V = gamma_dot h, as the plate would.
+    if (cell_.lees_edwards) engine_.set_lees_edwards(top_velocity_, 0.0);
     if (shear_servo_) make_shear_servo(top_velocity_);
     shear_start_wall_ = wall_seconds();
     shear_start_steps_ = steps_;
@@ -633,7 +635,9 @@ class ShearRun {
     const Vec3 ft = take_mean_force(top_force_);
     const Vec3 fb = take_mean_force(bottom_force_);
     force_samples_ = 0;
-    const LayerSlab slab{cell_.bottom_plane, top_plane_, scene_.run.central_exclusion_d * cell_.diameter};
+    // A Lees-Edwards cell has no plates: its stresses are those of the whole periodic box.
+    const bool le = cell_.lees_edwards;
+    const LayerSlab slab{cell_.bottom_plane, top_plane_, le ? 0.0 : scene_.run.central_exclusion_d * cell_.diameter};
     const BulkSample b = measure_bulk(p_, cell_, slab, engine_.recorded_contacts(), bins);
     SampleSeries& s = series_;
     const double area = cell_.area;
@@ -641,10 +645,10 @@ class ShearRun {
     s.strain.push_back(strain);
     s.gap.push_back(gap());
     s.top_velocity.push_back(top_velocity_);
-    s.tau_top.push_back(-ft.x / area);  // the layer drags the plate back
-    s.p_top.push_back(ft.z / area);
-    s.tau_bottom.push_back(fb.x / area);
-    s.p_bottom.push_back(-fb.z / area);
+    s.tau_top.push_back(le ? -b.stress[xz] : -ft.x / area);  // the layer drags the plate back
+    s.p_top.push_back(le ? b.stress[zz] : ft.z / area);
+    s.tau_bottom.push_back(le ? -b.stress[xz] : fb.x / area);
+    s.p_bottom.push_back(le ? b.stress[zz] : -fb.z / area);
     s.tau_bulk.push_back(-b.stress[xz]);  // compression-positive sigma: tau = -sigma_xz
     s.p_bulk.push_back(b.stress[zz]);
     s.sigma_xx.push_back(b.stress[xx]);
@@ -663,6 +667,7 @@ class ShearRun {
 
   // A free grain beyond a plate has leaked through it; a top plate beyond the box has left.
   void check_bounds() const {
+    if (cell_.lees_edwards) return;  // no plates to leak through
     check_grains_between_plates(p_, cell_, top_plane_);
     if (top_plane_ + cell_.plate_thickness + cell_.diameter > cell_.box.hi().z) {
       std::ostringstream msg;
@@ -769,6 +774,7 @@ class ShearRun {
     RunRecord& r = out.record;
     auto& a = r.numeric_attributes;
     r.text_attributes["engine"] = "soft";
+    if (cell_.lees_edwards) a["lees_edwards_offset"] = engine_.box().shear_offset();  // [m] +z image along x, at the end
     if (scene_.drive.stress_imposed()) {
       r.text_attributes["rate_control"] = "shear_stress";
       a["imposed_shear_stress"] = scene_.drive.rate_value;

@@ -54,7 +54,8 @@ granrheo_test_binary(test_hard_cases main.cpp hard_cases/sharp_friction_transiti
                      hard_cases/non_finite_input.cpp)
 target_link_libraries(test_hard_cases PRIVATE granrheo::rheometer)
 # Beyond the paper's drives: imposed shear stress (tests/drives/).
-granrheo_test_binary(test_drives main.cpp drives/test_stress_imposed.cpp drives/test_speed_dependent_friction.cpp)
+granrheo_test_binary(test_drives main.cpp drives/test_stress_imposed.cpp drives/test_speed_dependent_friction.cpp
+                     drives/test_lees_edwards.cpp)
 target_link_libraries(test_drives PRIVATE granrheo::rheometer)
 add_test(NAME cli_network COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_network.sh $<TARGET_FILE:granrheo>)
 # What accuracy costs (docs/accuracy.md): error model, cost model, knobs and targets, skin.
