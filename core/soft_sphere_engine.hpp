@@ -94,6 +94,25 @@ class SoftSphereEngine {
     box_.set_lees_edwards(velocity, offset);
     rebuild(false);
   }
+  /// The Lees-Edwards images' velocity [m/s] from now on (the offset goes on from where it is).
+  void set_shear_velocity(double velocity) { box_.set_lees_edwards(velocity, box_.shear_offset()); }
+  /// Changes the box height to `height` [m], the grains' z scaled about the bottom face (an
+  /// affine compression or dilation, for a pressure servo on a periodic box). The list stays
+  /// valid: the rebuild test counts the scaling as displacement.
+  void set_box_height(double height) {
+    require(height > 0.0, "box height", height, "> 0 m");
+    const Vec3 lo = box_.lo(), hi = box_.hi();
+    const double scale = height / (hi.z - lo.z);
+    const std::size_t n = p_.size();
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) p_.position[i].z = lo.z + (p_.position[i].z - lo.z) * scale;
+    Box resized(lo, {hi.x, hi.y, lo.z + height}, {box_.periodic(0), box_.periodic(1), box_.periodic(2)});
+    if (box_.sheared()) resized.set_lees_edwards(box_.shear_velocity(), box_.shear_offset());
+    box_ = resized;
+  }
+  /// [N m] sum over contacts of F_z d_z at the last force evaluation (F on i, d = x_i - x_j,
+  /// minimum image): the contact part of V sigma_zz, compression positive.
+  double contact_virial_zz() const { return virial_zz_; }
   const Model& model() const { return model_; }
   const EngineOptions& options() const { return opt_; }
   const NeighborList<History>& neighbor_list() const { return list_; }
@@ -125,6 +144,19 @@ class SoftSphereEngine {
     ar("steps_since_build", steps_since_build_);
     ar("builds_seen", builds_seen_);
     ar("affine_rate", affine_rate_);
+    ar("contact_virial_zz", virial_zz_);
+    if constexpr (Archive::loading) {
+      double height = box_.length(2);
+      ar("box_height", height);
+      if (height != box_.length(2)) {  // a pressure servo had moved it: the grains are loaded already
+        const Vec3 lo = box_.lo(), hi = box_.hi();
+        Box resized(lo, {hi.x, hi.y, lo.z + height}, {box_.periodic(0), box_.periodic(1), box_.periodic(2)});
+        box_ = resized;
+      }
+    } else {
+      double height = box_.length(2);
+      ar("box_height", height);
+    }
     bool sheared = box_.sheared();
     ar("lees_edwards", sheared);
     if (sheared) {
@@ -418,7 +450,8 @@ class SoftSphereEngine {
     Vec3* f = p_.force.data();
     Vec3* tq = p_.torque.data();
 
-#pragma omp parallel num_threads(nthreads) reduction(+ : contacts)
+    double virial = 0.0;
+#pragma omp parallel num_threads(nthreads) reduction(+ : contacts, virial)
     {
       const int t = omp_get_thread_num();
       const std::size_t first = block_[t], last = block_[t + 1];
@@ -447,6 +480,7 @@ class SoftSphereEngine {
         for (int c = 0; c < nc; ++c) {
           const std::size_t ci = batch.i[c], cj = batch.j[c];
           const Vec3 fc = batch.force(c);
+          virial += fc.z * batch.dz[c];
           f[ci] += fc;
           if constexpr (rotation) tq[ci] += batch.torque_i(c);
           if (cj < last) {
@@ -536,6 +570,7 @@ class SoftSphereEngine {
     for (const auto& w : worst_)
       if (w.fraction > worst_all.fraction) worst_all = w;
     stats_.contacts = contacts;
+    virial_zz_ = virial;
     stats_.max_overlap_fraction = worst_all.fraction;
     if (!(worst_all.fraction <= opt_.max_overlap_fraction)) report_overlap(worst_all);
   }
@@ -575,6 +610,7 @@ class SoftSphereEngine {
   double max_displacement2_ = 0.0;  // [m^2] largest residual displacement since the build
   double affine_rate_ = 0.0, affine_origin_z_ = 0.0;  // affine shear field of the rebuild test
   double max_radius_ = 0.0;
+  double virial_zz_ = 0.0;  // [N m] sum of F_z d_z over the contacts of the last evaluation
   std::size_t builds_seen_ = 0, steps_since_build_ = 0;
   std::size_t steps_ = 0;
   StepStats stats_;

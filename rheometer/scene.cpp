@@ -824,9 +824,6 @@ void read_cell(const Reader& r, Scene& s) {
   c.packing_fraction = r.number("packing_fraction", c.packing_fraction, Range::cc(0.3, 0.62));
   if (r.has("packing_overlap_d")) c.packing_overlap_d = r.number("packing_overlap_d", 0.0, Range::cc(1e-12, 0.1));
   c.lees_edwards = r.choice("boundary", "cell boundary", {"plates", "lees_edwards"}, "plates") == "lees_edwards";
-  if (c.lees_edwards && s.drive.mode != DriveMode::volume)
-    r.fail({"boundary", "drive.mode"}, "cell.boundary = \"lees_edwards\" needs drive.mode = \"volume\" "
-                                       "(wall-free shear has no plate to carry a load)");
 }
 
 void read_time(const Reader& r, Scene& s) {
@@ -912,6 +909,9 @@ void read_engine(const Reader& r, Scene& s) {
     r.fail({"kind", "friction.law"}, "engine.kind = \"rigid\" takes mu_p of the normal force alone (friction.law none, "
                                      "coulomb, tanh or step, friction.speed_law = \"none\"): a speed-dependent friction "
                                      "needs engine.kind = \"soft\" or \"auto\"");
+  if (s.cell.lees_edwards && s.drive.mode == DriveMode::pressure && e.kind == EngineKind::rigid)
+    r.fail({"kind", "cell.boundary"}, "cell.boundary = \"lees_edwards\" with drive.mode = \"pressure\" needs "
+                                      "engine.kind = \"soft\" or \"auto\": the rigid engine imposes the volume");
   if (s.drive.stress_imposed() && e.kind == EngineKind::rigid)
     r.fail({"kind", "drive.shear_stress"}, "drive.shear_stress needs engine.kind = \"soft\" or \"auto\": the rigid "
                                           "engine imposes the shear rate only");

@@ -50,6 +50,15 @@ void serialize(Archive& ar, ShearCell& c) {
   ar("box_hi", hi);
   ar("box_periodic", periodic);
   if constexpr (Archive::loading) c.box = core::Box(lo, hi, periodic);
+  // Lees-Edwards images of a soft-engine box, as they were when saved.
+  bool sheared = c.box.sheared();
+  double offset = c.box.shear_offset(), velocity = c.box.shear_velocity();
+  ar("box_sheared", sheared);
+  if (sheared) {
+    ar("box_shear_offset", offset);
+    ar("box_shear_velocity", velocity);
+    if constexpr (Archive::loading) c.box.set_lees_edwards(velocity, offset);
+  }
   ar("diameter", c.diameter);
   ar("area", c.area);
   ar("bottom_plane", c.bottom_plane);

@@ -252,8 +252,12 @@ class ShearRun {
   template <class Archive>
   void serialize(Archive& ar) {
     if constexpr (!Archive::loading) {
+      // The cell with the engine's box as it is now (height and Lees-Edwards images moved by
+      // the run), so that the resumed engine starts from a consistent box.
       Scope cell(ar, "cell");
-      rheometer::serialize(ar, cell_);
+      ShearCell now = cell_;
+      now.box = engine_.box();
+      rheometer::serialize(ar, now);
     }
     {
       Scope engine(ar, "engine");
@@ -354,7 +358,8 @@ class ShearRun {
     next_checkpoint_ = checkpoints_.interval_seconds;
     if (scene_.drive.mode == DriveMode::pressure) {
       make_servo();
-      if (!restart_) compress();  // a restart's plate already carries the load
+      // A restart's plate already carries the load; a Lees-Edwards box finds it while shearing.
+      if (!restart_ && !cell_.lees_edwards) compress();
     }
     start_shear();
     return {p_, cell_, top_velocity_, top_plane_, dt_};
@@ -372,6 +377,16 @@ class ShearRun {
 
   void make_servo() {
     const ServoSpec& s = scene_.servo;
+    if (cell_.lees_edwards) {
+      // Pressure-imposed Lees-Edwards: the box height L_z is the servo's coordinate,
+      // M_b L_z'' = (P_zz - P) Lx Ly, with P_zz the whole box's virial and kinetic stress held
+      // from the last force evaluation. M_b: mass_ratio times the grains of a 1.5 d slab (what a
+      // plate of the walled cell weighs).
+      const double slab_mass = cell_.free_solid_volume * scene_.grains.density * 1.5 * cell_.diameter / gap();
+      servo_ = std::make_unique<WallServo>(s.integrator, s.mass_ratio * slab_mass, pressure() * cell_.area, 0.0, top_plane_,
+                                           0.0, s.relative_tolerance, cell_.diameter, false);
+      return;
+    }
     const double mass = s.mass_ratio * cell_.top_mass;
     // Damping as a fraction of the critical damping of the plate on a layer of stiffness
     // ~ k_contact * (plate contacts): estimated from a Hertz contact at an overlap where one
@@ -401,7 +416,36 @@ class ShearRun {
   }
 
   // One DEM step with the plates moved as rigid bodies; accumulates their forces.
+  // [Pa] sigma_zz of the whole periodic box at the last force evaluation: contact virial plus
+  // the grains' m v_z^2 (the mean v_z is zero in simple shear along x).
+  double box_normal_stress() const {
+    double kinetic = 0.0;
+    for (std::size_t i = 0; i < p_.size(); ++i) kinetic += p_.mass[i] * p_.velocity[i].z * p_.velocity[i].z;
+    return (engine_.contact_virial_zz() + kinetic) / engine_.box().volume();
+  }
+
+  // Lees-Edwards under imposed pressure: the box height follows its ODE; the grains are scaled
+  // with it and the images move at gamma_dot L_z.
+  void servo_box_height() {
+    const double force = box_normal_stress() * cell_.area;
+    servo_->advance(dt_, LayerResponse{force, 0.0, 0.0});
+    const double height = servo_->position();
+    check_plate_step((height - top_plane_) / dt_);
+    plate_vz_ = (height - top_plane_) / dt_;
+    engine_.set_box_height(height);
+    const double rate = top_velocity_ / gap();
+    top_plane_ = height;
+    top_velocity_ = rate * gap();
+    engine_.set_shear_velocity(top_velocity_);
+  }
+
   void step() {
+    if (cell_.lees_edwards && servo_) {
+      servo_box_height();
+      engine_.step();
+      ++steps_;
+      return;
+    }
     if (shear_servo_ && stage_ == Stage::shear) {
       // The held force with the contacts' damping only: the plate slides past the grains it
       // touches, and many of those contacts slide, so their Mindlin stiffness (8 G* a) does not

@@ -1,12 +1,20 @@
 // Lees-Edwards images for the soft engine (core/box.hpp, core/soft_sphere_engine.hpp): every
 // touching pair is in the list while the images slide, a contact across the sliding faces
 // keeps its spring when its grain is wrapped to the other side, and the relative velocity
-// across the faces includes the images' velocity.
+// across the faces includes the images' velocity; under imposed pressure the box height holds
+// the load and the wall-free mu(I), phi(I) are the walled cell's; checkpoints carry it all.
 #include <catch2/catch.hpp>
+#include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
 
 #include "core/soft_sphere_engine.hpp"
+#include "rheometer/run_file.hpp"
+#include "rheometer/scene.hpp"
+#include "rheometer/shear_run.hpp"
 #include "support/dense_box.hpp"
 
 using namespace granrheo;
@@ -105,4 +113,55 @@ TEST_CASE("Lees-Edwards: a contact across the sliding faces is an interior conta
   le.run(8), ref.run(8);
   compare("after the wrap");
   CHECK(le.stats().contacts == 1);
+}
+
+namespace {
+
+granrheo::rheometer::Scene le_scene(const std::string& body, const std::vector<std::string>& overrides = {}) {
+  return granrheo::rheometer::parse_scene("preset = \"quick\"\n[friction]\nlaw = \"coulomb\"\nmu = 0.5\n" + body,
+                                          "Lees-Edwards test scene", overrides);
+}
+
+}  // namespace
+
+TEST_CASE("Lees-Edwards under imposed pressure: the box height holds P and mu(I) is the walled cell's",
+          "[drives][lees-edwards][integration]") {
+  using namespace granrheo::rheometer;
+  const std::string body = "[drive]\nmode = \"pressure\"\npressure = 1000.0\ninertial_number = 0.1\n"
+                           "[run]\nstrain = 20\nprogress_seconds = 0\n";
+  const RunOutcome le = run_shear_cell(le_scene(body, {"cell.boundary=\"lees_edwards\""}));
+  const RunOutcome walled = run_shear_cell(le_scene(body));
+  const SteadyValue &p = le.result("pressure"), &mu_le = le.result("mu"), &mu_w = walled.result("mu");
+  INFO("P = " << p.mean << " +- " << p.error << "; mu " << mu_le.mean << " +- " << mu_le.error << " (walled bulk "
+              << walled.result("mu_bulk").mean << ", plates " << mu_w.mean << "); phi " << le.result("volume_fraction").mean
+              << " (walled " << walled.result("volume_fraction").mean << ")");
+  CHECK(std::abs(p.mean - 1000.0) <= 3.0 * p.error + 10.0);
+  // The walled cell's plates and bulk agree with the wall-free box within 3% (the closing note
+  // of the Lees-Edwards work gives the measured differences at I = 0.03, 0.1, 0.3).
+  CHECK(std::abs(mu_le.mean - mu_w.mean) <= 0.03 * mu_w.mean);
+  CHECK(std::abs(le.result("volume_fraction").mean - walled.result("volume_fraction").mean) <= 0.006);
+  CHECK(std::abs(le.result("inertial_number").mean - 0.1) <= 0.01);
+}
+
+TEST_CASE("Lees-Edwards runs resume from their checkpoint bit for bit", "[drives][lees-edwards][checkpoint]") {
+  // The images' offset and velocity, the box height and its servo are part of the state.
+  using namespace granrheo::rheometer;
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("granrheo_le_ckpt_" + std::to_string(::getpid()) + ".h5")).string();
+  for (const char* drive : {"mode = \"volume\"\nvolume_fraction = 0.55\nshear_rate = 20.0",
+                            "mode = \"pressure\"\npressure = 1000.0\ninertial_number = 0.1"}) {
+    const Scene scene = le_scene(std::string("[cell]\nlx_d = 6\nly_d = 6\nheight_d = 7\nboundary = \"lees_edwards\"\n[drive]\n") +
+                                 drive + "\n[run]\nstrain = 1.0\ntransient_strain = 0.3\nsample_strain = 0.02\ncentral_exclusion_d = 2\nprogress_seconds = 0\n");
+    const RunOutcome reference = run_shear_cell(scene);
+    const RunOutcome with_checkpoints = run_shear_cell(scene, {path, 1e-12}, false);
+    const RunOutcome resumed = run_shear_cell(scene, {path, 0.0}, true);
+    INFO(drive);
+    CHECK(with_checkpoints.record.numeric_attributes.at("checkpoints_written") > 20);
+    const TimeSeries &a = reference.record.series, &b = with_checkpoints.record.series, &c = resumed.record.series;
+    REQUIRE(a.columns.size() == c.columns.size());
+    CHECK((a.columns == b.columns && a.columns == c.columns));
+    CHECK(reference.record.numeric_attributes.at("lees_edwards_offset") ==
+          resumed.record.numeric_attributes.at("lees_edwards_offset"));
+  }
+  std::filesystem::remove(path);
 }
