@@ -15,6 +15,7 @@
 #include "rheometer/run_file.hpp"
 #include "rheometer/scene.hpp"
 #include "rheometer/shear_run.hpp"
+#include "support/checkpoint_round_trip.hpp"
 #include "support/dense_box.hpp"
 
 using namespace granrheo;
@@ -152,16 +153,11 @@ TEST_CASE("Lees-Edwards runs resume from their checkpoint bit for bit", "[drives
                             "mode = \"pressure\"\npressure = 1000.0\ninertial_number = 0.1"}) {
     const Scene scene = le_scene(std::string("[cell]\nlx_d = 6\nly_d = 6\nheight_d = 7\nboundary = \"lees_edwards\"\n[drive]\n") +
                                  drive + "\n[run]\nstrain = 1.0\ntransient_strain = 0.3\nsample_strain = 0.02\ncentral_exclusion_d = 2\nprogress_seconds = 0\n");
-    const RunOutcome reference = run_shear_cell(scene);
-    const RunOutcome with_checkpoints = run_shear_cell(scene, {path, 1e-12}, false);
-    const RunOutcome resumed = run_shear_cell(scene, {path, 0.0}, true);
+    const auto trip = granrheo::testing::checkpoint_round_trip(scene, path);
     INFO(drive);
-    CHECK(with_checkpoints.record.numeric_attributes.at("checkpoints_written") > 20);
-    const TimeSeries &a = reference.record.series, &b = with_checkpoints.record.series, &c = resumed.record.series;
-    REQUIRE(a.columns.size() == c.columns.size());
-    CHECK((a.columns == b.columns && a.columns == c.columns));
-    CHECK(reference.record.numeric_attributes.at("lees_edwards_offset") ==
-          resumed.record.numeric_attributes.at("lees_edwards_offset"));
+    CHECK(trip.checkpoints() > 20);
+    CHECK(trip.same_series());
+    CHECK(trip.reference.record.numeric_attributes.at("lees_edwards_offset") ==
+          trip.resumed.record.numeric_attributes.at("lees_edwards_offset"));
   }
-  std::filesystem::remove(path);
 }

@@ -13,6 +13,7 @@
 #include "rheometer/run_file.hpp"
 #include "rheometer/scene.hpp"
 #include "rheometer/shear_run.hpp"
+#include "support/checkpoint_round_trip.hpp"
 
 using namespace granrheo::rheometer;
 
@@ -99,15 +100,10 @@ TEST_CASE("a stress-imposed run resumes from its checkpoint bit for bit", "[driv
   for (const char* drive : {"shear_stress = 5.0\ninitial_shear_rate = 20.0", "shear_rate = 20.0"}) {
     const Scene scene = small_cell(std::string("mode = \"volume\"\nvolume_fraction = 0.50\n") + drive,
                                    "strain = 1.0\ntransient_strain = 0.3\nsample_strain = 0.02\n");
-    const RunOutcome reference = run_shear_cell(scene);
-    const RunOutcome with_checkpoints = run_shear_cell(scene, {path, 1e-12}, false);
-    const RunOutcome resumed = run_shear_cell(scene, {path, 0.0}, true);
+    const auto trip = granrheo::testing::checkpoint_round_trip(scene, path);
     INFO(drive);
-    CHECK(with_checkpoints.record.numeric_attributes.at("checkpoints_written") > 100);
-    const TimeSeries &a = reference.record.series, &b = with_checkpoints.record.series, &c = resumed.record.series;
-    REQUIRE(a.columns.size() == c.columns.size());
-    CHECK((a.columns == b.columns && a.columns == c.columns));  // every sample of every column
-    CHECK(reference.result("shear_rate").mean == resumed.result("shear_rate").mean);
+    CHECK(trip.checkpoints() > 100);
+    CHECK(trip.same_series());
+    CHECK(trip.reference.result("shear_rate").mean == trip.resumed.result("shear_rate").mean);
   }
-  std::filesystem::remove(path);
 }
