@@ -758,15 +758,17 @@ void read_friction(const Reader& r, Scene& s) {
   f.law = r.choice("law", "friction law", {"none", "coulomb", "tanh", "step", "table2d"}, "coulomb");
   const std::string law_text = "friction.law = " + quote(f.law) + (r.has("law") ? "" : " (the default)");
 
-  std::vector<std::string> allowed = {"law", "speed_law", "speed_combine", "speed_a", "speed_v0", "speed_table_v",
-                                      "speed_table_value", "speed_max"};
+  std::vector<std::string> allowed = {"law"};
   if (f.law == "coulomb") allowed.push_back("mu");
   if (f.law == "tanh" || f.law == "step")
     allowed.insert(allowed.end(), {"mu1", "mu2", "critical_force", "critical_force_pd2", "critical_force_ed2"});
   if (f.law == "tanh") allowed.push_back("transition_width_ratio");
-  if (f.law == "table2d") {
-    allowed = {"law", "table_forces", "table_speeds", "table_mu"};  // the table has its own speeds
-  }
+  if (f.law == "table2d") allowed.insert(allowed.end(), {"table_forces", "table_speeds", "table_mu"});
+  else if (f.law != "none")  // any force law times or plus a speed law (the table has its own speeds)
+    allowed.insert(allowed.end(), {"speed_law", "speed_combine", "speed_a", "speed_v0", "speed_table_v",
+                                   "speed_table_value", "speed_max"});
+  else
+    allowed.push_back("speed_law");  // read_speed_law names the contradiction
   for (const auto& k : schema_of("friction")->keys) {
     if (!r.has(k) || std::find(allowed.begin(), allowed.end(), k) != allowed.end()) continue;
     r.fail({k, "law"}, r.assignment(k) + " contradicts " + law_text + ": allowed with " + f.law + " only " +

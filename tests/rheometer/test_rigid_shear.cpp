@@ -197,9 +197,11 @@ TEST_CASE("Rigid shear without walls: Lees-Edwards images give homogeneous simpl
   CHECK(worst < 1e-9 * s.grains.diameter);
   // Bad combinations are refused, naming the keys.
   CHECK_THROWS_AS(parse_scene("[cell]\nboundary = \"walls\"\n", "bad"), InputError);
-  CHECK_THROWS_AS(parse_scene("[cell]\nboundary = \"lees_edwards\"\n", "bad"), InputError);  // pressure mode
-  CHECK_THROWS_AS(parse_scene("[drive]\nmode = \"volume\"\n[cell]\nboundary = \"lees_edwards\"\n"
-                              "[engine]\nkind = \"soft\"\n", "bad"), InputError);
+  // Under imposed pressure only the soft engine (its box height servo) has Lees-Edwards images.
+  CHECK_THROWS_AS(parse_scene("[cell]\nboundary = \"lees_edwards\"\n[engine]\nkind = \"rigid\"\n", "bad"), InputError);
+  CHECK_NOTHROW(parse_scene("[cell]\nboundary = \"lees_edwards\"\n", "soft, pressure"));
+  CHECK_NOTHROW(parse_scene("[drive]\nmode = \"volume\"\nshear_rate = 10\n[cell]\nboundary = \"lees_edwards\"\n"
+                            "[engine]\nkind = \"soft\"\n", "soft, volume"));
   Scene automatic = s;
   automatic.engine.kind = EngineKind::automatic;
   CHECK(choose_engine(automatic).kind == EngineKind::rigid);
