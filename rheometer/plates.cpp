@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "contact/restitution.hpp"
+#include "core/errors.hpp"
 
 namespace granrheo::rheometer {
 
@@ -49,28 +50,47 @@ void Plates::set_velocity(core::Particles& p, Body plate, const Vec3& v) const {
   for (std::uint32_t i : plate == Body::top_plate ? top_ : bottom_) p.velocity[i] = v;
 }
 
-LayerResponse Plates::top_response(const core::Particles& p, const core::Box& box, double force, int axis) const {
+namespace {
+
+// The layer's response along axis A (0: x, 2: z). A template, so that n_A^2 is computed from
+// the named component as before the axis existed: indexing it at run time let the compiler
+// contract the sums differently, which changed the pressure servo's results at round-off.
+template <int A>
+LayerResponse response_along(const core::Particles& p, const core::Box& box, double force,
+                             const std::vector<std::uint32_t>& pair_i, const std::vector<std::uint32_t>& pair_j,
+                             double effective_modulus, double effective_shear_modulus, double alpha,
+                             double tangential_ratio, bool frictional) {
   LayerResponse r;
   r.force = force;
-  for (std::size_t k = 0; k < top_pair_i_.size(); ++k) {
-    const std::uint32_t i = top_pair_i_[k], j = top_pair_j_[k];
+  for (std::size_t k = 0; k < pair_i.size(); ++k) {
+    const std::uint32_t i = pair_i[k], j = pair_j[k];
     const Vec3 d = box.minimum_image(p.position[i] - p.position[j]);
     const double dist = norm(d), rsum = p.radius[i] + p.radius[j];
     if (dist >= rsum) continue;
     const double delta = rsum - dist;
     const double r_eff = p.radius[i] * p.radius[j] / rsum;
     const double a = std::sqrt(r_eff * delta);
-    const double nz2 = d[axis] * d[axis] / (dist * dist);  // n_a^2
-    const double kn = 2.0 * effective_modulus_ * a;  // dF_ne/d delta
-    const double eta_n = alpha_ * std::sqrt(p.mass[j] * 4.0 / 3.0 * effective_modulus_ * a);
+    const double component = A == 0 ? d.x : d.z;
+    const double nz2 = component * component / (dist * dist);  // n_A^2
+    const double kn = 2.0 * effective_modulus * a;  // dF_ne/d delta
+    const double eta_n = alpha * std::sqrt(p.mass[j] * 4.0 / 3.0 * effective_modulus * a);
     r.stiffness += kn * nz2;
     r.damping += eta_n * nz2;
-    if (frictional_) {
-      r.stiffness += 8.0 * effective_shear_modulus_ * a * (1.0 - nz2);
-      r.damping += tangential_ratio_ * eta_n * (1.0 - nz2);
+    if (frictional) {
+      r.stiffness += 8.0 * effective_shear_modulus * a * (1.0 - nz2);
+      r.damping += tangential_ratio * eta_n * (1.0 - nz2);
     }
   }
   return r;
+}
+
+}  // namespace
+
+LayerResponse Plates::top_response(const core::Particles& p, const core::Box& box, double force, int axis) const {
+  require(axis == 0 || axis == 2, "layer response axis", axis, "0 (x) or 2 (z)");
+  const auto along = axis == 0 ? response_along<0> : response_along<2>;
+  return along(p, box, force, top_pair_i_, top_pair_j_, effective_modulus_, effective_shear_modulus_, alpha_,
+               tangential_ratio_, frictional_);
 }
 
 }  // namespace granrheo::rheometer
