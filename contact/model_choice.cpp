@@ -11,14 +11,14 @@ AnyContactModel make_contact_model(const Material& material, const FrictionSpec&
                                    double time_step) {
   material.validate();
   require(time_step > 0.0, "time_step", time_step, "> 0 s");
-  const bool speed = f.speed_law != "none";
-  const SpeedTable table = speed ? make_speed_table(f) : SpeedTable{};
+  const bool speed = f.speed.active();
+  const SpeedTable table = speed ? make_speed_table(f.speed) : SpeedTable{};
   auto frictional = [&](const auto& law) -> AnyContactModel {
-    if (speed) return make_frictional_model(material, SpeedDependentFriction(law, table, f.speed_combination), time_step);
+    if (speed) return make_frictional_model(material, SpeedDependentFriction(law, table, f.speed.combination), time_step);
     return make_frictional_model(material, law, time_step);
   };
   if (f.law == "none") {
-    require(!speed, "friction.speed_law", f.speed_law, "none with friction.law = \"none\" (no friction to modulate)");
+    require(!speed, "friction.speed_law", f.speed.law, "none with friction.law = \"none\" (no friction to modulate)");
     return make_frictionless_model(material);
   }
   if (f.law == "coulomb") return frictional(CoulombFriction(f.mu));
@@ -26,26 +26,26 @@ AnyContactModel make_contact_model(const Material& material, const FrictionSpec&
     return frictional(TanhFriction(f.mu1, f.mu2, f.critical_force, f.transition_width));
   if (f.law == "step") return frictional(StepFriction(f.mu1, f.mu2, f.critical_force));
   if (f.law == "table2d") {
-    require(!speed, "friction.speed_law", f.speed_law, "none with friction.law = \"table2d\" (the table has its speeds)");
-    return make_frictional_model(material, Table2DFriction(f.table_forces, f.table_speeds, f.table_mu), time_step);
+    require(!speed, "friction.speed_law", f.speed.law, "none with friction.law = \"table2d\" (the table has its speeds)");
+    return make_frictional_model(material, Table2DFriction(f.table2d.forces, f.table2d.speeds, f.table2d.mu), time_step);
   }
   throw InputError("friction.law = \"" + f.law +
                    "\" is invalid: allowed none, coulomb, tanh, step, table2d");
 }
 
-SpeedTable make_speed_table(const FrictionSpec& f) {
-  const bool factor = f.speed_combination == SpeedCombination::product;
-  if (f.speed_law == "log") {
-    const LogSpeedLaw law(f.speed_a, f.speed_v0, factor);
-    return SpeedTable([&](double v) { return law(v); }, f.speed_max);
+SpeedTable make_speed_table(const SpeedLawSpec& f) {
+  const bool factor = f.combination == SpeedCombination::product;
+  if (f.law == "log") {
+    const LogSpeedLaw law(f.a, f.v0, factor);
+    return SpeedTable([&](double v) { return law(v); }, f.max);
   }
-  if (f.speed_law == "table") {
-    const MonotoneCubic curve(f.speed_table_v, f.speed_table_value,
+  if (f.law == "table") {
+    const MonotoneCubic curve(f.table_v, f.table_value,
                               {.table = "friction", .x = "speed_table_v", .y = "speed_table_value", .x_unit = "m/s",
                                .y_min = factor ? 0.0 : -std::numeric_limits<double>::infinity()});
-    return SpeedTable([&](double v) { return curve(v); }, f.speed_max);
+    return SpeedTable([&](double v) { return curve(v); }, f.max);
   }
-  throw InputError("friction.speed_law = \"" + f.speed_law + "\" is invalid: allowed none, log, table");
+  throw InputError("friction.speed_law = \"" + f.law + "\" is invalid: allowed none, log, table");
 }
 
 std::string friction_law_name(const AnyContactModel& model) {

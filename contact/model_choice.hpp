@@ -26,20 +26,12 @@ struct FrictionSpec {
   double mu2 = 0.7;             ///< [-] tanh/step high-force limit
   double critical_force = 1.0;  ///< [N] F*
   double transition_width = 0.1;  ///< [N] S* (tanh)
-  /// Speed dependence (speed_friction.hpp): none | log | table.
-  std::string speed_law = "none";
-  SpeedCombination speed_combination = SpeedCombination::product;
-  double speed_a = 0.0;       ///< [-] log law
-  double speed_v0 = 1e-3;     ///< [m/s] log law
-  std::vector<double> speed_table_v = {}, speed_table_value = {};  ///< [m/s], [-] table law (monotone cubic)
-  double speed_max = 10.0;    ///< [m/s] tabulation range; constant beyond
-  /// table2d: mu_p at forces [N] x speeds [m/s], one row per force.
-  std::vector<double> table_forces = {}, table_speeds = {};
-  std::vector<std::vector<double>> table_mu = {};
+  SpeedLawSpec speed = {};    ///< sliding-speed dependence (speed_friction.hpp)
+  Table2DSpec table2d = {};   ///< law table2d
 };
 
-/// The speed law of a friction choice, tabulated; throws InputError for bad parameters.
-SpeedTable make_speed_table(const FrictionSpec& friction);
+/// A speed law, tabulated; throws InputError for bad parameters.
+SpeedTable make_speed_table(const SpeedLawSpec& speed);
 
 /// Hertz-Mindlin model with friction law `law` for a material and time step dt [s].
 template <FrictionLaw L>

@@ -56,14 +56,15 @@ class MonotoneCubic {
   }
 
   const std::vector<double>& x() const { return x_; }
+  const std::vector<double>& y() const { return y_; }
+
+ private:
   static std::string shortest(double v) {
     std::ostringstream s;
     s << v;
     return s.str();
   }
-  const std::vector<double>& y() const { return y_; }
 
- private:
   /// Three-point tangents, zero at local extrema and on flat intervals, limited to
   /// alpha^2 + beta^2 <= 9 so that each cubic piece stays monotone.
   static std::vector<double> fritsch_carlson_slopes(const std::vector<double>& f, const std::vector<double>& m) {

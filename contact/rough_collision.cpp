@@ -87,7 +87,7 @@ RoughCollision make_rough_collision(const Material& m, const FrictionSpec& f, co
   p.tc_smooth_fraction = o.tc_smooth_fraction;
   p.coulomb_budget = o.soft_coulomb_budget ? coulomb_budget_factor(m.restitution) : 1.0;
   RigidFrictionLaw law;
-  require(f.speed_law == "none", "friction.speed_law", f.speed_law,
+  require(!f.speed.active(), "friction.speed_law", f.speed.law,
           "none in the rigid limit (its collision rule takes mu_p of the impulse alone)");
   if (f.law == "none") law = SmoothSurface{};
   else if (f.law == "coulomb") law = CoulombFriction(f.mu);

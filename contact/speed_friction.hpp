@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "contact/friction_laws.hpp"
+#include "contact/speed_spec.hpp"
 #include "core/errors.hpp"
 #include "core/simd.hpp"
 
@@ -31,7 +32,7 @@ class SpeedTable {
       : v_max_(v_max), steps_(static_cast<double>(nodes - 1)) {
     require(std::isfinite(v_max) && v_max > 0.0, "friction.speed_max", v_max, "> 0 m/s, finite");
     require(nodes >= 3, "speed table nodes", nodes, ">= 3");
-    values_.resize(static_cast<std::size_t>(nodes) + 1);
+    values_.resize(static_cast<std::size_t>(nodes));
     for (int k = 0; k < nodes; ++k) {
       const double w = k / steps_;
       const double v = v_max * w * w;
@@ -39,11 +40,10 @@ class SpeedTable {
       require(std::isfinite(values_[static_cast<std::size_t>(k)]), "friction speed law at " + std::to_string(v) + " m/s",
               values_[static_cast<std::size_t>(k)], "a finite value");
     }
-    values_.back() = values_[values_.size() - 2];  // so that the last interval's upper node exists
   }
 
   double max_speed() const { return v_max_; }  ///< [m/s]
-  std::size_t nodes() const { return values_.size() - 1; }
+  std::size_t nodes() const { return values_.size(); }
   double min_value() const { return *std::min_element(values_.begin(), values_.end()); }
 
   /// [-] g(v) at speed v [m/s].
@@ -69,12 +69,9 @@ class SpeedTable {
   }
 
  private:
-  std::vector<double> values_;  // g at the nodes, the last repeated
+  std::vector<double> values_;  // g at the nodes (the interval index stops one short of the last)
   double v_max_ = 1.0, steps_ = 1.0;
 };
-
-/// How the speed law combines with the force law.
-enum class SpeedCombination { product, sum };
 
 /// mu_p(Fn, v_t): the force law L combined with a tabulated speed law.
 template <FrictionLaw L>
@@ -120,10 +117,6 @@ struct LogSpeedLaw {
   double operator()(double v) const { return (factor ? 1.0 : 0.0) + a * std::log1p(v / v0); }
 };
 
-}  // namespace granrheo::contact
-
-namespace granrheo::contact {
-
 /// mu_p(Fn, v_t) from a 2-D table: the scene's mu at forces F_i [N] and speeds v_j [m/s],
 /// bilinear between them and constant beyond the last force and speed. Resampled once, at
 /// load, on a grid uniform in sqrt(Fn / F_last) and sqrt(v / v_last) (257 x 257 nodes, dense
@@ -149,13 +142,12 @@ struct Table2DFriction {
                 "friction.table_mu[" + std::to_string(i) + "][" + std::to_string(j) + "]", mu_[i][j], ">= 0, finite");
     }
     f_max_ = forces_.back(), v_max_ = speeds_.back();
-    grid_.resize(static_cast<std::size_t>(nodes) * nodes + nodes + 1);
+    grid_.resize(static_cast<std::size_t>(nodes) * nodes);
     const double steps = nodes - 1;
     for (int a = 0; a < nodes; ++a)
       for (int b = 0; b < nodes; ++b)
         grid_[static_cast<std::size_t>(a) * nodes + b] =
             exact(f_max_ * (a / steps) * (a / steps), v_max_ * (b / steps) * (b / steps));
-    for (std::size_t k = static_cast<std::size_t>(nodes) * nodes; k < grid_.size(); ++k) grid_[k] = grid_[k - nodes];
   }
 
   /// [-] bilinear on the scene's table itself (what the resampled grid approximates).
@@ -220,7 +212,7 @@ struct Table2DFriction {
 
   std::vector<double> forces_, speeds_;
   std::vector<std::vector<double>> mu_;
-  std::vector<double> grid_;  // nodes x nodes, row-major in force, plus a padding row
+  std::vector<double> grid_;  // nodes x nodes, row-major in force (cell indices stop one short of the last node)
   double f_max_ = 1.0, v_max_ = 1.0;
 };
 

@@ -131,7 +131,8 @@ class SoftSphereEngine {
 
   /// Saves or loads the complete state (grains in their current order, list, histories,
   /// counters), so that a loaded engine steps exactly as the saved one would have; the
-  /// Archive scopes names (rheometer/checkpoint_archive.hpp).
+  /// Archive scopes names (rheometer/checkpoint_archive.hpp). The box (its height and
+  /// Lees-Edwards images) is the caller's to save: a loading engine is built with it.
   template <class Archive>
   void serialize(Archive& ar) {
     ar.scopes.push("particles");
@@ -145,26 +146,6 @@ class SoftSphereEngine {
     ar("builds_seen", builds_seen_);
     ar("affine_rate", affine_rate_);
     ar("contact_virial_zz", virial_zz_);
-    if constexpr (Archive::loading) {
-      double height = box_.length(2);
-      ar("box_height", height);
-      if (height != box_.length(2)) {  // a pressure servo had moved it: the grains are loaded already
-        const Vec3 lo = box_.lo(), hi = box_.hi();
-        Box resized(lo, {hi.x, hi.y, lo.z + height}, {box_.periodic(0), box_.periodic(1), box_.periodic(2)});
-        box_ = resized;
-      }
-    } else {
-      double height = box_.length(2);
-      ar("box_height", height);
-    }
-    bool sheared = box_.sheared();
-    ar("lees_edwards", sheared);
-    if (sheared) {
-      double offset = box_.shear_offset(), velocity = box_.shear_velocity();
-      ar("lees_edwards_offset", offset);
-      ar("lees_edwards_velocity", velocity);
-      if constexpr (Archive::loading) box_.set_lees_edwards(velocity, offset);
-    }
     ar("affine_origin_z", affine_origin_z_);
     ar("max_displacement2", max_displacement2_);
     ar("record_next", record_next_);

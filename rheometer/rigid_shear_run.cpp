@@ -304,7 +304,7 @@ EngineChoice choose_engine(const Scene& s) {
     why << "engine auto: soft, because the rigid engine imposes the volume only (drive.mode = \"pressure\")";
     return {EngineKind::soft, why.str()};
   }
-  if (s.friction.speed_law != "none" || s.friction.law == "table2d") {
+  if (s.friction.speed.active() || s.friction.law == "table2d") {
     why << "engine auto: soft, because the rigid engine takes mu_p of the normal force alone (speed-dependent friction)";
     return {EngineKind::soft, why.str()};
   }

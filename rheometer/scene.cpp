@@ -696,9 +696,9 @@ void read_table2d(const Reader& r, Scene& s) {
   if (!forces || !speeds || !rows)
     r.fail("law", "friction.law = \"table2d\" needs friction.table_forces [N], friction.table_speeds [m/s] and "
                   "friction.table_mu (one row of mu_p per force, one entry per speed)");
-  f.table_forces = *forces, f.table_speeds = *speeds, f.table_mu = *rows;
+  f.table2d = {*forces, *speeds, *rows};
   try {
-    contact::Table2DFriction check(f.table_forces, f.table_speeds, f.table_mu);
+    contact::Table2DFriction check(f.table2d.forces, f.table2d.speeds, f.table2d.mu);
   } catch (const InputError& e) {
     r.fail("law", std::string("friction.law = \"table2d\": ") + e.what());
   }
@@ -706,51 +706,47 @@ void read_table2d(const Reader& r, Scene& s) {
 
 /// The sliding-speed dependence of the friction (contact/speed_friction.hpp), any force law.
 void read_speed_law(const Reader& r, Scene& s) {
-  auto& f = s.friction;
-  f.speed_law = r.choice("speed_law", "friction speed law", {"none", "log", "table"}, "none");
-  const std::string law_text = "friction.speed_law = " + quote(f.speed_law) + (r.has("speed_law") ? "" : " (the default)");
+  auto& v = s.friction.speed;
+  v.law = r.choice("speed_law", "friction speed law", {"none", "log", "table"}, "none");
+  const std::string law_text = "friction.speed_law = " + quote(v.law) + (r.has("speed_law") ? "" : " (the default)");
   std::vector<std::string> allowed = {"speed_law"};
-  if (f.speed_law != "none") allowed.insert(allowed.end(), {"speed_combine", "speed_max"});
-  if (f.speed_law == "log") allowed.insert(allowed.end(), {"speed_a", "speed_v0"});
-  if (f.speed_law == "table") allowed.insert(allowed.end(), {"speed_table_v", "speed_table_value"});
+  if (v.active()) allowed.insert(allowed.end(), {"speed_combine", "speed_max"});
+  if (v.law == "log") allowed.insert(allowed.end(), {"speed_a", "speed_v0"});
+  if (v.law == "table") allowed.insert(allowed.end(), {"speed_table_v", "speed_table_value"});
   for (const char* k : {"speed_combine", "speed_a", "speed_v0", "speed_table_v", "speed_table_value", "speed_max"})
     if (r.has(k) && std::find(allowed.begin(), allowed.end(), k) == allowed.end())
       r.fail({k, "speed_law"}, r.assignment(k) + " contradicts " + law_text + ": allowed with it only " + join(allowed));
-  if (f.speed_law == "none") return;
-  if (f.law == "none")
+  if (!v.active()) return;
+  if (s.friction.law == "none")
     r.fail({"speed_law", "law"}, r.assignment("speed_law") + " contradicts friction.law = \"none\": there is no friction to modulate");
-  f.speed_product = r.choice("speed_combine", "friction speed combination", {"product", "sum"}, "product") == "product";
-  f.speed_max = r.number("speed_max", f.speed_max, Range::gt(0));
-  if (f.speed_law == "log") {
+  const bool product = r.choice("speed_combine", "friction speed combination", {"product", "sum"}, "product") == "product";
+  v.combination = product ? contact::SpeedCombination::product : contact::SpeedCombination::sum;
+  v.max = r.number("speed_max", v.max, Range::gt(0));
+  if (v.law == "log") {
     if (!r.has("speed_a") || !r.has("speed_v0"))
       r.fail("speed_law", law_text + " needs friction.speed_a [-] and friction.speed_v0 [m/s]: mu_p = f(Fn) (1 + a ln(1 + v/v0)) "
                                      "(speed_combine = \"product\") or f(Fn) + a ln(1 + v/v0) (\"sum\")");
-    f.speed_a = r.number("speed_a", 0.0, Range::finite());
-    f.speed_v0 = r.number("speed_v0", 0.0, Range::gt(0));
+    v.a = r.number("speed_a", 0.0, Range::finite());
+    v.v0 = r.number("speed_v0", 0.0, Range::gt(0));
   } else {
-    const auto v = r.numbers("speed_table_v"), g = r.numbers("speed_table_value");
-    if (!v || !g)
+    const auto speeds = r.numbers("speed_table_v"), values = r.numbers("speed_table_value");
+    if (!speeds || !values)
       r.fail("speed_law", law_text + " needs friction.speed_table_v [m/s] and friction.speed_table_value [-] (arrays of "
                                      "equal length, speeds strictly increasing from >= 0)");
-    f.speed_table_v = *v;
-    f.speed_table_value = *g;
+    v.table_v = *speeds;
+    v.table_value = *values;
   }
   // Tabulated here as for the run, so that a bad table or a factor below 0 is refused now.
-  contact::FrictionSpec spec;
-  spec.speed_law = f.speed_law;
-  spec.speed_combination = f.speed_product ? contact::SpeedCombination::product : contact::SpeedCombination::sum;
-  spec.speed_a = f.speed_a, spec.speed_v0 = f.speed_v0, spec.speed_max = f.speed_max;
-  spec.speed_table_v = f.speed_table_v, spec.speed_table_value = f.speed_table_value;
   contact::SpeedTable table;
   try {
-    table = contact::make_speed_table(spec);
+    table = contact::make_speed_table(v);
   } catch (const InputError& e) {
     r.fail("speed_law", law_text + ": " + e.what());
   }
-  if (f.speed_product && table.min_value() < 0.0)
+  if (product && table.min_value() < 0.0)
       r.fail({"speed_law", "speed_combine"}, law_text + " with speed_combine = \"product\" makes the speed factor " +
                                                  format_double(table.min_value()) + " somewhere up to friction.speed_max = " +
-                                                 format_double(f.speed_max) + " m/s: allowed a factor >= 0 (mu_p >= 0)");
+                                                 format_double(v.max) + " m/s: allowed a factor >= 0 (mu_p >= 0)");
 }
 
 void read_friction(const Reader& r, Scene& s) {
@@ -907,7 +903,7 @@ void read_engine(const Reader& r, Scene& s) {
     r.fail({"kind", "cell.packing_overlap_d"},
            "cell.packing_overlap_d = " + format_double(s.cell.packing_overlap_d) +
                " is out of range with engine.kind = \"" + kind + "\": allowed <= 1e-8 (hard spheres must start apart)");
-  if ((s.friction.speed_law != "none" || s.friction.law == "table2d") && e.kind == EngineKind::rigid)
+  if ((s.friction.speed.active() || s.friction.law == "table2d") && e.kind == EngineKind::rigid)
     r.fail({"kind", "friction.law"}, "engine.kind = \"rigid\" takes mu_p of the normal force alone (friction.law none, "
                                      "coulomb, tanh or step, friction.speed_law = \"none\"): a speed-dependent friction "
                                      "needs engine.kind = \"soft\" or \"auto\"");
@@ -1022,21 +1018,21 @@ std::string scene_to_toml(const Scene& s) {
     return t + "]";
   };
   if (f.law == "table2d") {
-    o << "table_forces = " << list(f.table_forces) << "  # [N]\n";
-    o << "table_speeds = " << list(f.table_speeds) << "  # [m/s]\n";
+    o << "table_forces = " << list(f.table2d.forces) << "  # [N]\n";
+    o << "table_speeds = " << list(f.table2d.speeds) << "  # [m/s]\n";
     o << "table_mu = [";
-    for (std::size_t k = 0; k < f.table_mu.size(); ++k) o << (k ? ", " : "") << list(f.table_mu[k]);
+    for (std::size_t k = 0; k < f.table2d.mu.size(); ++k) o << (k ? ", " : "") << list(f.table2d.mu[k]);
     o << "]  # one row per force\n";
   }
-  if (f.speed_law != "none") {
-    o << "speed_law = " << quote(f.speed_law) << "\n";
-    o << "speed_combine = " << (f.speed_product ? "\"product\"" : "\"sum\"") << "\n";
-    if (f.speed_law == "log") o << "speed_a = " << num(f.speed_a) << "\nspeed_v0 = " << num(f.speed_v0) << "  # [m/s]\n";
-    if (f.speed_law == "table") {
-      o << "speed_table_v = " << list(f.speed_table_v) << "  # [m/s]\n";
-      o << "speed_table_value = " << list(f.speed_table_value) << "\n";
+  if (const auto& v = f.speed; v.active()) {
+    o << "speed_law = " << quote(v.law) << "\n";
+    o << "speed_combine = " << (v.combination == contact::SpeedCombination::product ? "\"product\"" : "\"sum\"") << "\n";
+    if (v.law == "log") o << "speed_a = " << num(v.a) << "\nspeed_v0 = " << num(v.v0) << "  # [m/s]\n";
+    if (v.law == "table") {
+      o << "speed_table_v = " << list(v.table_v) << "  # [m/s]\n";
+      o << "speed_table_value = " << list(v.table_value) << "\n";
     }
-    o << "speed_max = " << num(f.speed_max) << "  # [m/s] tabulated up to here, constant beyond\n";
+    o << "speed_max = " << num(v.max) << "  # [m/s] tabulated up to here, constant beyond\n";
   }
 
   const bool volume = s.drive.mode == DriveMode::volume;

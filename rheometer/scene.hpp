@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "contact/material.hpp"
+#include "contact/speed_spec.hpp"
 #include "contact/walton_options.hpp"
 
 namespace granrheo::rheometer {
@@ -37,16 +38,10 @@ struct FrictionSceneSpec {
   double critical_force_pd2 = 0.0;  ///< [-] F*/(P d^2) as given (0 if not given)
   double critical_force_ed2 = 0.0;  ///< [-] F*/(E d^2) as given (0 if not given)
   double transition_width_ratio = 0.1;  ///< [-] S*/F* (tanh)
-  /// Sliding-speed dependence (any force law): mu_p = f(Fn) g(v_t) or f(Fn) + g(v_t).
-  std::string speed_law = "none";  ///< none | log | table
-  bool speed_product = true;       ///< speed_combine = product (true) or sum
-  double speed_a = 0.0;            ///< [-] log: a of a ln(1 + v/v0)
-  double speed_v0 = 1e-3;          ///< [m/s] log: v0
-  std::vector<double> speed_table_v, speed_table_value;  ///< [m/s], [-] table: g at those speeds
-  double speed_max = 10.0;         ///< [m/s] the speed law is tabulated up to here, constant beyond
-  /// table2d: mu_p at table_forces [N] x table_speeds [m/s], one row per force.
-  std::vector<double> table_forces, table_speeds;
-  std::vector<std::vector<double>> table_mu;
+  /// Sliding-speed dependence (any force law): mu_p = f(Fn) g(v_t) or f(Fn) + g(v_t), keys
+  /// friction.speed_*.
+  contact::SpeedLawSpec speed;
+  contact::Table2DSpec table2d;  ///< table2d: keys friction.table_forces, table_speeds, table_mu
 };
 
 struct CellSpec {

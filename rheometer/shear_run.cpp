@@ -47,16 +47,8 @@ contact::FrictionSpec scene_friction(const Scene& s) {
   f.mu2 = s.friction.mu2;
   f.critical_force = s.friction.critical_force;
   f.transition_width = s.friction.transition_width_ratio * s.friction.critical_force;
-  f.speed_law = s.friction.speed_law;
-  f.speed_combination = s.friction.speed_product ? contact::SpeedCombination::product : contact::SpeedCombination::sum;
-  f.speed_a = s.friction.speed_a;
-  f.speed_v0 = s.friction.speed_v0;
-  f.speed_table_v = s.friction.speed_table_v;
-  f.speed_table_value = s.friction.speed_table_value;
-  f.speed_max = s.friction.speed_max;
-  f.table_forces = s.friction.table_forces;
-  f.table_speeds = s.friction.table_speeds;
-  f.table_mu = s.friction.table_mu;
+  f.speed = s.friction.speed;
+  f.table2d = s.friction.table2d;
   return f;
 }
 
@@ -415,7 +407,6 @@ class ShearRun {
                                                s.relative_tolerance, cell_.diameter, s.layer_stiffness);
   }
 
-  // One DEM step with the plates moved as rigid bodies; accumulates their forces.
   // [Pa] sigma_zz of the whole periodic box at the last force evaluation: contact virial plus
   // the grains' m v_z^2 (the mean v_z is zero in simple shear along x).
   double box_normal_stress() const {
@@ -439,6 +430,8 @@ class ShearRun {
     engine_.set_shear_velocity(top_velocity_);
   }
 
+  // One DEM step with the plates moved as rigid bodies (or the Lees-Edwards box resized);
+  // accumulates the plates' forces.
   void step() {
     if (cell_.lees_edwards && servo_) {
       servo_box_height();

@@ -68,12 +68,12 @@ TEST_CASE("force and speed laws combine as product or sum, never below zero", "[
 TEST_CASE("a speed table law reproduces its table and refuses bad ones", "[contact][speed]") {
   FrictionSpec f;
   f.law = "coulomb";
-  f.speed_law = "table";
-  f.speed_table_v = {0.0, 0.01, 0.1, 1.0};
-  f.speed_table_value = {1.0, 1.2, 1.5, 1.6};
-  const SpeedTable t = make_speed_table(f);
-  for (std::size_t k = 0; k < f.speed_table_v.size(); ++k)
-    CHECK(t(f.speed_table_v[k]) == Approx(f.speed_table_value[k]).epsilon(2e-4));
+  f.speed.law = "table";
+  f.speed.table_v = {0.0, 0.01, 0.1, 1.0};
+  f.speed.table_value = {1.0, 1.2, 1.5, 1.6};
+  const SpeedTable t = make_speed_table(f.speed);
+  for (std::size_t k = 0; k < f.speed.table_v.size(); ++k)
+    CHECK(t(f.speed.table_v[k]) == Approx(f.speed.table_value[k]).epsilon(2e-4));
   CHECK(t(5.0) == Approx(1.6));  // constant beyond the last speed
   // Monotone table, monotone law (no overshoot of the cubic, no wiggle of the grid).
   double last = 0.0;
@@ -81,15 +81,15 @@ TEST_CASE("a speed table law reproduces its table and refuses bad ones", "[conta
     CHECK(t(v) >= last - 1e-12);
     last = t(v);
   }
-  f.speed_table_value = {1.0, 1.2, 1.5};
-  CHECK_THAT(granrheo::testing::message_of([&] { make_speed_table(f); }),
+  f.speed.table_value = {1.0, 1.2, 1.5};
+  CHECK_THAT(granrheo::testing::message_of([&] { make_speed_table(f.speed); }),
              Catch::Contains("friction.speed_table_value values = 3"));
-  f.speed_table_value = {1.0, 1.2, 1.5, 1.6};
-  f.speed_table_v = {0.0, 0.1, 0.01, 1.0};
-  CHECK_THAT(granrheo::testing::message_of([&] { make_speed_table(f); }),
+  f.speed.table_value = {1.0, 1.2, 1.5, 1.6};
+  f.speed.table_v = {0.0, 0.1, 0.01, 1.0};
+  CHECK_THAT(granrheo::testing::message_of([&] { make_speed_table(f.speed); }),
              Catch::Contains("friction.speed_table_v[2] = 0.01") && Catch::Contains("strictly increasing"));
-  f.speed_law = "cubic";
-  CHECK_THROWS_AS(make_speed_table(f), InputError);
+  f.speed.law = "cubic";
+  CHECK_THROWS_AS(make_speed_table(f.speed), InputError);
 }
 
 TEST_CASE("a 2-D table mu_p(Fn, v_t) is its bilinear table within the resampling bound", "[contact][speed]") {
