@@ -38,11 +38,6 @@ double force_ratio(const rheometer::Scene& s) {
 
 double rounded(double x) { return std::round(std::log10(x) * 1000.0) / 1000.0; }  // group key
 
-meanfield::MeanFieldModel tanh_model() {
-  // Unit F* so that the force ratio of the mean field is x itself; S*/F* = 0.1 as the runs.
-  const contact::TanhFriction law(0.2, 0.7, 1.0, 0.1);
-  return {meanfield::CoulombianRheology::paper(), meanfield::EffectiveFriction(law)};
-}
 
 }  // namespace
 
@@ -141,7 +136,7 @@ FigureData fig2_build(const SweepSpec& spec, FigurePreset preset) {
     f.add(m);
     f.add(ph);
   }
-  const auto model = tanh_model();
+  const auto model = paper_tanh_mean_field();
   const Fig2Ranges ranges = fig2_ranges(preset);
   const double xmin = ranges.ratios.front(), xmax = ranges.ratios.back();
   for (double x : ranges.ratios) {

@@ -87,10 +87,6 @@ Calibration calibrate(const SweepSpec& spec) {
   return c;
 }
 
-meanfield::MeanFieldModel tanh_model() {
-  const contact::TanhFriction law(0.2, 0.7, 1.0, 0.1);
-  return {meanfield::CoulombianRheology::paper(), meanfield::EffectiveFriction(law)};
-}
 
 struct CurvePoint {
   double rate, rescaled, rescaled_error, bulk_phi, gamma;
@@ -238,7 +234,7 @@ FigureData fig3_build(const SweepSpec& spec, FigurePreset preset) {
 
   // Mean-field curves: (b) rigid at the family's phi, soft for each F*/(E d^2); (c) rigid and
   // soft at each curve's measured bulk phi, F*/(E d^2) = 1e-5.
-  const MeanFieldModel model = tanh_model();
+  const MeanFieldModel model = paper_tanh_mean_field();
   FlowCurveOptions opt;
   opt.shear_rate_min = 1e-3;
   opt.shear_rate_max = 10.0;

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "apps/sweep/point_files.hpp"
+#include "contact/friction_laws.hpp"
 #include "core/errors.hpp"
 
 namespace granrheo::apps {
@@ -48,6 +49,11 @@ std::string base_scene_toml(FigurePreset p) {
        "[friction]\nlaw = \"coulomb\"\nmu = 0.5\n"
        "[drive]\nmode = \"pressure\"\npressure = 1000.0\ninertial_number = 0.1\n";
   return s.str();
+}
+
+meanfield::MeanFieldModel paper_tanh_mean_field() {
+  const contact::TanhFriction law(0.2, 0.7, 1.0, 0.1);
+  return {meanfield::CoulombianRheology::paper(), meanfield::EffectiveFriction(law)};
 }
 
 double PointResult::value(const std::string& name) const {

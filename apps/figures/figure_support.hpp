@@ -8,6 +8,7 @@
 
 #include "apps/figures/figure_data.hpp"
 #include "apps/sweep/sweep_spec.hpp"
+#include "meanfield/mean_field_model.hpp"
 #include "rheometer/run_file.hpp"
 #include "rheometer/scene.hpp"
 
@@ -45,6 +46,10 @@ std::vector<PointResult> finished_points(const SweepSpec& spec);
 
 /// The name of the sub-sweep ([[sweeps]]) a point belongs to ("" at the top level).
 std::string sub_sweep_of(const SweepPoint& point);
+
+/// The mean field of the figures' tanh law (mu_1 = 0.2, mu_2 = 0.7, S*/F* = 0.1) with the
+/// paper's Coulombian fits, in units of F* (F* = 1 N: the force ratio is x itself).
+meanfield::MeanFieldModel paper_tanh_mean_field();
 
 /// Numbers as the inside of a TOML array: "0.1, 0.2, 0.5".
 std::string toml_list(const std::vector<double>& values);

@@ -72,7 +72,6 @@ struct RatePoint {
   double rate, rate_error, tau, tau_error, rescaled, rescaled_error, bulk_phi;
   std::string direction;  ///< "up" | "down" | "" (stress-imposed)
   double imposed_tau = 0.0;
-  double plate_tau_error = 0.0;
 };
 
 std::vector<RatePoint> read_points(const SweepSpec& spec) {
@@ -177,10 +176,6 @@ std::vector<double> stress_values(const std::pair<double, double>& mid, const SC
   return taus;
 }
 
-meanfield::MeanFieldModel tanh_model() {
-  const contact::TanhFriction law(0.2, 0.7, 1.0, 0.1);
-  return {meanfield::CoulombianRheology::paper(), meanfield::EffectiveFriction(law)};
-}
 
 std::string text(double v, int digits = 3) {
   std::ostringstream s;
@@ -390,7 +385,7 @@ FigureData s_curve_build(const SweepSpec& spec, FigurePreset preset) {
   const auto mean_field = [&](double phi_mf, const std::string& color, const std::string& label,
                               const std::string& which) {
   try {
-    const SoftVolumeImposed model(tanh_model(), phi_mf, force_over_modulus);
+    const SoftVolumeImposed model(paper_tanh_mean_field(), phi_mf, force_over_modulus);
     FlowCurveOptions opt;
     opt.shear_rate_min = 1e-3;
     opt.shear_rate_max = 10.0;
@@ -477,7 +472,7 @@ FigureData s_curve_build(const SweepSpec& spec, FigurePreset preset) {
                "the bulk phi + " + text(ranges.mean_field_phi_shift, 2) +
                    ", this cell's phi_c(mu_p = 0.7) below the paper's fit (fig4: 0.5791 against 0.5877)");
   try {
-    const DstOnset soft = soft_dst_onset(tanh_model(), force_over_modulus);
+    const DstOnset soft = soft_dst_onset(paper_tanh_mean_field(), force_over_modulus);
     out.push_back("mean-field phi_DST (soft) = " + text(soft.volume_fraction, 4) +
                   "; the paper's DEM: 0.583 (this 10 d cell crosses over lower, fig3: ~0.567)");
   } catch (const std::exception& ex) {
