@@ -375,33 +375,17 @@ class Reader {
   std::optional<std::vector<double>> numbers(std::string_view name) const {
     const toml::node* n = node(name);
     if (!n) return std::nullopt;
-    const auto* a = n->as_array();
-    if (!a) wrong_type(name, "an array of numbers");
-    std::vector<double> out;
-    for (const auto& e : *a) {
-      if (const auto* i = e.as_integer()) out.push_back(static_cast<double>(i->get()));
-      else if (const auto* f = e.as_floating_point()) out.push_back(f->get());
-      else wrong_type(name, "an array of numbers");
-    }
-    return out;
+    return number_array(name, n->as_array(), "an array of numbers");
   }
   /// An array of arrays of numbers (a table's rows), or nothing when absent.
   std::optional<std::vector<std::vector<double>>> number_rows(std::string_view name) const {
     const toml::node* n = node(name);
     if (!n) return std::nullopt;
+    const char* expected = "an array of arrays of numbers";
     const auto* a = n->as_array();
-    if (!a) wrong_type(name, "an array of arrays of numbers");
+    if (!a) wrong_type(name, expected);
     std::vector<std::vector<double>> out;
-    for (const auto& row : *a) {
-      const auto* ra = row.as_array();
-      if (!ra) wrong_type(name, "an array of arrays of numbers");
-      out.emplace_back();
-      for (const auto& e : *ra) {
-        if (const auto* i = e.as_integer()) out.back().push_back(static_cast<double>(i->get()));
-        else if (const auto* x = e.as_floating_point()) out.back().push_back(x->get());
-        else wrong_type(name, "an array of arrays of numbers");
-      }
-    }
+    for (const auto& row : *a) out.push_back(number_array(name, row.as_array(), expected));
     return out;
   }
   /// One of `allowed` (a string), or `fallback` when absent.
@@ -421,6 +405,18 @@ class Reader {
   }
 
  private:
+  /// The numbers of `a` (integers accepted); the key's wrong type when `a` is not an array of them.
+  std::vector<double> number_array(std::string_view name, const toml::array* a, const char* expected) const {
+    if (!a) wrong_type(name, expected);
+    std::vector<double> out;
+    for (const auto& e : *a) {
+      if (const auto* i = e.as_integer()) out.push_back(static_cast<double>(i->get()));
+      else if (const auto* f = e.as_floating_point()) out.push_back(f->get());
+      else wrong_type(name, expected);
+    }
+    return out;
+  }
+
   const Context& ctx_;
   const toml::table* table_;
   std::string path_;
@@ -676,7 +672,6 @@ void read_drive(const Reader& r, Scene& s) {
       r.fail("shear_stress", r.assignment("shear_stress") + " needs drive.initial_shear_rate [1/s], the rate of the "
                              "starting linear profile (and of the sample interval); the plate's speed then follows its ODE");
     d.initial_shear_rate = r.number("initial_shear_rate", 0.0, Range::gt(0));
-    if (!(d.initial_shear_rate > 0.0)) r.out_of_range("initial_shear_rate", "> 0");
   } else if (r.has("initial_shear_rate")) {
     r.fail("initial_shear_rate", r.assignment("initial_shear_rate") + " is used only with drive.shear_stress "
                                  "(an imposed rate needs no starting rate)");
