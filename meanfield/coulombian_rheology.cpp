@@ -41,4 +41,6 @@ double CoulombianRheology::volume_fraction(double inertial_number, double mu_p) 
   return at(mu_p).volume_fraction(inertial_number);
 }
 
+double paper_jamming_fraction(double mu_p) { return CoulombianRheology::paper().at(mu_p).phi_c; }
+
 }  // namespace granrheo::meanfield

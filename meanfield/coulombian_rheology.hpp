@@ -50,4 +50,8 @@ struct CoulombianRheology {
   double volume_fraction(double inertial_number, double mu_p) const;
 };
 
+/// [-] phi_c(mu_p) of the paper's fit: the jamming volume fraction of rigid grains of friction
+/// mu_p, for the message of a run stopped above jamming (rheometer::RunHooks).
+double paper_jamming_fraction(double mu_p);
+
 }  // namespace granrheo::meanfield

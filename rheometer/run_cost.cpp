@@ -12,7 +12,7 @@
 #include <toml++/toml.h>
 
 #include "core/errors.hpp"
-#include "rheometer/rigid_shear_run.hpp"
+#include "rheometer/engine_choice.hpp"
 #include "rheometer/shear_run.hpp"
 
 namespace granrheo::rheometer {

@@ -3,6 +3,8 @@
 // and what is allowed.
 #include "rheometer/scene.hpp"
 
+#include "rheometer/engine_capabilities.hpp"
+
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
@@ -894,20 +896,11 @@ void read_engine(const Reader& r, Scene& s) {
   w.tc_smooth_fraction = r.number("tc_smooth_below", w.tc_smooth_fraction, Range::cc(0, 1));
   w.soft_coulomb_budget = r.choice("sliding_impulse", "engine sliding impulse", {"soft", "walton"}, "soft") == "soft";
   e.auto_rigid_below = r.number("auto_rigid_below", e.auto_rigid_below, Range::ge(0));
-  if (e.kind != EngineKind::soft && s.cell.packing_overlap_d > 1e-8)
+  // auto may pick the rigid engine, whose grains start apart (the packing is built before the choice).
+  if (e.kind == EngineKind::automatic && s.cell.packing_overlap_d > 1e-8)
     r.fail({"kind", "cell.packing_overlap_d"},
            "cell.packing_overlap_d = " + format_double(s.cell.packing_overlap_d) +
-               " is out of range with engine.kind = \"" + kind + "\": allowed <= 1e-8 (hard spheres must start apart)");
-  if ((s.friction.speed.active() || s.friction.law == "table2d") && e.kind == EngineKind::rigid)
-    r.fail({"kind", "friction.law"}, "engine.kind = \"rigid\" takes mu_p of the normal force alone (friction.law none, "
-                                     "coulomb, tanh or step, friction.speed_law = \"none\"): a speed-dependent friction "
-                                     "needs engine.kind = \"soft\" or \"auto\"");
-  if (s.cell.lees_edwards && s.drive.mode == DriveMode::pressure && e.kind == EngineKind::rigid)
-    r.fail({"kind", "cell.boundary"}, "cell.boundary = \"lees_edwards\" with drive.mode = \"pressure\" needs "
-                                      "engine.kind = \"soft\" or \"auto\": the rigid engine imposes the volume");
-  if (s.drive.stress_imposed() && e.kind == EngineKind::rigid)
-    r.fail({"kind", "drive.shear_stress"}, "drive.shear_stress needs engine.kind = \"soft\" or \"auto\": the rigid "
-                                          "engine imposes the shear rate only");
+               " is out of range with engine.kind = \"auto\": allowed <= 1e-8 (hard spheres must start apart)");
   if (s.drive.stress_imposed() && s.cell.lees_edwards)
     r.fail({"drive.shear_stress", "cell.boundary"}, "drive.shear_stress needs cell.boundary = \"plates\": the "
                                                    "stress is imposed on the top plate");
@@ -952,6 +945,14 @@ Scene parse_scene(std::string_view text, std::string_view source, const std::vec
   read_engine(top.table("engine"), s);
   read_run(top.table("run"), s);
   read_output(top.table("output"), s);
+  // What the engine's capability row excludes is refused here, before anything runs.
+  if (const auto refusal = engine_refusal(s, s.engine.kind)) {
+    std::vector<std::string_view> keys(refusal->keys.begin(), refusal->keys.end());
+    switch (keys.size()) {
+      case 2: ctx.fail({keys[0], keys[1]}, refusal->message);
+      default: ctx.fail({keys[0], keys[1], keys[2]}, refusal->message);
+    }
+  }
   return s;
 }
 

@@ -6,21 +6,13 @@
 #include <string>
 #include <vector>
 
-#include "contact/model_choice.hpp"
 #include "core/particles.hpp"
 #include "rheometer/run_file.hpp"
 #include "rheometer/scene.hpp"
+#include "rheometer/scene_physics.hpp"
 #include "rheometer/shear_cell.hpp"
 
 namespace granrheo::rheometer {
-
-/// The scene's friction law as the contact model takes it (F* in newtons, S* = ratio F*).
-contact::FrictionSpec scene_friction(const Scene& scene);
-/// The scene's material with the grains' density (the scene keeps density under [grains]).
-contact::Material scene_material(const Scene& scene);
-/// [s] the DEM time step: time.time_step, or time.dt_fraction of the Rayleigh time of the
-/// smallest grain.
-double scene_time_step(const Scene& scene);
 
 /// What a progress line shows.
 struct RunProgress {
@@ -38,9 +30,11 @@ struct RunProgress {
 struct RunCost {
   double wall_seconds = 0.0;
   double cpu_seconds = 0.0;           ///< process CPU time (all threads)
-  std::size_t steps = 0;              ///< DEM steps, compression included
+  std::size_t steps = 0;              ///< time steps, compression included (0 for the event-driven engine)
+  std::size_t events = 0;             ///< collisions of the event-driven engine
   std::size_t grains = 0;             ///< all grains, plates included
   double particle_steps_per_second = 0.0;  ///< grains * steps / wall seconds
+  double events_per_second = 0.0;          ///< events / wall seconds
   std::size_t list_builds = 0;
   long servo_evaluations = 0;         ///< right-hand sides of the plate ODE
   int threads = 1;
@@ -61,13 +55,23 @@ struct RunOutcome {
   const SteadyValue& result(const std::string& name) const;
 };
 
-/// Runs the scene. `progress` is called every scene.run.progress_seconds of wall time.
-/// Throws InputError for an impossible scene and SimulationError when a numerical limit is
-/// exceeded (overlap, unstable servo, grain escaping through a plate).
+/// Runs the scene with its engine (engine.kind, or the choice of "auto"). `progress` is called
+/// every scene.run.progress_seconds of wall time. Throws InputError for an impossible scene and
+/// SimulationError when a numerical limit is exceeded (overlap, unstable servo, grain escaping
+/// through a plate).
 RunOutcome run_shear_cell(const Scene& scene,
                           const std::function<void(const RunProgress&)>& progress = {});
 
-/// Checkpoints of a soft-engine run (docs/reliability.md): the complete state every
+/// What the caller adds to a run: progress lines, and the jamming volume fraction phi_c(mu_p)
+/// of rigid grains for the message of a volume-imposed run stopped at the overlap limit (the
+/// rheometer has no jamming model; the apps pass the mean field's paper fit,
+/// meanfield::paper_jamming_fraction).
+struct RunHooks {
+  std::function<void(const RunProgress&)> progress;
+  std::function<double(double mu_p)> jamming_fraction;
+};
+
+/// Checkpoints of a run (docs/reliability.md): the complete state every
 /// `interval_seconds` of wall time (0: only when interrupted) and when a SIGINT or SIGTERM
 /// (rheometer/interrupt.hpp) stops the run, written atomically to `path`.
 struct CheckpointControl {
@@ -81,7 +85,7 @@ struct CheckpointControl {
 /// for another scene, by another version, or is damaged). The result of a resumed run equals
 /// the uninterrupted one bit for bit (same thread count; the cost attributes aside).
 RunOutcome run_shear_cell(const Scene& scene, const CheckpointControl& control, bool resume,
-                          const std::function<void(const RunProgress&)>& progress = {});
+                          const RunHooks& hooks = {});
 
 /// STEM.checkpoint.h5 beside the result file STEM.h5 (any extension).
 std::string checkpoint_path_for(const std::string& result_file);
@@ -98,9 +102,6 @@ struct ShearStart {
   double time_step;     ///< [s]
 };
 
-/// [1/s] the shear rate a scene imposes at gap h [m]: drive.rate_value as a shear rate, a top
-/// velocity / h, or an inertial number at drive.pressure (I sqrt(P/rho) / d).
-double imposed_shear_rate(const Scene& scene, double gap);
 /// [s] CPU time of the process (all threads).
 double process_cpu_seconds();
 

@@ -51,52 +51,6 @@ void profile_mean(const std::vector<std::vector<double>>& per_sample, std::size_
 
 }  // namespace
 
-namespace {
-
-/// The scalar columns with their names and units in the run file.
-template <class Series, class F>
-void for_each_column(Series& s, F&& f) {
-  f("time", "s", s.time), f("strain", "-", s.strain), f("gap", "m", s.gap), f("top_velocity", "m/s", s.top_velocity);
-  f("shear_stress_top", "Pa", s.tau_top), f("pressure_top", "Pa", s.p_top);
-  f("shear_stress_bottom", "Pa", s.tau_bottom), f("pressure_bottom", "Pa", s.p_bottom);
-  f("shear_stress_bulk", "Pa", s.tau_bulk), f("pressure_bulk", "Pa", s.p_bulk);
-  f("sigma_xx_bulk", "Pa", s.sigma_xx), f("sigma_yy_bulk", "Pa", s.sigma_yy);
-  f("kinetic_pressure_bulk", "Pa", s.kinetic_pressure), f("volume_fraction", "-", s.volume_fraction);
-  f("volume_fraction_global", "-", s.volume_fraction_global), f("shear_rate", "1/s", s.shear_rate);
-  f("contacts_per_grain", "-", s.contacts_per_grain), f("kinetic_energy", "J", s.kinetic_energy);
-  f("plate_velocity_z", "m/s", s.plate_velocity_z), f("max_overlap_fraction", "-", s.max_overlap);
-}
-
-}  // namespace
-
-TimeSeries SampleSeries::table() const {
-  TimeSeries t;
-  for_each_column(*this, [&](const char* name, const char* unit, const std::vector<double>& c) {
-    t.names.emplace_back(name);
-    t.units.emplace_back(unit);
-    t.columns.push_back(c);
-  });
-  return t;
-}
-
-SampleSeries SampleSeries::from_table(const TimeSeries& t) {
-  SampleSeries s;
-  for_each_column(s, [&](const char* name, const char*, std::vector<double>& column) {
-    const auto it = std::find(t.names.begin(), t.names.end(), name);
-    if (it == t.names.end()) throw InputError(std::string("run file series: no column ") + name);
-    column = t.columns[static_cast<std::size_t>(it - t.names.begin())];
-  });
-  return s;
-}
-
-SampleSeries SampleSeries::prefix(std::size_t n) const {
-  SampleSeries s = *this;
-  for_each_column(s, [&](const char*, const char*, std::vector<double>& column) { column.resize(std::min(n, column.size())); });
-  auto cut = [&](std::vector<std::vector<double>>& p) { p.resize(std::min(n, p.size())); };
-  cut(s.velocity_profile), cut(s.volume_fraction_profile);
-  return s;
-}
-
 std::size_t steady_start(const SampleSeries& s, double transient_strain) {
   if (transient_strain >= 0.0) {
     const auto it = std::lower_bound(s.strain.begin(), s.strain.end(), transient_strain);

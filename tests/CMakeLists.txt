@@ -28,6 +28,7 @@ add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_ba
 add_test(NAME cli_meanfield_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_meanfield_bad_input.sh $<TARGET_FILE:granrheo>)
 
 granrheo_test_binary(test_rheometer_io main.cpp rheometer/test_scene.cpp rheometer/test_run_file.cpp
+                     rheometer/test_engine_capabilities.cpp
                      rheometer/test_fuzz_inputs.cpp)
 target_link_libraries(test_rheometer_io PRIVATE granrheo::rheometer_io)
 
@@ -52,7 +53,7 @@ granrheo_test_binary(test_hard_cases main.cpp hard_cases/sharp_friction_transiti
                      hard_cases/grazing_collisions.cpp hard_cases/fast_periodic_crossing.cpp
                      hard_cases/light_plate.cpp hard_cases/inelastic_collapse.cpp
                      hard_cases/non_finite_input.cpp)
-target_link_libraries(test_hard_cases PRIVATE granrheo::rheometer)
+target_link_libraries(test_hard_cases PRIVATE granrheo::rheometer granrheo::meanfield)
 # Beyond the paper's drives: imposed shear stress (tests/drives/).
 granrheo_test_binary(test_drives main.cpp drives/test_stress_imposed.cpp drives/test_speed_dependent_friction.cpp
                      drives/test_lees_edwards.cpp)

@@ -13,7 +13,7 @@
 #include <sstream>
 
 #include "apps/common/output_file.hpp"
-#include "rheometer/rigid_shear_run.hpp"
+#include "rheometer/engine_choice.hpp"
 #include "rheometer/run_cost.hpp"
 #include "rheometer/shear_run.hpp"
 
@@ -135,7 +135,7 @@ int calibrate(const std::vector<int>& thread_counts, const std::string& path) {
   {
     rheometer::Scene s = calibration_scene("quick", 3.0, 1, {"engine.kind=\"rigid\"",
                                                              "drive={mode=\"volume\", volume_fraction=0.55, shear_rate=10.0}"});
-    const rheometer::RunOutcome out = rheometer::run_rigid_shear_cell(s);
+    const rheometer::RunOutcome out = rheometer::run_shear_cell(s);
     const double model = rheometer::rigid_cost_model(s).rigid_per_grain_strain *
                          out.record.numeric_attributes.at("grains_free") * s.run.strain;
     c.rigid_factor = out.cost.cpu_seconds / model;

@@ -15,11 +15,12 @@
 #include "apps/accuracy/targets.hpp"
 #include "apps/common/scene_options.hpp"
 #include "core/errors.hpp"
+#include "meanfield/coulombian_rheology.hpp"
 #include "rheometer/checkpoint_archive.hpp"
 #include "rheometer/interrupt.hpp"
 #include "rheometer/run_file.hpp"
 #include "rheometer/scene.hpp"
-#include "rheometer/rigid_shear_run.hpp"
+#include "rheometer/engine_choice.hpp"
 #include "rheometer/run_cost.hpp"
 #include "rheometer/shear_run.hpp"
 
@@ -78,12 +79,11 @@ void print_summary(const rheometer::RunOutcome& out) {
               << std::setprecision(6) << v.mean << std::setw(14) << std::setprecision(2) << v.error
               << "  " << v.unit << "\n";
   const auto& c = out.cost;
-  const auto engine = out.record.text_attributes.find("engine");
-  if (engine != out.record.text_attributes.end() && engine->second == "rigid") {
+  if (c.events > 0) {  // an event-driven engine
     const auto& a = out.record.numeric_attributes;
-    std::cout << std::setprecision(4) << "\ncost (rigid engine): " << c.steps << " collisions of "
-              << c.grains << " grains, wall " << c.wall_seconds << " s, CPU " << c.cpu_seconds
-              << " s, " << c.particle_steps_per_second << " collisions/s, "
+    std::cout << std::setprecision(4) << "\ncost (" << out.record.text_attributes.at("engine") << " engine): " << c.events
+              << " collisions of " << c.grains << " grains, wall " << c.wall_seconds << " s, CPU " << c.cpu_seconds
+              << " s, " << c.events_per_second << " collisions/s, "
               << a.at("collisions_per_grain_per_strain") << " collisions per free grain and unit strain, "
               << 100.0 * a.at("tc_elastic_fraction") << "% made elastic by TC\n";
     for (const auto& w : out.warnings) std::cout << "warning: " << w << "\n";
@@ -179,8 +179,9 @@ int run_scene(const rheometer::Scene& scene, bool resume, bool quiet, std::strin
                        "interrupted); run without --resume to start afresh");
     std::cout << "resuming from " << control.path << "\n";
   }
-  rheometer::RunOutcome out = rheometer::run_shear_cell(
-      scene, control, resume, quiet ? std::function<void(const rheometer::RunProgress&)>{} : print_progress);
+  rheometer::RunHooks hooks{.progress = {}, .jamming_fraction = meanfield::paper_jamming_fraction};
+  if (!quiet) hooks.progress = print_progress;
+  rheometer::RunOutcome out = rheometer::run_shear_cell(scene, control, resume, hooks);
   if (!stored_scene.empty()) out.record.scene_toml = stored_scene;
   print_summary(out);
   if (out.interrupted_by != 0) {

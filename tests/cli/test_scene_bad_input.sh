@@ -90,7 +90,14 @@ expect "$tmp/speed_none.toml" 'contradicts friction.law = "none"'
 scene table2d_short '[friction]\nlaw = "table2d"\ntable_forces = [0, 1]\ntable_speeds = [0, 0.1]\ntable_mu = [[0.2, 0.3], [0.4]]'
 expect "$tmp/table2d_short.toml" 'friction.table_mu[1] entries = 1 is invalid: allowed one per speed (2)'
 scene table2d_rigid '[drive]\nmode = "volume"\nshear_rate = 10\n[friction]\nlaw = "table2d"\ntable_forces = [0, 1]\ntable_speeds = [0, 0.1]\ntable_mu = [[0.2, 0.3], [0.4, 0.5]]\n[engine]\nkind = "rigid"'
-expect "$tmp/table2d_rigid.toml" 'engine.kind = "rigid" takes mu_p of the normal force alone'
+expect "$tmp/table2d_rigid.toml" 'engine.kind = "rigid" does not offer friction.law = "table2d": it supports "none", "coulomb", "tanh", "step"; engine.kind = "soft" or "auto" does'
+# What an engine's capability row excludes is refused when the scene is read: by run, by
+# run --estimate, and by a sweep before any point runs.
+scene rigid_pressure '[engine]\nkind = "rigid"'
+expect "$tmp/rigid_pressure.toml" 'engine.kind = "rigid" does not offer imposed pressure on plates (drive.mode = "pressure"): it supports imposed volume between plates'
+expect "$tmp/rigid_pressure.toml" 'engine.kind = "soft" or "auto" does' --estimate
+scene rigid_contacts 'output.snapshot_strain = 1\noutput.snapshot_contacts = true\n[drive]\nmode = "volume"\nshear_rate = 10\n[engine]\nkind = "rigid"'
+expect "$tmp/rigid_contacts.toml" 'engine.kind = "rigid" has no lasting contacts: output.snapshot_contacts = true is not offered'
 # Imposed shear stress: its starting rate is required, and only there; soft engine, plates.
 scene stress_no_start '[drive]\nmode = "volume"\nshear_stress = 10'
 expect "$tmp/stress_no_start.toml" "drive.shear_stress = 10 needs drive.initial_shear_rate [1/s]"
@@ -101,7 +108,7 @@ expect "$tmp/stress_two.toml" "drive.shear_rate and drive.shear_stress both set 
 scene stress_negative '[drive]\nmode = "volume"\nshear_stress = -3\ninitial_shear_rate = 5'
 expect "$tmp/stress_negative.toml" "drive.shear_stress = -3 is out of range: allowed > 0"
 scene stress_rigid '[drive]\nmode = "volume"\nshear_stress = 3\ninitial_shear_rate = 5\n[engine]\nkind = "rigid"'
-expect "$tmp/stress_rigid.toml" 'drive.shear_stress needs engine.kind = "soft" or "auto"'
+expect "$tmp/stress_rigid.toml" 'engine.kind = "rigid" does not offer imposed shear stress on the top plate (drive.shear_stress)'
 scene stress_damping '[drive]\nmode = "volume"\nshear_stress = 3\ninitial_shear_rate = 5\n[drive.servo]\ndamping_ratio = 0.5'
 expect "$tmp/stress_damping.toml" "drive.servo.damping_ratio damps the plate's vertical motion"
 scene volume_rate '[drive]\nmode = "volume"\nvolume_fraction = 0.58'

@@ -231,6 +231,10 @@ set = [\"friction.mus=0.3\"]"
 bad "invalid value in a grid point" 'point 2 of 2 (mu--1.0): .*friction.mu = -1 is out of range' "$base
 [grid]
 \"friction.mu\" = [0.5, -1.0]"
+bad "an engine that cannot run a point, refused before any point runs" \
+  'point 2 of 2 (kind-rigid): .*engine.kind = "rigid" does not offer imposed pressure on plates' "$base
+[grid]
+\"engine.kind\" = [\"soft\", \"rigid\"]"
 bad "chain along a missing axis" 'chain.key = "drive.shear_rate" is not a grid axis: allowed "friction.mu"' "$base
 [grid]
 \"friction.mu\" = [0.5]

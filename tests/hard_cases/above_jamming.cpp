@@ -8,6 +8,7 @@
 #include <cstdlib>
 
 #include "hard_cases/hard_case_support.hpp"
+#include "meanfield/coulombian_rheology.hpp"
 #include "rheometer/shear_run.hpp"
 
 using namespace granrheo;
@@ -36,7 +37,9 @@ double number_after(const std::string& text, const std::string& key) {
 
 TEST_CASE("Above jamming: phi = 0.60 > phi_c(0.7) stops naming the contact, its overlap and phi_c",
           "[hard_cases][jamming]") {
-  const std::string what = testing::diagnostic_of([] { rheometer::run_shear_cell(volume_scene(0.60)); });
+  // The jamming estimate the apps pass in: the paper's phi_c(mu_p) (the rheometer has none).
+  const rheometer::RunHooks hooks{.progress = {}, .jamming_fraction = meanfield::paper_jamming_fraction};
+  const std::string what = testing::diagnostic_of([&] { rheometer::run_shear_cell(volume_scene(0.60), {}, false, hooks); });
   INFO(what);
   CHECK_THAT(what, Catch::Contains("overlap limit exceeded") && Catch::Contains("contact between grains") &&
                        Catch::Contains("above jamming") && Catch::Contains("lower drive.volume_fraction"));

@@ -11,7 +11,7 @@
 #include <string>
 
 #include "core/errors.hpp"
-#include "rheometer/rigid_shear_run.hpp"
+#include "rheometer/engine_choice.hpp"
 #include "rheometer/scene.hpp"
 #include "rheometer/shear_run.hpp"
 
@@ -76,10 +76,9 @@ TEST_CASE("Rigid shear cell: frictionless grains do not spin; impossible request
   const RunOutcome out = run_shear_cell(s);
   for (const auto& w : out.record.final_state.angular_velocity)
     CHECK(w[0] * w[0] + w[1] * w[1] + w[2] * w[2] == 0.0);
-  // Pressure-imposed: refused with the reason and the alternative.
-  const Scene pressure = parse_scene("preset = \"quick\"\n[engine]\nkind = \"rigid\"\n", "p");
+  // Pressure-imposed: refused when the scene is read, with the reason and the alternative.
   try {
-    run_rigid_shear_cell(pressure);
+    parse_scene("preset = \"quick\"\n[engine]\nkind = \"rigid\"\n", "p");
     FAIL("pressure mode accepted");
   } catch (const InputError& e) {
     const std::string msg = e.what();
@@ -159,7 +158,7 @@ TEST_CASE("engine auto: rigid where rho d^2 gamma_dot^2 / E is small, soft other
   s.material.youngs_modulus = 1e12;
   const EngineChoice pressure = choose_engine(s);
   CHECK(pressure.kind == EngineKind::soft);
-  CHECK(pressure.reason.find("volume only") != std::string::npos);
+  CHECK(pressure.reason.find("does not offer imposed pressure") != std::string::npos);
   CHECK(rigidity_number(rigid_scene("")) == Approx(2.5e-10).epsilon(1e-9));
 }
 

@@ -1,0 +1,64 @@
+#include "rheometer/engine_choice.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "rheometer/engine_capabilities.hpp"
+#include "rheometer/scene_physics.hpp"
+
+namespace granrheo::rheometer {
+
+double rigidity_number(const Scene& s) {
+  const double gap = s.cell.height_d * s.grains.diameter;
+  const double rate = imposed_shear_rate(s, gap);
+  return s.grains.density * s.grains.diameter * s.grains.diameter * rate * rate / s.material.youngs_modulus;
+}
+
+RigidCostModel rigid_cost_model(const Scene& s) {
+  // Measured on the quick cell (1441 and 1566 grains, mu_p = 0.5, e = 0.2, one core,
+  // docs/rigid.md): soft CPU per grain and strain A k^(-1/2), A = 1.1e-7 s at global phi 0.50
+  // and 1.55e-7 s at 0.55 (dt ∝ E^(-1/2)); rigid 8.7e-5 s at 0.50 and 7.4e-4 s at 0.55
+  // (250 and 2500 collisions per grain and strain, E-independent to within a factor 2; the
+  // neighbour-list engine, 0.55 and 0.40 of the cell-crossing engine's 1.6e-4 and 1.85e-3).
+  // Both interpolated log-linearly in phi and extrapolated within [0.40, 0.60]; the
+  // statistical error per unit strain was the same for both engines to within 20%.
+  const double phi = std::clamp(s.drive.volume_fraction, 0.40, 0.60);
+  const double w = (phi - 0.50) / 0.05;
+  RigidCostModel m;
+  m.rigidity = rigidity_number(s);
+  m.soft_per_grain_strain = 1.1e-7 * std::pow(1.55e-7 / 1.1e-7, w) / std::sqrt(m.rigidity);
+  m.rigid_per_grain_strain = 8.7e-5 * std::pow(7.4e-4 / 8.7e-5, w);
+  m.crossover = std::pow(1.1e-7 * std::pow(1.55e-7 / 1.1e-7, w) / m.rigid_per_grain_strain, 2.0);
+  return m;
+}
+
+EngineChoice choose_engine(const Scene& s) {
+  if (s.engine.kind != EngineKind::automatic)
+    return {s.engine.kind, std::string("engine.kind = \"") + capabilities(s.engine.kind).name + "\""};
+  // The rigid engine's row refuses the scene: the soft engine runs it, and the reason is the row's.
+  if (const auto refusal = engine_refusal(s, EngineKind::rigid)) {
+    std::string why = refusal->message;
+    const std::string prefix = "engine.kind = \"rigid\" ";
+    if (why.rfind(prefix, 0) == 0) why = "the rigid engine " + why.substr(prefix.size());
+    why = why.substr(0, why.find(';'));
+    return {EngineKind::soft, "engine auto: soft, because " + why};
+  }
+  std::ostringstream why;
+  const RigidCostModel m = rigid_cost_model(s);
+  const bool given = s.engine.auto_rigid_below > 0.0;
+  const double below = given ? s.engine.auto_rigid_below : m.crossover;
+  const bool rigid = m.rigidity < below;
+  why << "engine auto: " << (rigid ? "rigid" : "soft") << ", because rho d^2 gamma_dot^2 / E = " << m.rigidity
+      << (rigid ? " < " : " >= ") << below
+      << (given ? " (engine.auto_rigid_below)" : " (the measured crossover at this phi, docs/rigid.md)")
+      << "; expected CPU per grain and unit strain: soft ~" << m.soft_per_grain_strain << " s, rigid ~"
+      << m.rigid_per_grain_strain << " s";
+  // The price of the cheaper engine, measured with identical packings (docs/rigid.md).
+  if (rigid)
+    why << "; mind that the rigid P/(rho d^2 gamma_dot^2) was measured 9% (global phi 0.50) and 33% (0.55) "
+           "below the soft engine's at the same E, mu within 3% (the TC model's elastic recollisions)";
+  return {rigid ? EngineKind::rigid : EngineKind::soft, why.str()};
+}
+
+}  // namespace granrheo::rheometer
