@@ -12,6 +12,7 @@
 #include <toml++/toml.h>
 
 #include "core/errors.hpp"
+#include "core/toml_reader.hpp"
 #include "rheometer/engine_choice.hpp"
 #include "rheometer/shear_run.hpp"
 
@@ -76,22 +77,52 @@ std::string calibration_path() {
 
 namespace {
 
-double positive(const toml::table& t, const std::string& key, const std::string& where) {
-  const auto v = t[key].value<double>();
-  if (!v || !std::isfinite(*v) || *v <= 0.0) {
-    std::ostringstream m;
-    m << where << key << " = ";
-    if (const auto* node = t.get(key)) {
-      if (v) m << *v;
-      else if (const auto str = node->value<std::string>()) m << '"' << *str << '"';
-      else m << "(a " << node->type() << ")";
-    } else {
-      m << "(missing)";
-    }
-    m << " is invalid: allowed a number > 0 (rerun granrheo bench --calibrate)";
-    throw InputError(m.str());
+// The file's values, read with the scene files' reader (core/toml_reader.hpp).
+ThroughputCalibration read_calibration(const toml::table& t, const std::string& src) {
+  const core::Context ctx(src);
+  const core::Reader top(ctx, &t, "");
+  const auto positive = [](const core::Reader& r, std::string_view key) {
+    if (!r.has(key)) r.fail(key, r.key(key) + " is missing: allowed a number > 0");
+    return r.number(key, 0.0, core::Range::gt(0));
+  };
+  ThroughputCalibration c;
+  c.measured = true;
+  c.machine = top.string("machine").value_or("");
+  c.date = top.string("date").value_or("");
+  c.code_version = top.string("code_version").value_or("");
+  const auto* soft = t["soft"].as_array();
+  if (!soft || soft->empty()) top.fail("soft", "soft is missing: allowed an array of tables, one per thread count");
+  for (std::size_t k = 0; k < soft->size(); ++k) {
+    const std::string where = "soft[" + std::to_string(k) + "]";
+    const auto* row = (*soft)[k].as_table();
+    if (!row) top.fail("soft", where + " is not a table: allowed a table of threads, grains_small, ns_small, "
+                                       "grains_large, ns_large, cpu_per_wall");
+    const core::Reader r(ctx, row, where);
+    ThroughputPoint p;
+    p.threads = static_cast<int>(positive(r, "threads"));
+    p.grains_small = positive(r, "grains_small");
+    p.ns_small = positive(r, "ns_small");
+    p.grains_large = positive(r, "grains_large");
+    p.ns_large = positive(r, "ns_large");
+    p.cpu_per_wall = positive(r, "cpu_per_wall");
+    if (p.grains_large <= p.grains_small)
+      r.fail({"grains_large", "grains_small"}, r.key("grains_large") + " must exceed " + r.key("grains_small"));
+    c.soft.push_back(p);
   }
-  return *v;
+  std::sort(c.soft.begin(), c.soft.end(), [](const auto& a, const auto& b) { return a.threads < b.threads; });
+  const core::Reader laws = top.table("law_factor");
+  if (const auto* table = t["law_factor"].as_table())
+    for (const auto& [name, node] : *table) {
+      (void)node;
+      c.law_factor[std::string(name.str())] = positive(laws, name.str());
+    }
+  c.law_factor["coulomb"] = 1.0;
+  c.setup_ns_per_grain = positive(top, "setup_ns_per_grain");
+  c.rigid_factor = positive(top, "rigid_factor");
+  c.volume_factor = positive(top, "volume_factor");
+  if (!top.has("rebuild_sensitivity")) top.fail("rebuild_sensitivity", "rebuild_sensitivity is missing: allowed a number");
+  c.rebuild_sensitivity = top.number("rebuild_sensitivity", 0.0, core::Range::finite());
+  return c;
 }
 
 }  // namespace
@@ -105,45 +136,11 @@ ThroughputCalibration parse_calibration(std::string_view text, std::string_view 
     throw InputError(src + ": not a calibration file (" + std::string(e.description()) +
                      "); rerun granrheo bench --calibrate");
   }
-  ThroughputCalibration c;
-  c.measured = true;
-  c.machine = t["machine"].value_or(std::string{});
-  c.date = t["date"].value_or(std::string{});
-  c.code_version = t["code_version"].value_or(std::string{});
-  const auto* soft = t["soft"].as_array();
-  if (!soft || soft->empty())
-    throw InputError(src + ": soft is missing: allowed an array of tables, one per thread count "
-                           "(rerun granrheo bench --calibrate)");
-  for (std::size_t k = 0; k < soft->size(); ++k) {
-    const auto* row = (*soft)[k].as_table();
-    const std::string where = src + ": soft[" + std::to_string(k) + "].";
-    if (!row) throw InputError(where + " is not a table (rerun granrheo bench --calibrate)");
-    ThroughputPoint p;
-    p.threads = static_cast<int>(positive(*row, "threads", where));
-    p.grains_small = positive(*row, "grains_small", where);
-    p.ns_small = positive(*row, "ns_small", where);
-    p.grains_large = positive(*row, "grains_large", where);
-    p.ns_large = positive(*row, "ns_large", where);
-    p.cpu_per_wall = positive(*row, "cpu_per_wall", where);
-    if (p.grains_large <= p.grains_small)
-      throw InputError(where + "grains_large must exceed grains_small (rerun granrheo bench --calibrate)");
-    c.soft.push_back(p);
+  try {
+    return read_calibration(t, src);
+  } catch (const InputError& e) {
+    throw InputError(std::string(e.what()) + " (rerun granrheo bench --calibrate)");
   }
-  std::sort(c.soft.begin(), c.soft.end(), [](const auto& a, const auto& b) { return a.threads < b.threads; });
-  if (const auto* laws = t["law_factor"].as_table())
-    for (const auto& [name, node] : *laws) {
-      (void)node;
-      c.law_factor[std::string(name.str())] = positive(*laws, std::string(name.str()), src + ": law_factor.");
-    }
-  c.law_factor["coulomb"] = 1.0;
-  c.setup_ns_per_grain = positive(t, "setup_ns_per_grain", src + ": ");
-  c.rigid_factor = positive(t, "rigid_factor", src + ": ");
-  c.volume_factor = positive(t, "volume_factor", src + ": ");
-  const auto sensitivity = t["rebuild_sensitivity"].value<double>();
-  if (!sensitivity || !std::isfinite(*sensitivity))
-    throw InputError(src + ": rebuild_sensitivity is missing or not a number: allowed a number (rerun granrheo bench --calibrate)");
-  c.rebuild_sensitivity = *sensitivity;
-  return c;
 }
 
 ThroughputCalibration load_calibration(const std::string& path) {

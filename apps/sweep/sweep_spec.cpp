@@ -19,46 +19,15 @@
 #include <toml++/toml.h>
 
 #include "core/errors.hpp"
+#include "core/toml_reader.hpp"
 
 namespace granrheo::apps {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string number_text(double v) {
-  char buf[64];
-  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  std::string s = ec == std::errc{} ? std::string(buf, end) : "nan";
-  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
-  return s;
-}
-
-std::string toml_quoted(std::string_view s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
-
-/// A TOML value on one line (strings quoted, tables inline), as --set takes it.
-std::string toml_text(const toml::node& n) {
-  if (const auto* s = n.as_string()) return toml_quoted(s->get());
-  if (const auto* i = n.as_integer()) return std::to_string(i->get());
-  if (const auto* f = n.as_floating_point()) return number_text(f->get());
-  if (const auto* b = n.as_boolean()) return b->get() ? "true" : "false";
-  std::string out;
-  if (const auto* a = n.as_array()) {
-    for (const auto& e : *a) out += (out.empty() ? "" : ", ") + toml_text(e);
-    return "[" + out + "]";
-  }
-  if (const auto* t = n.as_table()) {
-    for (const auto& [k, v] : *t) out += (out.empty() ? "" : ", ") + std::string(k.str()) + " = " + toml_text(v);
-    return "{" + out + "}";
-  }
-  return "\"(a date or time)\"";  // not a scene value
-}
+using core::quote;
+using core::toml_literal;
 
 /// A value as a file-name fragment: letters, digits, '.', '+' and '-' only.
 std::string name_fragment(const std::string& text) {
@@ -104,9 +73,9 @@ class SweepReader {
     if (!n) return out;
     const std::string full = where.empty() ? key : where + "." + key;
     const auto* a = n->as_array();
-    if (!a) fail(full + " = " + toml_text(*n) + " has the wrong type: expected an array of strings");
+    if (!a) fail(full + " = " + toml_literal(*n) + " has the wrong type: expected an array of strings");
     for (const auto& e : *a) {
-      if (!e.is_string()) fail(full + " = " + toml_text(*n) + " has the wrong type: expected an array of strings");
+      if (!e.is_string()) fail(full + " = " + toml_literal(*n) + " has the wrong type: expected an array of strings");
       out.push_back(e.as_string()->get());
     }
     return out;
@@ -117,12 +86,12 @@ class SweepReader {
     const toml::node* n = t.get(key);
     const std::string full = where.empty() ? key : where + "." + key;
     if (!n) return "";
-    if (!n->is_string()) fail(full + " = " + toml_text(*n) + " has the wrong type: expected a string");
+    if (!n->is_string()) fail(full + " = " + toml_literal(*n) + " has the wrong type: expected a string");
     const std::string v = n->as_string()->get();
     if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
       std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + toml_quoted(a);
-      fail(full + " = " + toml_quoted(v) + " is not allowed: allowed " + list);
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + quote(a);
+      fail(full + " = " + quote(v) + " is not allowed: allowed " + list);
     }
     if (v.empty()) fail(full + " = \"\" is not allowed: allowed a non-empty string");
     return v;
@@ -195,7 +164,7 @@ void add_grid(SweepSpec& spec, const SweepReader& r, const toml::table& table, c
       (void)line, (void)column;
       const toml::node& v = *t->get(key);
       const auto* a = v.as_array();
-      if (!a) r.fail(at + "grid.\"" + key + "\" = " + toml_text(v) + " has the wrong type: expected an array of values");
+      if (!a) r.fail(at + "grid.\"" + key + "\" = " + toml_literal(v) + " has the wrong type: expected an array of values");
       if (a->empty()) r.fail(at + "grid.\"" + key + "\" = [] is empty: allowed an array of at least one value");
       if (key.empty() || key[0] == '~' || key.find('=') != std::string::npos)
         r.fail(at + "grid key \"" + key + "\" is not allowed: allowed a scene key such as drive.inertial_number");
@@ -203,7 +172,7 @@ void add_grid(SweepSpec& spec, const SweepReader& r, const toml::table& table, c
       values.emplace_back();
       numeric.emplace_back();
       for (const auto& e : *a) {
-        values.back().push_back(toml_text(e));
+        values.back().push_back(toml_literal(e));
         numeric.back().push_back(e.is_number() ? e.value<double>().value_or(0.0) : std::nan(""));
       }
     }
@@ -220,8 +189,8 @@ void add_grid(SweepSpec& spec, const SweepReader& r, const toml::table& table, c
     if (chain_key.empty()) r.fail(at + "chain.key is missing: give the grid axis to chain along");
     if (std::find(axes.begin(), axes.end(), chain_key) == axes.end()) {
       std::string list;
-      for (const auto& a : axes) list += (list.empty() ? "" : ", ") + toml_quoted(a);
-      r.fail(at + "chain.key = " + toml_quoted(chain_key) + " is not a grid axis: allowed " +
+      for (const auto& a : axes) list += (list.empty() ? "" : ", ") + quote(a);
+      r.fail(at + "chain.key = " + quote(chain_key) + " is not a grid axis: allowed " +
              (list.empty() ? "none (no grid here)" : list));
     }
     direction = r.string(*t, "direction", at + "chain", {"up", "down", "both"});
@@ -234,7 +203,7 @@ void add_grid(SweepSpec& spec, const SweepReader& r, const toml::table& table, c
     p.direction = dir;
     p.overrides = extra;
     p.chained_overrides = chained;
-    if (!group.empty()) p.coordinates.emplace_back("sweep", toml_quoted(group));
+    if (!group.empty()) p.coordinates.emplace_back("sweep", quote(group));
     for (std::size_t a = 0; a < idx.size(); ++a) {
       p.overrides.push_back(axes[a] + "=" + values[a][idx[a]]);
       p.coordinates.emplace_back(axes[a], values[a][idx[a]]);
@@ -289,14 +258,7 @@ SweepSpec parse_sweep(std::string_view text, std::string_view source, const std:
   SweepSpec spec;
   spec.source = std::string(source);
   const SweepReader r(spec.source);
-  toml::table root;
-  try {
-    root = toml::parse(text, source);
-  } catch (const toml::parse_error& e) {
-    const auto& b = e.source().begin;
-    throw InputError(spec.source + ":" + std::to_string(b.line) + ":" + std::to_string(b.column) +
-                     ": TOML syntax error: " + std::string(e.description()));
-  }
+  const toml::table root = core::parse_toml(text, spec.source);
   r.check_keys(root, "", {"scene", "output", "set", "unset", "grid", "chain", "sweeps", "points"});
 
   spec.scene = r.string(root, "scene", "");
@@ -321,7 +283,7 @@ SweepSpec parse_sweep(std::string_view text, std::string_view source, const std:
       r.check_keys(t, where, {"name", "set", "unset", "grid", "chain"});
       const std::string name = r.string(t, "name", where);
       if (name.empty() || name_fragment(name) != name)
-        r.fail(where + ".name = " + toml_quoted(name) + " is not allowed: allowed a non-empty name of letters, digits, '.', '+', '-', '_'");
+        r.fail(where + ".name = " + quote(name) + " is not allowed: allowed a non-empty name of letters, digits, '.', '+', '-', '_'");
       if (!t.contains("grid")) r.fail(where + " has no grid: give " + where + ".grid = { key = [values] }");
       std::vector<std::string> extra;
       for (const auto& u : r.strings(t, "unset", where)) extra.push_back("~" + u);
@@ -343,7 +305,7 @@ SweepSpec parse_sweep(std::string_view text, std::string_view source, const std:
       SweepPoint p;
       p.name = r.string(t, "name", where);
       if (!p.name.empty() && name_fragment(p.name) != p.name)
-        r.fail(where + ".name = " + toml_quoted(p.name) + " is not allowed: allowed letters, digits, '.', '+', '-', '_'");
+        r.fail(where + ".name = " + quote(p.name) + " is not allowed: allowed letters, digits, '.', '+', '-', '_'");
       for (const auto& u : r.strings(t, "unset", where)) {
         p.overrides.push_back("~" + u);
         p.coordinates.emplace_back("~" + u, "");
@@ -366,14 +328,7 @@ SweepSpec parse_sweep(std::string_view text, std::string_view source, const std:
 }
 
 SweepSpec load_sweep(const std::string& path, const std::string& output) {
-  std::ifstream in(path, std::ios::binary);
-  std::error_code ec;
-  if (!in || fs::is_directory(path, ec))
-    throw InputError(path + ": cannot read the sweep file (" +
-                     (fs::is_directory(path, ec) ? std::string("it is a directory") : std::strerror(errno)) + ")");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_sweep(text.str(), path, fs::path(path).parent_path().string(), output);
+  return parse_sweep(core::read_text_file(path), path, fs::path(path).parent_path().string(), output);
 }
 
 std::vector<std::string> point_overrides(const SweepSpec& spec, int k, const std::string& result,
@@ -383,9 +338,9 @@ std::vector<std::string> point_overrides(const SweepSpec& spec, int k, const std
   o.insert(o.end(), p.overrides.begin(), p.overrides.end());
   if (!start_from.empty()) {
     o.insert(o.end(), p.chained_overrides.begin(), p.chained_overrides.end());
-    o.push_back("run.start_from=" + toml_quoted(start_from));
+    o.push_back("run.start_from=" + quote(start_from));
   }
-  o.push_back("output.file=" + toml_quoted(result));
+  o.push_back("output.file=" + quote(result));
   return o;
 }
 

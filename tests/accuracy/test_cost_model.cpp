@@ -50,7 +50,7 @@ TEST_CASE("A calibration file round-trips, and a damaged one is refused naming t
   const auto at = text.find("\nns_small = ") + 1;
   text.replace(at, text.find('\n', at) - at, "ns_small = -3");
   const std::string m = testing::message_of<InputError>([&] { parse_calibration(text, "cal.toml"); });
-  CHECK_THAT(m, Catch::Contains("cal.toml: soft[0].ns_small = -3 is invalid"));
+  CHECK_THAT(m, Catch::Contains("cal.toml: soft[0].ns_small = -3 is out of range: allowed > 0"));
   CHECK_THAT(testing::message_of<InputError>([&] { parse_calibration("soft = 3", "cal.toml"); }),
              Catch::Contains("cal.toml: soft is missing"));
   CHECK_THAT(testing::message_of<InputError>([&] { parse_calibration("[[soft", "cal.toml"); }),
