@@ -7,30 +7,30 @@
 
 namespace granrheo::contact {
 
-AnyContactModel make_contact_model(const Material& material, const FrictionSpec& f,
-                                   double time_step) {
+AnyContactModel make_contact_model(const Material& material, const FrictionChoice& f, double time_step) {
   material.validate();
   require(time_step > 0.0, "time_step", time_step, "> 0 s");
   const bool speed = f.speed.active();
   const SpeedTable table = speed ? make_speed_table(f.speed) : SpeedTable{};
-  auto frictional = [&](const auto& law) -> AnyContactModel {
-    if (speed) return make_frictional_model(material, SpeedDependentFriction(law, table, f.speed.combination), time_step);
-    return make_frictional_model(material, law, time_step);
-  };
-  if (f.law == "none") {
-    require(!speed, "friction.speed_law", f.speed.law, "none with friction.law = \"none\" (no friction to modulate)");
-    return make_frictionless_model(material);
-  }
-  if (f.law == "coulomb") return frictional(CoulombFriction(f.mu));
-  if (f.law == "tanh")
-    return frictional(TanhFriction(f.mu1, f.mu2, f.critical_force, f.transition_width));
-  if (f.law == "step") return frictional(StepFriction(f.mu1, f.mu2, f.critical_force));
-  if (f.law == "table2d") {
-    require(!speed, "friction.speed_law", f.speed.law, "none with friction.law = \"table2d\" (the table has its speeds)");
-    return make_frictional_model(material, Table2DFriction(f.table2d.forces, f.table2d.speeds, f.table2d.mu), time_step);
-  }
-  throw InputError("friction.law = \"" + f.law +
-                   "\" is invalid: allowed none, coulomb, tanh, step, table2d");
+  return std::visit(
+      [&](const auto& law) -> AnyContactModel {
+        using L = std::decay_t<decltype(law)>;
+        if constexpr (std::is_same_v<L, NoFriction>) {
+          return make_frictionless_model(material);
+        } else if constexpr (requires { L::speed_dependent; }) {
+          return make_frictional_model(material, law, time_step);  // the table has its speeds
+        } else {
+          if (speed) return make_frictional_model(material, SpeedDependentFriction(law, table, f.speed.combination), time_step);
+          return make_frictional_model(material, law, time_step);
+        }
+      },
+      f.force);
+}
+
+AnyContactModel make_contact_model(const Material& material, const FrictionSpec& f, double time_step) {
+  material.validate();
+  require(time_step > 0.0, "time_step", time_step, "> 0 s");
+  return make_contact_model(material, make_friction(f), time_step);
 }
 
 SpeedTable make_speed_table(const SpeedLawSpec& f) {

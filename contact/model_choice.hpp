@@ -5,30 +5,22 @@
 #include <variant>
 
 #include "contact/contact_model.hpp"
+#include "contact/friction_registry.hpp"
 #include "contact/material.hpp"
 #include "contact/restitution.hpp"
 #include "contact/speed_friction.hpp"
 
 namespace granrheo::contact {
 
+/// Every force law of the registry (contact/friction_registry.hpp), alone or, where it takes
+/// one, times or plus a speed law.
 using AnyContactModel =
-    std::variant<FrictionlessModel, FrictionalModel<CoulombFriction>,
-                 FrictionalModel<TanhFriction>, FrictionalModel<StepFriction>,
+    std::variant<FrictionlessModel, FrictionalModel<CoulombFriction>, FrictionalModel<TanhFriction>,
+                 FrictionalModel<StepFriction>, FrictionalModel<TableFriction>,
                  FrictionalModel<SpeedDependentFriction<CoulombFriction>>,
                  FrictionalModel<SpeedDependentFriction<TanhFriction>>,
-                 FrictionalModel<SpeedDependentFriction<StepFriction>>, FrictionalModel<Table2DFriction>>;
-
-/// Friction law chosen by name with its parameters (SPEC §2).
-struct FrictionSpec {
-  std::string law = "coulomb";  ///< none | coulomb | tanh | step | table2d
-  double mu = 0.5;              ///< [-] coulomb
-  double mu1 = 0.2;             ///< [-] tanh/step low-force limit
-  double mu2 = 0.7;             ///< [-] tanh/step high-force limit
-  double critical_force = 1.0;  ///< [N] F*
-  double transition_width = 0.1;  ///< [N] S* (tanh)
-  SpeedLawSpec speed = {};    ///< sliding-speed dependence (speed_friction.hpp)
-  Table2DSpec table2d = {};   ///< law table2d
-};
+                 FrictionalModel<SpeedDependentFriction<StepFriction>>,
+                 FrictionalModel<SpeedDependentFriction<TableFriction>>, FrictionalModel<Table2DFriction>>;
 
 /// A speed law, tabulated; throws InputError for bad parameters.
 SpeedTable make_speed_table(const SpeedLawSpec& speed);
@@ -47,10 +39,11 @@ inline FrictionlessModel make_frictionless_model(const Material& m) {
           TsujiDamping{damping_factor_from_restitution(m.restitution)}, NoTangential{}};
 }
 
-/// Builds the model for a material, a friction choice and a time step [s]; throws
-/// InputError for an unknown law or a parameter out of range.
-AnyContactModel make_contact_model(const Material& material, const FrictionSpec& friction,
-                                   double time_step);
+/// Builds the model for a material, the registry's friction and a time step [s]; throws
+/// InputError for a parameter out of range.
+AnyContactModel make_contact_model(const Material& material, const FrictionChoice& friction, double time_step);
+/// The same from a friction law's parameters (make_friction of the registry).
+AnyContactModel make_contact_model(const Material& material, const FrictionSpec& friction, double time_step);
 
 /// Name of the friction law inside a model ("none", "coulomb", ...).
 std::string friction_law_name(const AnyContactModel& model);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "contact/friction_registry.hpp"
 #include "contact/restitution.hpp"
 
 namespace granrheo::contact {
@@ -19,8 +20,8 @@ RoughCollision::RoughCollision(RoughCollisionParams params, RigidFrictionLaw law
           params_.tc_smooth_fraction, "[0, 1] (a fraction of t_c)");
   require(params_.coulomb_budget >= 1.0, "coulomb_budget", params_.coulomb_budget, ">= 1");
   require(params_.effective_modulus >= 0.0, "material.youngs_modulus", params_.effective_modulus, ">= 0");
-  const bool force_dependent =
-      std::holds_alternative<TanhFriction>(law_) || std::holds_alternative<StepFriction>(law_);
+  const bool force_dependent = std::holds_alternative<TanhFriction>(law_) || std::holds_alternative<StepFriction>(law_) ||
+                               std::holds_alternative<TableFriction>(law_);
   if (force_dependent)
     require(params_.effective_modulus > 0.0, "material.youngs_modulus", params_.effective_modulus,
             "> 0 for a force-dependent friction law in the rigid limit (mu_p is taken at the "
@@ -86,14 +87,22 @@ RoughCollision make_rough_collision(const Material& m, const FrictionSpec& f, co
   p.tc_keeps_friction = o.tc_keeps_friction;
   p.tc_smooth_fraction = o.tc_smooth_fraction;
   p.coulomb_budget = o.soft_coulomb_budget ? coulomb_budget_factor(m.restitution) : 1.0;
-  RigidFrictionLaw law;
   require(!f.speed.active(), "friction.speed_law", f.speed.law,
           "none in the rigid limit (its collision rule takes mu_p of the impulse alone)");
-  if (f.law == "none") law = SmoothSurface{};
-  else if (f.law == "coulomb") law = CoulombFriction(f.mu);
-  else if (f.law == "tanh") law = TanhFriction(f.mu1, f.mu2, f.critical_force, f.transition_width);
-  else if (f.law == "step") law = StepFriction(f.mu1, f.mu2, f.critical_force);
-  else require(false, "friction.law", f.law, "none, coulomb, tanh or step in the rigid limit");
+  if (!friction_law(f.law).engines.rigid) {
+    std::string allowed;
+    for (const auto& row : friction_laws())
+      if (row.engines.rigid) allowed += (allowed.empty() ? "" : ", ") + std::string(row.name);
+    require(false, "friction.law", f.law, allowed + " in the rigid limit");
+  }
+  const RigidFrictionLaw law = std::visit(
+      [](const auto& l) -> RigidFrictionLaw {
+        using L = std::decay_t<decltype(l)>;
+        if constexpr (std::is_same_v<L, NoFriction>) return SmoothSurface{};
+        else if constexpr (std::is_constructible_v<RigidFrictionLaw, L>) return l;
+        else throw InputError(std::string("friction.law = \"") + std::string(L::name) + "\" is not offered in the rigid limit");
+      },
+      make_friction(f).force);
   return RoughCollision(p, law);
 }
 

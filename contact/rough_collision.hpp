@@ -23,7 +23,8 @@ namespace granrheo::contact {
 /// No tangential impulse at all (smooth spheres).
 struct SmoothSurface {};
 
-using RigidFrictionLaw = std::variant<SmoothSurface, CoulombFriction, TanhFriction, StepFriction>;
+/// The force laws of the registry that take mu_p of the normal force alone.
+using RigidFrictionLaw = std::variant<SmoothSurface, CoulombFriction, TanhFriction, StepFriction, TableFriction>;
 
 struct RoughCollisionParams {
   double restitution = 0.2;             ///< [-] e, in (0, 1]
@@ -60,7 +61,8 @@ class RoughCollision final : public core::CollisionRule {
   RigidFrictionLaw law_;
 };
 
-/// The rule for a material (e, E*) and the scene's friction choice (law "none" is smooth).
+/// The rule for a material (e, E*) and the scene's friction law (law "none" is smooth); throws
+/// InputError for a law whose registry row the rigid engine cannot use, or a speed law.
 RoughCollision make_rough_collision(const Material& material, const FrictionSpec& friction,
                                     const WaltonOptions& options);
 

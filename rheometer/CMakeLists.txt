@@ -1,9 +1,9 @@
 # Scene files and result files (TOML in, HDF5/XDMF out), and what each engine can run: no
 # simulation code.
-add_library(granrheo_rheometer_io scene.cpp run_file.cpp checkpoint_archive.cpp engine_capabilities.cpp)
+add_library(granrheo_rheometer_io scene.cpp scene_sections.cpp run_file.cpp checkpoint_archive.cpp engine_capabilities.cpp)
 add_library(granrheo::rheometer_io ALIAS granrheo_rheometer_io)
 target_include_directories(granrheo_rheometer_io PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(granrheo_rheometer_io PUBLIC granrheo::contact
+target_link_libraries(granrheo_rheometer_io PUBLIC granrheo::contact granrheo::h5
                       PRIVATE tomlplusplus::tomlplusplus hdf5::hdf5_cpp hdf5::hdf5)
 
 # The shear cell: the one shear loop, its engines and drives, observables and analysis.

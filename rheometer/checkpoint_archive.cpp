@@ -7,21 +7,14 @@
 #include <filesystem>
 
 #include "core/errors.hpp"
+#include "core/h5_layer.hpp"
 
 namespace granrheo::rheometer {
 
 namespace {
 
 constexpr const char* kElementSize = "element_size";
-// Chunks of at most 1 MiB: each carries its own Fletcher-32 checksum.
-constexpr hsize_t kChunkBytes = hsize_t{1} << 20;
-
-std::string h5_text(const H5::Exception& e) {
-  std::string m = e.getFuncName();
-  const std::string detail = e.getDetailMsg();
-  if (!detail.empty()) m += (m.empty() ? "" : ": ") + detail;
-  return m.empty() ? "HDF5 error" : m;
-}
+std::string h5_text(const H5::Exception& e) { return core::h5::message(e); }
 
 }  // namespace
 
@@ -64,16 +57,7 @@ void CheckpointWriter::bytes(const std::string& name, const void* data, std::siz
                              std::size_t element_size) {
   const std::string full = scopes.full_name(name);
   try {
-    const hsize_t size = static_cast<hsize_t>(count * element_size);
-    const H5::DataSpace space(1, &size);
-    H5::DSetCreatPropList plist;
-    if (size > 0) {
-      const hsize_t chunk = std::min(size, kChunkBytes);
-      plist.setChunk(1, &chunk);
-      plist.setFletcher32();
-    }
-    H5::DataSet ds = file_->h5.createDataSet(full, H5::PredType::STD_U8LE, space, plist);
-    if (size > 0) ds.write(data, H5::PredType::NATIVE_UINT8);
+    H5::DataSet ds = core::h5::write_dataset(file_->h5, full, static_cast<const std::uint8_t*>(data), count * element_size);
     const std::uint64_t es = element_size;
     H5::Attribute a = ds.createAttribute(kElementSize, H5::PredType::STD_U64LE, H5::DataSpace(H5S_SCALAR));
     a.write(H5::PredType::NATIVE_UINT64, &es);

@@ -1,5 +1,7 @@
 #include "rheometer/checkpoint_file.hpp"
 
+#include "core/atomic_file.hpp"
+
 #include <omp.h>
 
 #include <cstdint>
@@ -75,20 +77,15 @@ int check_checkpoint_header(CheckpointReader& in, const Scene& scene, const std:
 
 void write_checkpoint_file(const std::string& path, const Scene& scene,
                            const std::function<void(CheckpointWriter&)>& body) {
-  const std::string tmp = path + ".tmp";
-  try {
-    {
-      CheckpointWriter out(tmp);
-      write_header(out, scene);
-      body(out);
-      out.close();
-    }
-    std::filesystem::rename(tmp, path);
-  } catch (...) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw;
-  }
+  core::replace_atomically(
+      path,
+      [&](const std::string& tmp) {
+        CheckpointWriter out(tmp);
+        write_header(out, scene);
+        body(out);
+        out.close();
+      },
+      "checkpoint");
 }
 
 }  // namespace granrheo::rheometer

@@ -3,16 +3,27 @@
 #include <algorithm>
 #include <array>
 
+#include "contact/friction_registry.hpp"
+
 namespace granrheo::rheometer {
 
 namespace {
 
-const std::array<EngineCapabilities, 2> rows = {{
+// The friction laws whose registry row (contact/friction_registry.hpp) names the engine.
+std::vector<std::string> laws_for(bool contact::FrictionEngines::*engine) {
+  std::vector<std::string> names;
+  for (const auto& law : contact::friction_laws())
+    if (law.engines.*engine) names.emplace_back(law.name);
+  return names;
+}
+
+const std::array<EngineCapabilities, 2>& rows() {
+  static const std::array<EngineCapabilities, 2> table = {{
     {.kind = EngineKind::soft,
      .name = "soft",
      .drives = {DriveKind::pressure_plates, DriveKind::volume_plates, DriveKind::stress_plates,
                 DriveKind::pressure_lees_edwards, DriveKind::volume_lees_edwards},
-     .force_laws = {"none", "coulomb", "tanh", "step", "table2d"},
+     .force_laws = laws_for(&contact::FrictionEngines::soft),
      .speed_laws = true,
      .contact_snapshots = true,
      .restart_from_run = true,
@@ -22,14 +33,16 @@ const std::array<EngineCapabilities, 2> rows = {{
     {.kind = EngineKind::rigid,
      .name = "rigid",
      .drives = {DriveKind::volume_plates, DriveKind::volume_lees_edwards},
-     .force_laws = {"none", "coulomb", "tanh", "step"},
+     .force_laws = laws_for(&contact::FrictionEngines::rigid),
      .speed_laws = false,
      .contact_snapshots = false,
      .restart_from_run = false,
      .overlapping_packing = false,
      .drive_note = "its pressure-imposed laws follow from a volume sweep by I = f1(phi)^(-1/2), mu = f2/f1 "
                    "(granrheo meanfield, docs/rigid.md)"},
-}};
+  }};
+  return table;
+}
 
 template <class T>
 std::string listed(const std::vector<T>& items, auto&& word) {
@@ -66,12 +79,12 @@ bool EngineCapabilities::supports_force_law(const std::string& law) const {
   return std::find(force_laws.begin(), force_laws.end(), law) != force_laws.end();
 }
 
-std::span<const EngineCapabilities> engine_rows() { return rows; }
+std::span<const EngineCapabilities> engine_rows() { return rows(); }
 
 const EngineCapabilities& capabilities(EngineKind kind) {
-  for (const auto& r : rows)
+  for (const auto& r : rows())
     if (r.kind == kind) return r;
-  return rows.front();
+  return rows().front();
 }
 
 std::optional<Refusal> engine_refusal(const Scene& s, EngineKind kind) {
@@ -80,7 +93,7 @@ std::optional<Refusal> engine_refusal(const Scene& s, EngineKind kind) {
   const std::string engine = std::string("engine.kind = \"") + row.name + "\"";
   const auto others = [&](auto&& can) {
     std::string names;
-    for (const auto& r : rows)
+    for (const auto& r : rows())
       if (r.kind != kind && can(r)) names += std::string(names.empty() ? "" : " or ") + "\"" + r.name + "\"";
     return names.empty() ? std::string() : "; engine.kind = " + names + " or \"auto\" does";
   };

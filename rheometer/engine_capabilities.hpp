@@ -29,7 +29,7 @@ struct EngineCapabilities {
   EngineKind kind;
   const char* name;                        ///< engine.kind's value
   std::vector<DriveKind> drives;
-  std::vector<std::string> force_laws;     ///< friction.law values
+  std::vector<std::string> force_laws;     ///< friction.law values (the registry's rows it can use)
   bool speed_laws = false;                 ///< friction.speed_law other than "none"
   bool contact_snapshots = false;          ///< output.snapshot_contacts (lasting contacts)
   bool restart_from_run = false;           ///< run.start_from

@@ -31,7 +31,7 @@ class RigidShearEngine final : public ShearEngine {
       : scene_(scene),
         cell_(cell),
         p_(particles),
-        rule_(contact::make_rough_collision(scene_material(scene), scene_friction(scene), scene.engine.collision)) {
+        rule_(contact::make_rough_collision(scene_material(scene), scene.friction, scene.engine.collision)) {
     const double gap = cell_.gap(cell_.top_plane);
     rate_ = imposed_shear_rate(scene_, gap);
     window_ = scene_.run.sample_strain / rate_;

@@ -234,7 +234,18 @@ CostEstimate estimate_cost(const Scene& s, const ThroughputCalibration& c, bool 
     e.wall_seconds = e.cpu_seconds;
     return e;
   }
-  const auto law = c.law_factor.find(s.friction.law);
+  // The friction law's cost relative to Coulomb: calibrated, or that of the law its registry
+  // row names (said in the estimate); a speed law's own cost (a sqrt and two gathers per
+  // contact pack) is not calibrated.
+  const contact::FrictionLawRow& row = contact::friction_law(s.friction.law);
+  auto law = c.law_factor.find(s.friction.law);
+  if (law == c.law_factor.end()) {
+    law = c.law_factor.find(std::string(row.cost_like));
+    e.notes.push_back("friction.law = \"" + s.friction.law + "\" priced as " + std::string(row.cost_like) +
+                      " (not in the calibration)");
+  }
+  if (s.friction.speed.active())
+    e.notes.push_back("the speed law's own cost is not calibrated (priced as its force law alone)");
   const double law_factor = law != c.law_factor.end() ? law->second : 1.0;
   // From the calibration's state (imposed P, I = 0.1) to the scene's: the drive, and the
   // list rebuilds as the top grains move faster or slower per step relative to the skin.
@@ -271,6 +282,7 @@ std::string describe_estimate(const CostEstimate& e) {
     << w.grains * w.averaging_steps << "), dt = " << w.time_step << " s, " << e.threads << " thread(s) at "
     << e.ns_per_particle_step << " ns per particle-step: wall " << e.wall_seconds << " s, CPU " << e.cpu_seconds
     << " s; " << e.basis << "\n";
+  for (const auto& note : e.notes) o << "  (" << note << ")\n";
   return o.str();
 }
 

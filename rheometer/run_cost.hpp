@@ -92,6 +92,7 @@ struct CostEstimate {
   double cpu_seconds = 0.0;
   double ns_per_particle_step = 0.0;  ///< [ns] wall (soft engine)
   std::string basis;                  ///< where the throughput came from, in words
+  std::vector<std::string> notes;     ///< what the estimate assumed beyond the calibration
 };
 
 /// [-] the OpenMP threads a scene runs with (scene.threads, 0: all cores).

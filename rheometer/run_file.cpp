@@ -15,7 +15,9 @@
 #include <system_error>
 #include <utility>
 
+#include "core/atomic_file.hpp"
 #include "core/errors.hpp"
+#include "core/h5_layer.hpp"
 
 namespace granrheo::rheometer {
 
@@ -45,14 +47,6 @@ struct Malformed : std::runtime_error {
 
 // ---- HDF5 helpers -------------------------------------------------------------------------
 
-/// Fixed-length UTF-8 string type for a value of `length` bytes (padded, no terminator).
-H5::StrType utf8_string_type(std::size_t length) {
-  H5::StrType t(H5::PredType::C_S1, std::max<std::size_t>(length, 1));
-  t.setCset(H5T_CSET_UTF8);
-  t.setStrpad(H5T_STR_NULLPAD);
-  return t;
-}
-
 /// 64-bit FNV-1a of a text, as 16 hex digits: the scene's digest, checked when it is read.
 std::string text_digest(std::string_view text) {
   std::uint64_t h = 14695981039346656037ull;
@@ -62,90 +56,17 @@ std::string text_digest(std::string_view text) {
   return out;
 }
 
+namespace h5 = core::h5;
+using core::h5::create_ordered_group;
+using core::h5::write_column;
+using core::h5::write_dataset;
 template <class T>
-struct H5Types;
-template <>
-struct H5Types<double> {
-  static const H5::PredType& file() { return H5::PredType::IEEE_F64LE; }
-  static const H5::PredType& memory() { return H5::PredType::NATIVE_DOUBLE; }
-};
-template <>
-struct H5Types<std::uint32_t> {
-  static const H5::PredType& file() { return H5::PredType::STD_U32LE; }
-  static const H5::PredType& memory() { return H5::PredType::NATIVE_UINT32; }
-};
-template <>
-struct H5Types<std::uint8_t> {
-  static const H5::PredType& file() { return H5::PredType::STD_U8LE; }
-  static const H5::PredType& memory() { return H5::PredType::NATIVE_UINT8; }
-};
-
-void write_string_attribute(const H5::H5Object& object, const std::string& name,
-                            const std::string& value) {
-  const H5::StrType type = utf8_string_type(value.size());
-  H5::Attribute a = object.createAttribute(name, type, H5::DataSpace(H5S_SCALAR));
-  a.write(type, value);
-}
-
-void write_double_attribute(const H5::H5Object& object, const std::string& name, double value) {
-  H5::Attribute a =
-      object.createAttribute(name, H5::PredType::IEEE_F64LE, H5::DataSpace(H5S_SCALAR));
-  a.write(H5::PredType::NATIVE_DOUBLE, &value);
-}
-
-void write_vector3_attribute(const H5::H5Object& object, const std::string& name,
-                             const std::array<double, 3>& value) {
-  const hsize_t dims[1] = {3};
-  H5::Attribute a = object.createAttribute(name, H5::PredType::IEEE_F64LE, H5::DataSpace(1, dims));
-  a.write(H5::PredType::NATIVE_DOUBLE, value.data());
-}
-
-/// A group whose links remember their creation order (so columns come back in order).
-H5::Group create_ordered_group(const H5::H5Location& parent, const std::string& name) {
-  const hid_t gcpl = H5Pcreate(H5P_GROUP_CREATE);
-  if (gcpl < 0) throw H5::GroupIException("create_ordered_group", "H5Pcreate failed");
-  const herr_t set =
-      H5Pset_link_creation_order(gcpl, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
-  const hid_t id =
-      set < 0 ? -1 : H5Gcreate2(parent.getId(), name.c_str(), H5P_DEFAULT, gcpl, H5P_DEFAULT);
-  H5Pclose(gcpl);
-  if (id < 0) throw H5::GroupIException("create_ordered_group", "H5Gcreate2 failed for " + name);
-  H5::Group group(id);  // takes its own reference
-  H5Gclose(id);
-  return group;
-}
-
-/// rows x cols dataset (cols == 0: 1-d of length rows) from contiguous data.
-template <class T>
-H5::DataSet write_dataset(const H5::Group& group, const std::string& name, const T* data,
-                          std::size_t rows, std::size_t cols = 0) {
-  const hsize_t dims[2] = {static_cast<hsize_t>(rows), static_cast<hsize_t>(cols)};
-  const H5::DataSpace space(cols == 0 ? 1 : 2, dims);
-  // Chunks of at most ~1 MiB, each with a Fletcher-32 checksum that a damaged file fails.
-  H5::DSetCreatPropList plist;
-  if (rows > 0) {
-    const hsize_t row_bytes = sizeof(T) * std::max<hsize_t>(dims[1], 1);
-    const hsize_t chunk[2] = {std::min<hsize_t>(dims[0], std::max<hsize_t>(1, (hsize_t{1} << 20) / row_bytes)), dims[1]};
-    plist.setChunk(cols == 0 ? 1 : 2, chunk);
-    plist.setFletcher32();
-  }
-  H5::DataSet ds = group.createDataSet(name, H5Types<T>::file(), space, plist);
-  if (rows > 0) ds.write(data, H5Types<T>::memory());
-  return ds;
-}
-
-template <class T>
-H5::DataSet write_column(const H5::Group& group, const std::string& name, const std::vector<T>& v,
-                         const char* unit = nullptr) {
-  H5::DataSet ds = write_dataset(group, name, v.data(), v.size());
-  if (unit != nullptr) write_string_attribute(ds, "unit", unit);
-  return ds;
-}
+using H5Types = core::h5::Types<T>;
 
 H5::DataSet write_rows3(const H5::Group& group, const std::string& name,
                         const std::vector<std::array<double, 3>>& v, const char* unit) {
   H5::DataSet ds = write_dataset(group, name, v.empty() ? nullptr : v.front().data(), v.size(), 3);
-  write_string_attribute(ds, "unit", unit);
+  h5::write_text(ds, "unit", unit);
   return ds;
 }
 
@@ -351,8 +272,8 @@ void validate(const std::string& path, const RunRecord& r) {
 
 void write_snapshot(const H5::Group& snapshots, const std::string& name, const Snapshot& s) {
   H5::Group g = snapshots.createGroup(name);
-  write_double_attribute(g, "time", s.time);
-  write_double_attribute(g, "strain", s.strain);
+  h5::write_number(g, "time", s.time);
+  h5::write_number(g, "strain", s.strain);
   write_rows3(g, "position", s.position, "m");
   write_rows3(g, "velocity", s.velocity, "m/s");
   if (!s.angular_velocity.empty()) write_rows3(g, "angular_velocity", s.angular_velocity, "rad/s");
@@ -387,37 +308,32 @@ void write_snapshot(const H5::Group& snapshots, const std::string& name, const S
   write_rows3(c, "force", force, "N");
 }
 
-void write_hdf5(const std::string& file_name, const RunRecord& r) {
-  // The newest object formats: every metadata block (superblock, object headers, B-trees,
-  // heaps) carries a checksum, so a damaged structure is refused by HDF5 instead of parsed.
-  H5::FileAccPropList access;
-  access.setLibverBounds(H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
-  H5::H5File file(file_name, H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, access);
+void write_hdf5(H5::H5File& file, const RunRecord& r) {
   {
-    write_string_attribute(file, "format", kFormat);
+    h5::write_text(file, "format", kFormat);
     {
       H5::Attribute a =
           file.createAttribute("format_version", H5::PredType::STD_I32LE, H5::DataSpace(H5S_SCALAR));
       const int version = kFormatVersion;
       a.write(H5::PredType::NATIVE_INT, &version);
     }
-    write_string_attribute(file, "code_version", r.code_version);
+    h5::write_text(file, "code_version", r.code_version);
     {
       H5::Attribute a =
           file.createAttribute("seed", H5::PredType::STD_U64LE, H5::DataSpace(H5S_SCALAR));
       const std::uint64_t seed = r.seed;
       a.write(H5::PredType::NATIVE_UINT64, &seed);
     }
-    write_vector3_attribute(file, "box_lo", r.box_lo);
-    write_vector3_attribute(file, "box_hi", r.box_hi);
-    for (const auto& [name, value] : r.text_attributes) write_string_attribute(file, name, value);
-    for (const auto& [name, value] : r.numeric_attributes) write_double_attribute(file, name, value);
+    h5::write_vector3(file, "box_lo", r.box_lo);
+    h5::write_vector3(file, "box_hi", r.box_hi);
+    for (const auto& [name, value] : r.text_attributes) h5::write_text(file, name, value);
+    for (const auto& [name, value] : r.numeric_attributes) h5::write_number(file, name, value);
 
     {
-      const H5::StrType type = utf8_string_type(r.scene_toml.size());
+      const H5::StrType type = h5::text_type(r.scene_toml.size());
       H5::DataSet scene = file.createDataSet("scene", type, H5::DataSpace(H5S_SCALAR));
       scene.write(r.scene_toml, type);
-      write_string_attribute(scene, "digest", text_digest(r.scene_toml));
+      h5::write_text(scene, "digest", text_digest(r.scene_toml));
     }
     {
       H5::Group series = create_ordered_group(file, "series");
@@ -438,8 +354,8 @@ void write_hdf5(const std::string& file_name, const RunRecord& r) {
       for (const SteadyValue& v : r.results) {
         const std::vector<double> pair = {v.mean, v.error};
         H5::DataSet ds = write_column(results, v.name, pair, v.unit.c_str());
-        write_double_attribute(ds, "mean", v.mean);
-        write_double_attribute(ds, "error", v.error);
+        h5::write_number(ds, "mean", v.mean);
+        h5::write_number(ds, "error", v.error);
       }
     }
     {
@@ -449,7 +365,7 @@ void write_hdf5(const std::string& file_name, const RunRecord& r) {
     }
     if (r.has_final_state) {
       write_snapshot(file, "final_state", r.final_state);
-      write_double_attribute(file.openGroup("final_state"), "top_plane", r.final_top_plane);
+      h5::write_number(file.openGroup("final_state"), "top_plane", r.final_top_plane);
     }
   }
   file.close();
@@ -478,9 +394,7 @@ std::string exact(double x) {
   return buffer;
 }
 
-void write_xdmf(const std::string& file_name, const std::string& h5_basename, const RunRecord& r) {
-  std::ofstream out(file_name, std::ios::trunc);
-  if (!out) throw std::system_error(errno, std::generic_category(), "cannot create " + file_name);
+void write_xdmf(std::ostream& out, const std::string& h5_basename, const RunRecord& r) {
   const std::string h5 = xml_escape(h5_basename);
   out << "<?xml version=\"1.0\" ?>\n"
       << "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
@@ -521,21 +435,12 @@ void write_xdmf(const std::string& file_name, const std::string& h5_basename, co
   out << "    </Grid>\n"
       << "  </Domain>\n"
       << "</Xdmf>\n";
-  out.close();
-  if (!out) throw std::system_error(EIO, std::generic_category(), "cannot write " + file_name);
 }
 
 fs::path xdmf_path_for(const fs::path& h5_path) {
   fs::path x = h5_path;
   x.replace_extension(".xdmf");
   return x;
-}
-
-std::string h5_message(const H5::Exception& e) {
-  std::string m = e.getFuncName();
-  const std::string detail = e.getDetailMsg();
-  if (!detail.empty()) m += (m.empty() ? "" : ": ") + detail;
-  return m.empty() ? "HDF5 error" : m;
 }
 
 // ---- reading ------------------------------------------------------------------------------
@@ -689,34 +594,15 @@ void write_run_file(const std::string& path, const RunRecord& record) {
     throw InputError("cannot write run file '" + path + "': directory '" + parent.string() +
                      "' does not exist");
 
-  const std::string h5_tmp = path + ".tmp";
-  const std::string xdmf_tmp = xdmf_path.string() + ".tmp";
   const bool with_xdmf = !record.snapshots.empty();
-  const auto remove_temporaries = [&] {
+  h5::write_file_atomically(path, [&](H5::H5File& file) { write_hdf5(file, record); }, "run file");
+  if (with_xdmf) {
+    core::write_text_atomically(
+        xdmf_path.string(), [&](std::ostream& out) { write_xdmf(out, h5_path.filename().string(), record); }, "run file");
+  } else {
+    // An XDMF file left by an earlier run would point at snapshots this file lacks.
     std::error_code ignored;
-    fs::remove(h5_tmp, ignored);
-    fs::remove(xdmf_tmp, ignored);
-  };
-  try {
-    write_hdf5(h5_tmp, record);
-    if (with_xdmf) write_xdmf(xdmf_tmp, h5_path.filename().string(), record);
-    fs::rename(h5_tmp, h5_path);
-    if (with_xdmf) {
-      fs::rename(xdmf_tmp, xdmf_path);
-    } else {
-      // An XDMF file left by an earlier run would point at snapshots this file lacks.
-      std::error_code ignored;
-      fs::remove(xdmf_path, ignored);
-    }
-  } catch (const H5::Exception& e) {
-    remove_temporaries();
-    throw InputError("cannot write run file '" + path + "': " + h5_message(e));
-  } catch (const std::system_error& e) {
-    remove_temporaries();
-    throw InputError("cannot write run file '" + path + "': " + e.what());
-  } catch (...) {
-    remove_temporaries();
-    throw;
+    fs::remove(xdmf_path, ignored);
   }
 }
 
@@ -748,7 +634,7 @@ RunRecord read_run_file(const std::string& path) {
                        std::to_string(kOldestFormatVersion) + " to " + std::to_string(kFormatVersion) + ")");
     return read_layout(file);
   } catch (const H5::Exception& e) {
-    throw InputError(prefix + "the file is damaged or unreadable (HDF5: " + h5_message(e) + ")");
+    throw InputError(prefix + "the file is damaged or unreadable (HDF5: " + h5::message(e) + ")");
   } catch (const Malformed& e) {
     throw InputError(prefix + "malformed granrheo run file: " + e.what());
   } catch (const std::bad_alloc&) {

@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "contact/friction_registry.hpp"
 #include "contact/material.hpp"
 #include "contact/speed_spec.hpp"
 #include "contact/walton_options.hpp"
@@ -27,22 +28,9 @@ struct GrainSpec {
   double density = 2500.0;     ///< [kg/m^3] rho_p
 };
 
-/// Friction law by name (SPEC §2). The critical force F* may be given in newtons or reduced
-/// by P d^2 (pressure mode) or E d^2; exactly one of the three.
-struct FrictionSceneSpec {
-  std::string law = "coulomb";  ///< none | coulomb | tanh | step | table2d
-  double mu = 0.5;              ///< [-] coulomb
-  double mu1 = 0.2;             ///< [-] tanh/step, Fn << F*
-  double mu2 = 0.7;             ///< [-] tanh/step, Fn >> F*
-  double critical_force = 0.0;      ///< [N] F*, resolved from whichever key the scene used
-  double critical_force_pd2 = 0.0;  ///< [-] F*/(P d^2) as given (0 if not given)
-  double critical_force_ed2 = 0.0;  ///< [-] F*/(E d^2) as given (0 if not given)
-  double transition_width_ratio = 0.1;  ///< [-] S*/F* (tanh)
-  /// Sliding-speed dependence (any force law): mu_p = f(Fn) g(v_t) or f(Fn) + g(v_t), keys
-  /// friction.speed_*.
-  contact::SpeedLawSpec speed;
-  contact::Table2DSpec table2d;  ///< table2d: keys friction.table_forces, table_speeds, table_mu
-};
+/// The [friction] table: a law of the registry (contact/friction_registry.hpp) and its keys.
+/// The critical force F* may be given in newtons or reduced by P d^2 (pressure mode) or E d^2.
+using FrictionSceneSpec = contact::FrictionSpec;
 
 struct CellSpec {
   double lx_d = 10.0;               ///< [d] flow direction, periodic

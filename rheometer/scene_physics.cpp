@@ -4,19 +4,6 @@
 
 namespace granrheo::rheometer {
 
-contact::FrictionSpec scene_friction(const Scene& s) {
-  contact::FrictionSpec f;
-  f.law = s.friction.law;
-  f.mu = s.friction.mu;
-  f.mu1 = s.friction.mu1;
-  f.mu2 = s.friction.mu2;
-  f.critical_force = s.friction.critical_force;
-  f.transition_width = s.friction.transition_width_ratio * s.friction.critical_force;
-  f.speed = s.friction.speed;
-  f.table2d = s.friction.table2d;
-  return f;
-}
-
 contact::Material scene_material(const Scene& s) {
   contact::Material m = s.material;
   m.density = s.grains.density;

@@ -6,8 +6,6 @@
 
 namespace granrheo::rheometer {
 
-/// The scene's friction law as the contact model takes it (F* in newtons, S* = ratio F*).
-contact::FrictionSpec scene_friction(const Scene& scene);
 /// The scene's material with the grains' density (the scene keeps density under [grains]).
 contact::Material scene_material(const Scene& scene);
 /// [s] the DEM time step: time.time_step, or time.dt_fraction of the Rayleigh time of the

@@ -177,9 +177,7 @@ class ShearLoop {
     if (what.find("overlap limit exceeded") == std::string::npos) return msg.str();  // the cause is named already
     if (scene_.drive.mode == DriveMode::volume && hooks_.jamming_fraction) {
       // The friction of the most jammed grains: phi_c is lowest for the highest mu_p.
-      const double mu_max = scene_.friction.law == "none" ? 0.0
-                            : scene_.friction.law == "coulomb" ? scene_.friction.mu
-                                                               : std::max(scene_.friction.mu1, scene_.friction.mu2);
+      const double mu_max = contact::friction_law(scene_.friction.law).largest_mu(scene_.friction);
       const double phi_c = hooks_.jamming_fraction(mu_max);
       msg << "; imposed volume at global phi = " << global_phi() << " (rigid grains with mu_p = " << mu_max
           << " jam at phi_c = " << phi_c << "; the central phi is higher than the global)";

@@ -296,7 +296,7 @@ class SoftShearEngine final : public ShearEngine, public DriveHost {
 std::unique_ptr<ShearEngine> make_soft_shear_engine(const Scene& scene, const ShearCell& cell, core::Particles& particles,
                                                     const std::optional<RestartState>& restart, ShearState& state) {
   const contact::AnyContactModel model =
-      contact::make_contact_model(scene_material(scene), scene_friction(scene), scene_time_step(scene));
+      contact::make_contact_model(scene_material(scene), scene.friction, scene_time_step(scene));
   return std::visit(
       [&](const auto& mdl) -> std::unique_ptr<ShearEngine> {
         using M = std::decay_t<decltype(mdl)>;

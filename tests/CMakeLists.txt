@@ -18,7 +18,7 @@ granrheo_test_binary(test_core main.cpp core/test_box_and_lists.cpp core/test_en
                      core/test_event_driven.cpp core/test_event_queue.cpp core/test_packing.cpp)
 granrheo_test_binary(test_contact main.cpp contact/test_laws.cpp contact/test_collisions.cpp
                      contact/test_table_friction.cpp contact/test_rough_collision.cpp
-                     contact/test_speed_friction.cpp)
+                     contact/test_speed_friction.cpp contact/test_friction_registry.cpp)
 granrheo_test_binary(test_meanfield main.cpp meanfield/test_coulombian_laws.cpp
                      meanfield/test_effective_friction.cpp meanfield/test_volume_imposed.cpp
                      meanfield/test_soft_particles.cpp meanfield/test_fit.cpp)
@@ -34,7 +34,7 @@ target_link_libraries(test_rheometer_io PRIVATE granrheo::rheometer_io)
 
 granrheo_test_binary(test_rheometer main.cpp rheometer/test_building_blocks.cpp
                      rheometer/test_shear_cell.cpp rheometer/test_rigid_shear.cpp
-                     rheometer/test_fuzz_checkpoints.cpp)
+                     rheometer/test_fuzz_checkpoints.cpp rheometer/test_table_law.cpp)
 target_link_libraries(test_rheometer PRIVATE granrheo::rheometer granrheo::meanfield)
 add_test(NAME cli_scene_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_scene_bad_input.sh $<TARGET_FILE:granrheo>)
 add_test(NAME cli_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_sweep.sh $<TARGET_FILE:granrheo>)
@@ -59,6 +59,7 @@ granrheo_test_binary(test_drives main.cpp drives/test_stress_imposed.cpp drives/
                      drives/test_lees_edwards.cpp)
 target_link_libraries(test_drives PRIVATE granrheo::rheometer)
 add_test(NAME cli_network COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_network.sh $<TARGET_FILE:granrheo>)
+add_test(NAME cli_hdf5_types COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_hdf5_types.sh $<TARGET_FILE:granrheo>)
 # What accuracy costs (docs/accuracy.md): error model, cost model, knobs and targets, skin.
 granrheo_test_binary(test_accuracy main.cpp accuracy/test_error_model.cpp accuracy/test_cost_model.cpp
                      accuracy/test_knobs_and_targets.cpp accuracy/test_skin_invariance.cpp)

@@ -259,10 +259,9 @@ int accuracy(const AccuracyOptions& o) {
   for (const auto& l : found) std::cout << "  " << l << "\n";
   std::cout << "wrote " << stem << ".csv and " << stem << ".txt" << (collisions.empty() ? "" : " and " + collisions) << "\n";
   if (!o.no_plot) {
-    std::vector<std::string> args = {stem + ".csv", stem + ".png.tmp.png", knob_name(knob)};
+    std::vector<std::string> args = {stem + ".csv", stem + ".png", knob_name(knob)};
     if (!collisions.empty()) args.push_back(collisions);
-    if (run_python_script("plot_accuracy.py", args) == 0) {
-      fs::rename(stem + ".png.tmp.png", stem + ".png");
+    if (run_python_plot("plot_accuracy.py", args, 1, stem + ".png") == 0) {
       std::cout << "wrote " << stem << ".png\n";
     } else {
       std::cout << "no PNG: the plot failed (see above)\n";

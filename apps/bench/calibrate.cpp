@@ -15,6 +15,7 @@
 #include "apps/common/output_file.hpp"
 #include "rheometer/engine_choice.hpp"
 #include "rheometer/run_cost.hpp"
+#include "contact/friction_registry.hpp"
 #include "rheometer/shear_run.hpp"
 
 namespace granrheo::apps {
@@ -108,12 +109,18 @@ int calibrate(const std::vector<int>& thread_counts, const std::string& path) {
   // The reference: the quick cell of Coulomb grains at the most threads, measured above.
   const double coulomb = c.soft.back().ns_small;
   c.law_factor["coulomb"] = 1.0;
-  const std::vector<std::pair<std::string, std::string>> laws = {
-      {"none", "friction={law=\"none\"}"},
-      {"tanh", "friction={law=\"tanh\", critical_force_pd2=0.5}"},
-      {"step", "friction={law=\"step\", critical_force_pd2=0.5}"}};
-  for (const auto& [name, law] : laws) {
-    c.law_factor[name] = time_soft(calibration_scene("quick", 2.0, most, {law})).ns_per_particle_step / coulomb;
+  // Every other law of the friction registry, with its row's example keys.
+  for (const contact::FrictionLawRow& row : contact::friction_laws()) {
+    if (row.name == "coulomb") continue;
+    std::vector<std::string> law = {"friction={law=\"" + std::string(row.name) + "\"}"};
+    std::string example(row.example);
+    for (std::size_t start = 0; start < example.size();) {
+      const std::size_t end = std::min(example.find('\n', start), example.size());
+      law.push_back("friction." + example.substr(start, end - start));
+      start = end + 1;
+    }
+    const std::string name(row.name);
+    c.law_factor[name] = time_soft(calibration_scene("quick", 2.0, most, law)).ns_per_particle_step / coulomb;
     std::cout << "friction law " << name << ": " << c.law_factor[name] << " x the cost of coulomb\n";
   }
   // Imposed volume at the calibration's rate, then at a sixth of it: the servo's share and

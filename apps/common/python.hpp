@@ -13,4 +13,10 @@ std::string script_path(const std::string& name);
 /// (1 with granrheo-python's message on stderr when no usable Python exists).
 int run_python_script(const std::string& script, const std::vector<std::string>& args);
 
+/// A picture drawn by a script: args[picture_argument] is replaced by a temporary beside
+/// `picture` (same extension, so that matplotlib knows the format), renamed onto `picture`
+/// when the script succeeds and removed when it fails; returns the script's exit status.
+int run_python_plot(const std::string& script, std::vector<std::string> args, std::size_t picture_argument,
+                    const std::string& picture);
+
 }  // namespace granrheo::apps

@@ -1,7 +1,9 @@
 #pragma once
 // What the apps' tables (sweep index, figure data) write: CSV fields and numbers, and UTF-8
-// text attributes in HDF5.
+// fixed-length text attributes in HDF5.
 #include <H5Cpp.h>
+
+#include "core/h5_layer.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -25,20 +27,9 @@ inline std::string csv_number(double v) {
   return ec == std::errc{} ? std::string(buf, end) : "";
 }
 
-/// Variable-length UTF-8 HDF5 strings.
-inline const H5::StrType& h5_text_type() {
-  static const H5::StrType t = [] {
-    H5::StrType s(H5::PredType::C_S1, H5T_VARIABLE);
-    s.setCset(H5T_CSET_UTF8);
-    return s;
-  }();
-  return t;
-}
-
+/// A text attribute: a fixed-length UTF-8 string (core/h5_layer.hpp).
 inline void write_text_attribute(const H5::H5Object& o, const char* name, const std::string& v) {
-  H5::Attribute a = o.createAttribute(name, h5_text_type(), H5::DataSpace(H5S_SCALAR));
-  const char* c = v.c_str();
-  a.write(h5_text_type(), &c);
+  core::h5::write_text(o, name, v);
 }
 
 }  // namespace granrheo::apps

@@ -12,22 +12,17 @@
 #include "apps/common/output_file.hpp"
 #include "apps/common/table_text.hpp"
 #include "core/errors.hpp"
+#include "core/h5_layer.hpp"
 
 namespace granrheo::apps {
 namespace {
 
 namespace fs = std::filesystem;
 
-void number(const H5::H5Object& o, const char* name, double v) {
-  H5::Attribute a = o.createAttribute(name, H5::PredType::IEEE_F64LE, H5::DataSpace(H5S_SCALAR));
-  a.write(H5::PredType::NATIVE_DOUBLE, &v);
-}
+void number(const H5::H5Object& o, const char* name, double v) { core::h5::write_number(o, name, v); }
 
 void numbers(const H5::Group& g, const char* name, const std::vector<double>& v) {
-  if (v.empty()) return;
-  const hsize_t n = v.size();
-  H5::DataSet ds = g.createDataSet(name, H5::PredType::IEEE_F64LE, H5::DataSpace(1, &n));
-  ds.write(v.data(), H5::PredType::NATIVE_DOUBLE);
+  if (!v.empty()) core::h5::write_column(g, name, v);
 }
 
 /// Entry k of `v` for the CSV: empty where missing or not finite.
@@ -39,10 +34,7 @@ std::string csv_entry(const std::vector<double>& v, std::size_t k) {
 
 void write_figure_data(const FigureData& f, const std::string& dir) {
   const std::string h5 = (fs::path(dir) / (f.name + ".h5")).string();
-  const std::string tmp = h5 + ".tmp" + std::to_string(getpid());
-  try {
-    H5::Exception::dontPrint();
-    H5::H5File file(tmp, H5F_ACC_TRUNC);
+  core::h5::write_file_atomically(h5, [&](H5::H5File& file) {
     write_text_attribute(file, "format", "granrheo-figure");
     write_text_attribute(file, "name", f.name);
     write_text_attribute(file, "title", f.title);
@@ -93,13 +85,7 @@ void write_figure_data(const FigureData& f, const std::string& dir) {
       numbers(g, "c", s.c);
       numbers(g, "size", s.size);
     }
-    file.close();
-  } catch (const H5::Exception& e) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    throw InputError("figure data " + h5 + " cannot be written: " + e.getDetailMsg());
-  }
-  fs::rename(tmp, h5);
+  }, "figure data");
 
   write_atomically((fs::path(dir) / (f.name + ".csv")).string(), [&](std::ostream& o) {
     o << "series,label,panel,kind,x,y,xerr,yerr,c\n";

@@ -2,7 +2,7 @@
 
 #include <sstream>
 
-#include "contact/friction_laws.hpp"
+#include "contact/friction_registry.hpp"
 #include "core/errors.hpp"
 #include "meanfield/mean_field_model.hpp"
 #include "rheometer/steady_state.hpp"
@@ -52,15 +52,26 @@ FrictionComparison compare_effective_friction(const RunSnapshots& run, const std
       fill(c, contact::StepFriction(trial->mu1, trial->mu2, fstar), run, forces);
     else
       throw InputError("--law = " + trial->law + " is invalid: allowed tanh, step");
-  } else if (f.law == "tanh") {
-    name << "tanh (the run's) mu1 = " << f.mu1 << " mu2 = " << f.mu2 << " F* = " << f.critical_force << " N";
-    fill(c, contact::TanhFriction(f.mu1, f.mu2, f.critical_force, f.transition_width_ratio * f.critical_force), run, forces);
-  } else if (f.law == "step") {
-    name << "step (the run's) mu1 = " << f.mu1 << " mu2 = " << f.mu2 << " F* = " << f.critical_force << " N";
-    fill(c, contact::StepFriction(f.mu1, f.mu2, f.critical_force), run, forces);
   } else {
-    name << f.law << " (the run's; give --law tanh|step to test a force-dependent law on these forces)";
-    c.measured_forces = c.empirical;
+    // The run's own law, from the friction registry: the mean field takes a law of
+    // x = F*/(P d^2) (a critical force); any other is compared as stored.
+    const contact::FrictionChoice choice = contact::make_friction(f);
+    std::visit(
+        [&](const auto& law) {
+          if constexpr (requires { law.critical_force; }) {
+            name << f.law << " (the run's) mu1 = " << f.mu1 << " mu2 = " << f.mu2 << " F* = " << f.critical_force << " N";
+            fill(c, law, run, forces);
+          } else {
+            name << f.law << " (the run's; give --law tanh|step to test a force-dependent law on these forces)";
+            c.measured_forces = c.empirical;
+          }
+        },
+        choice.force);
+    // A speed law: the stored mu_p is at each contact's sliding speed, the mean field's of Fn alone.
+    if (choice.speed.active())
+      name << (choice.speed.combination == contact::SpeedCombination::product ? " times" : " plus")
+           << " the speed law friction.speed_law = \"" << choice.speed.law
+           << "\" (the stored <mu_p> includes it at each contact's sliding speed; the mean field takes the force law alone)";
   }
   c.law = name.str();
   return c;

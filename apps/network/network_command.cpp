@@ -8,6 +8,7 @@
 
 #include "apps/common/python.hpp"
 #include "apps/network/network_file.hpp"
+#include "contact/friction_registry.hpp"
 #include "core/errors.hpp"
 
 namespace granrheo::apps {
@@ -57,13 +58,10 @@ void print_run(const NetworkRunResult& r) {
 
 // PNG through matplotlib (Debian python3-matplotlib, python3-h5py); skipped with a note if absent.
 void plot(const std::string& h5, const std::string& png) {
-  if (run_python_script("plot_force_network.py", {h5, png + ".tmp.png"}) == 0) {
-    std::filesystem::rename(png + ".tmp.png", png);
+  if (run_python_plot("plot_force_network.py", {h5, png}, 1, png) == 0) {
     std::cout << "wrote " << png << "\n";
     return;
   }
-  std::error_code ec;
-  std::filesystem::remove(png + ".tmp.png", ec);
   std::cout << "no PNG: no Python with h5py and matplotlib, or the plot failed (see above; "
                "apt-get install python3-h5py python3-matplotlib)\n";
 }
@@ -86,9 +84,15 @@ int run_network(NetworkCommandOptions o) {
     const auto& f = r.run.scene.friction;
     if (trial) {  // the stored mu_p is the run's: only the force threshold applies
       opt.critical_force = trial->critical_force_pd2 * r.run.pressure * r.run.diameter * r.run.diameter;
-    } else if (f.law == "tanh" || f.law == "step") {
-      opt.critical_force = f.critical_force;
-      opt.mu_low = f.mu1, opt.mu_high = f.mu2;
+    } else {  // a law with a critical force F* (the registry's tanh, step): its strong network
+      std::visit(
+          [&](const auto& law) {
+            if constexpr (requires { law.critical_force; }) {
+              opt.critical_force = law.critical_force;
+              opt.mu_low = f.mu1, opt.mu_high = f.mu2;
+            }
+          },
+          contact::make_friction(f).force);
     }
     r.summary = network::analyse_snapshots(r.run.chosen, opt, r.run.indices);
     r.friction = compare_effective_friction(r.run, r.summary.pooled_normal_forces,

@@ -9,6 +9,7 @@
 
 #include "apps/common/output_file.hpp"
 #include "core/errors.hpp"
+#include "core/h5_layer.hpp"
 
 namespace granrheo::apps {
 
@@ -34,20 +35,13 @@ std::vector<NamedNetworkValue> named_values(const network::NetworkSummary& s) {
 
 namespace {
 
-void write_vector(H5::Group& g, const std::string& name, const std::vector<double>& v) {
-  const hsize_t n = v.size();
-  H5::DataSpace space(1, &n);
-  g.createDataSet(name, H5::PredType::NATIVE_DOUBLE, space).write(v.data(), H5::PredType::NATIVE_DOUBLE);
-}
+namespace h5 = core::h5;
 
-void write_attribute(H5::H5Object& o, const std::string& name, double v) {
-  o.createAttribute(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace()).write(H5::PredType::NATIVE_DOUBLE, &v);
-}
+void write_vector(H5::Group& g, const std::string& name, const std::vector<double>& v) { h5::write_column(g, name, v); }
 
-void write_attribute(H5::H5Object& o, const std::string& name, const std::string& v) {
-  H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
-  o.createAttribute(name, type, H5::DataSpace()).write(type, v);
-}
+void write_attribute(H5::H5Object& o, const std::string& name, double v) { h5::write_number(o, name, v); }
+
+void write_attribute(H5::H5Object& o, const std::string& name, const std::string& v) { h5::write_text(o, name, v); }
 
 void write_histogram(H5::Group& parent, const std::string& name, const network::ForceHistogram& h) {
   H5::Group g = parent.createGroup(name);
@@ -60,11 +54,7 @@ void write_histogram(H5::Group& parent, const std::string& name, const network::
 }  // namespace
 
 void write_network_h5(const std::string& path, const std::vector<NetworkRunResult>& results) {
-  const std::string tmp = path + ".tmp";
-  try {
-    H5::Exception::dontPrint();
-    {
-      H5::H5File file(tmp, H5F_ACC_TRUNC);
+  h5::write_file_atomically(path, [&](H5::H5File& file) {
       write_attribute(file, "format", "granrheo-network");
       write_attribute(file, "format_version", 1.0);
       H5::Group runs = file.createGroup("runs");
@@ -82,10 +72,8 @@ void write_network_h5(const std::string& path, const std::vector<NetworkRunResul
         write_attribute(g, "contacts", static_cast<double>(r.summary.contacts));
         H5::Group values = g.createGroup("values");
         for (const auto& v : named_values(r.summary)) {
-          const hsize_t two = 2;
-          H5::DataSet ds = values.createDataSet(v.name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(1, &two));
           const double mv[2] = {v.value.mean, v.value.error};
-          ds.write(mv, H5::PredType::NATIVE_DOUBLE);
+          H5::DataSet ds = h5::write_dataset(values, v.name, mv, 2);
           write_attribute(ds, "unit", v.unit);
         }
         write_histogram(g, "force_linear", r.summary.linear_histogram);
@@ -105,12 +93,7 @@ void write_network_h5(const std::string& path, const std::vector<NetworkRunResul
                             {"phi_run", r.friction.phi_run}})
           write_attribute(fr, n, v);
       }
-    }
-    std::filesystem::rename(tmp, path);
-  } catch (const H5::Exception& e) {
-    std::remove(tmp.c_str());
-    throw InputError("network output " + path + " cannot be written (" + e.getDetailMsg() + ")");
-  }
+  }, "network output");
 }
 
 void write_network_csv(const std::string& path, const std::vector<NetworkRunResult>& results) {

@@ -26,7 +26,8 @@ def main(argv):
         f = h5py.File(argv[1], "r")
     except OSError as e:
         sys.exit(f"plot_force_network.py: cannot open {argv[1]}: {e}")
-    if f.attrs.get("format") != "granrheo-network":
+    fmt = f.attrs.get("format", b"")
+    if (fmt.decode("utf-8") if isinstance(fmt, bytes) else str(fmt)) != "granrheo-network":  # fixed-length: bytes
         sys.exit(f"plot_force_network.py: {argv[1]} is not a granrheo network file")
     runs = [f["runs"][k] for k in sorted(f["runs"])]
     fig, (ax_a, ax_b) = plt.subplots(1, 2, figsize=(10, 4.2))

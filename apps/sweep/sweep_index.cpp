@@ -14,7 +14,9 @@
 
 #include "apps/common/table_text.hpp"
 #include "apps/sweep/point_files.hpp"
+#include "core/atomic_file.hpp"
 #include "core/errors.hpp"
+#include "core/h5_layer.hpp"
 #include "rheometer/run_file.hpp"
 
 namespace granrheo::apps {
@@ -59,10 +61,7 @@ double numeric_value(const std::string& text) {
 }
 
 void write_csv(const std::string& path, const Table& t) {
-  const std::string tmp = path + ".tmp" + std::to_string(getpid());
-  {
-    std::ofstream o(tmp, std::ios::trunc);
-    if (!o) throw InputError("index " + path + " cannot be written: check the folder is writable");
+  core::write_text_atomically(path, [&](std::ostream& o) {
     for (std::size_t c = 0; c < t.columns().size(); ++c) o << (c ? "," : "") << csv_field(t.columns()[c].name);
     o << "\n";
     for (std::size_t r = 0; r < t.rows(); ++r) {
@@ -72,46 +71,22 @@ void write_csv(const std::string& path, const Table& t) {
       }
       o << "\n";
     }
-    if (!o.flush()) throw InputError("index " + path + ": write failed (disk full?)");
-  }
-  fs::rename(tmp, path);
+  }, "index");
 }
 
 void write_h5(const std::string& path, const Table& t, const SweepSpec& spec) {
-  const std::string tmp = path + ".tmp" + std::to_string(getpid());
-  try {
-    H5::Exception::dontPrint();
-    H5::H5File file(tmp, H5F_ACC_TRUNC);
-    const H5::StrType& str = h5_text_type();
+  core::h5::write_file_atomically(path, [&](H5::H5File& file) {
     const auto attribute = write_text_attribute;
     attribute(file, "format", "granrheo-sweep-index");
     attribute(file, "sweep", spec.source);
     attribute(file, "scene", spec.scene);
     // Columns keep the order of the CSV (creation order tracked).
-    const hid_t gcpl = H5Pcreate(H5P_GROUP_CREATE);
-    H5Pset_link_creation_order(gcpl, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
-    H5::Group points(H5Gcreate2(file.getId(), "points", H5P_DEFAULT, gcpl, H5P_DEFAULT));
-    H5Pclose(gcpl);
-    const hsize_t n = t.rows();
-    const H5::DataSpace space(1, &n);
+    const H5::Group points = core::h5::create_ordered_group(file, "points");
     for (const Column& c : t.columns()) {
-      if (c.numeric) {
-        H5::DataSet ds = points.createDataSet(c.name, H5::PredType::IEEE_F64LE, space);
-        if (n) ds.write(c.numbers.data(), H5::PredType::NATIVE_DOUBLE);
-      } else {
-        std::vector<const char*> p;
-        for (const auto& s : c.texts) p.push_back(s.c_str());
-        H5::DataSet ds = points.createDataSet(c.name, str, space);
-        if (n) ds.write(p.data(), str);
-      }
+      if (c.numeric) core::h5::write_column(points, c.name, c.numbers);
+      else core::h5::write_texts(points, c.name, c.texts);
     }
-    file.close();
-  } catch (const H5::Exception& e) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    throw InputError("index " + path + " cannot be written: " + e.getDetailMsg());
-  }
-  fs::rename(tmp, path);
+  }, "index");
 }
 
 }  // namespace

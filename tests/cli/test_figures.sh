@@ -38,7 +38,7 @@ if [[ $plots == 1 ]]; then
   check "fig1's section of the cell holds plate and flowing grains" bash "$root/apps/scripts/granrheo-python" -c '
 import h5py, sys
 f = h5py.File("fig1/fig1.h5")
-n = [len(s["x"]) for s in f["series"].values() if s.attrs["kind"] == "spheres"]
+n = [len(s["x"]) for s in f["series"].values() if s.attrs["kind"] in (b"spheres", "spheres")]
 sys.exit(0 if len(n) == 2 and min(n) > 10 else 1)'
 fi
 check "fig3 calibrated bulk against global phi first" grep -q 'calibration (4 runs' <<< "$("$bin" figure fig3 --preset smoke --out fig3 --no-plot 2>&1)"

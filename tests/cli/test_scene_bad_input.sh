@@ -90,7 +90,7 @@ expect "$tmp/speed_none.toml" 'contradicts friction.law = "none"'
 scene table2d_short '[friction]\nlaw = "table2d"\ntable_forces = [0, 1]\ntable_speeds = [0, 0.1]\ntable_mu = [[0.2, 0.3], [0.4]]'
 expect "$tmp/table2d_short.toml" 'friction.table_mu[1] entries = 1 is invalid: allowed one per speed (2)'
 scene table2d_rigid '[drive]\nmode = "volume"\nshear_rate = 10\n[friction]\nlaw = "table2d"\ntable_forces = [0, 1]\ntable_speeds = [0, 0.1]\ntable_mu = [[0.2, 0.3], [0.4, 0.5]]\n[engine]\nkind = "rigid"'
-expect "$tmp/table2d_rigid.toml" 'engine.kind = "rigid" does not offer friction.law = "table2d": it supports "none", "coulomb", "tanh", "step"; engine.kind = "soft" or "auto" does'
+expect "$tmp/table2d_rigid.toml" 'engine.kind = "rigid" does not offer friction.law = "table2d": it supports "none", "coulomb", "tanh", "step", "table"; engine.kind = "soft" or "auto" does'
 # What an engine's capability row excludes is refused when the scene is read: by run, by
 # run --estimate, and by a sweep before any point runs.
 scene rigid_pressure '[engine]\nkind = "rigid"'

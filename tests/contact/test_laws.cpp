@@ -132,7 +132,7 @@ TEST_CASE("Invalid parameters are rejected with the key, value and allowed range
   CHECK_THAT(message([] { make_contact_model(Material{}, FrictionSpec{}, 0.0); }),
              Catch::Contains("time_step = 0"));
   CHECK_THAT(message([] { make_contact_model(Material{}, FrictionSpec{.law = "glue"}, 1e-6); }),
-             Catch::Contains("friction.law = \"glue\"") && Catch::Contains("none, coulomb, tanh, step"));
+             Catch::Contains("friction.law = \"glue\"") && Catch::Contains("none, coulomb, tanh, step, table, table2d"));
   core::Particles p;
   CHECK_THAT(message([&] { p.add({}, -1e-3, 2500); }), Catch::Contains("grain radius = -0.001"));
 }

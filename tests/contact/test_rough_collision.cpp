@@ -139,7 +139,7 @@ TEST_CASE("Walton's rule against a frozen grain (a plate) and the TC model", "[c
 TEST_CASE("Rigid-limit tanh law: mu_p at the mean force J_n / t_c of the Hertz collision",
           "[contact][rigid][friction]") {
   Material m;
-  FrictionSpec f{.law = "tanh", .mu1 = 0.2, .mu2 = 0.7, .critical_force = 0.05, .transition_width = 0.005};
+  FrictionSpec f{.law = "tanh", .mu1 = 0.2, .mu2 = 0.7, .critical_force = 0.05, .transition_width_ratio = 0.1};
   const RoughCollision rule = make_rough_collision(m, f, {.tc_model = false});
   Grain b = grain(0.5e-3, 2500, {0, 0, 0}, {}, {});
   for (double v : {0.01, 0.1, 1.0, 10.0}) {

@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "contact/friction_registry.hpp"
 #include "rheometer/engine_capabilities.hpp"
 #include "rheometer/scene.hpp"
 #include "support/error_message.hpp"
@@ -27,14 +28,14 @@ const std::vector<std::pair<DriveKind, std::string>> drive_scenes = {
     {DriveKind::volume_lees_edwards, "[drive]\nmode = \"volume\"\nshear_rate = 10.0\n[cell]\nboundary = \"lees_edwards\"\n"},
 };
 
-// A [friction] table of each force law.
-const std::vector<std::pair<std::string, std::string>> law_scenes = {
-    {"none", "law = \"none\"\n"},
-    {"coulomb", "law = \"coulomb\"\nmu = 0.4\n"},
-    {"tanh", "law = \"tanh\"\ncritical_force = 1e-3\n"},
-    {"step", "law = \"step\"\ncritical_force = 1e-3\n"},
-    {"table2d", "law = \"table2d\"\ntable_forces = [0, 1]\ntable_speeds = [0, 0.1]\ntable_mu = [[0.2, 0.3], [0.4, 0.5]]\n"},
-};
+// A [friction] table of each force law of the registry, from its row's example.
+std::vector<std::pair<std::string, std::string>> law_tables() {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& row : contact::friction_laws())
+    out.emplace_back(std::string(row.name), "law = \"" + std::string(row.name) + "\"\n" + std::string(row.example) + "\n");
+  return out;
+}
+const std::vector<std::pair<std::string, std::string>> law_scenes = law_tables();
 
 std::string with_engine(const EngineCapabilities& row, const std::string& rest) {
   return "preset = \"quick\"\n" + rest + "\n[engine]\nkind = \"" + row.name + "\"\n";

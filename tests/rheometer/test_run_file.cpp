@@ -15,6 +15,7 @@
 #include <string>
 
 #include "rheometer/checkpoint_archive.hpp"
+#include "core/atomic_file.hpp"
 #include "rheometer/run_file.hpp"
 #include "support/error_message.hpp"
 
@@ -273,12 +274,12 @@ TEST_CASE("run file write errors name the path and leave nothing", "[run_file]")
   CHECK(names_in(tmp.dir).empty());
 
   SECTION("an unwritable target: HDF5 fails, the temporaries are removed") {
-    // The .tmp name is a directory, so HDF5 cannot create the file.
+    // The temporary's name is a directory, so HDF5 cannot create the file.
     const std::string target = tmp / "run.h5";
-    fs::create_directory(target + ".tmp");
-    fs::create_directory(tmp.dir / "run.h5.tmp" / "keep");
+    fs::create_directory(granrheo::core::temporary_path_for(target));
+    fs::create_directory(fs::path(granrheo::core::temporary_path_for(target)) / "keep");
     const std::string m = message_of([&] { write_run_file(target, make_record()); });
-    CHECK_THAT(m, Contains("cannot write run file '" + target + "'"));
+    CHECK_THAT(m, Contains("run file " + target + " cannot be written"));
     CHECK(!fs::exists(target));
     CHECK(!fs::exists(tmp.dir / "run.xdmf"));
     CHECK(!fs::exists(tmp.dir / "run.xdmf.tmp"));
@@ -300,7 +301,7 @@ TEST_CASE("run file write errors name the path and leave nothing", "[run_file]")
   }
   std::vector<std::string> leftovers;
   for (const auto& name : names_in(tmp.dir))
-    if (name.ends_with(".tmp") && !fs::is_directory(tmp.dir / name)) leftovers.push_back(name);
+    if (name.find(".tmp") != std::string::npos && !fs::is_directory(tmp.dir / name)) leftovers.push_back(name);
   CHECK(leftovers.empty());
 }
 
