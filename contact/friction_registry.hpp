@@ -27,6 +27,28 @@ struct NoFriction {
 /// alternative here and a row in friction_registry.cpp.
 using ForceLaw = std::variant<NoFriction, CoulombFriction, TanhFriction, StepFriction, TableFriction, Table2DFriction>;
 
+/// One variant of what Trait<L>::type (itself a variant) gives for every alternative L of
+/// ForceLaw, joined: how the engines' variants (the soft contact models, the rigid rule's laws)
+/// follow the registry without a list of their own.
+template <class... Variants>
+struct JoinVariants;
+template <class... A>
+struct JoinVariants<std::variant<A...>> {
+  using type = std::variant<A...>;
+};
+template <class... A, class... B, class... Rest>
+struct JoinVariants<std::variant<A...>, std::variant<B...>, Rest...> {
+  using type = typename JoinVariants<std::variant<A..., B...>, Rest...>::type;
+};
+template <template <class> class Trait, class Laws>
+struct ForEachAlternative;
+template <template <class> class Trait, class... L>
+struct ForEachAlternative<Trait, std::variant<L...>> {
+  using type = typename JoinVariants<typename Trait<L>::type...>::type;
+};
+template <template <class> class Trait>
+using ForEachForceLaw = typename ForEachAlternative<Trait, ForceLaw>::type;
+
 /// friction.law = "table": mu_p at table_forces [N], monotone cubic between them.
 struct TableSpec {
   std::vector<double> forces = {}, mu = {};

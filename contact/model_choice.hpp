@@ -12,15 +12,25 @@
 
 namespace granrheo::contact {
 
-/// Every force law of the registry (contact/friction_registry.hpp), alone or, where it takes
-/// one, times or plus a speed law.
-using AnyContactModel =
-    std::variant<FrictionlessModel, FrictionalModel<CoulombFriction>, FrictionalModel<TanhFriction>,
-                 FrictionalModel<StepFriction>, FrictionalModel<TableFriction>,
-                 FrictionalModel<SpeedDependentFriction<CoulombFriction>>,
-                 FrictionalModel<SpeedDependentFriction<TanhFriction>>,
-                 FrictionalModel<SpeedDependentFriction<StepFriction>>,
-                 FrictionalModel<SpeedDependentFriction<TableFriction>>, FrictionalModel<Table2DFriction>>;
+/// The contact models of one force law: the frictionless model for none; the law alone, and
+/// times or plus a speed law, for a law of Fn; the law alone for one that has its speeds.
+template <class L>
+struct ContactModelsOf {
+  using type = std::variant<FrictionalModel<L>, FrictionalModel<SpeedDependentFriction<L>>>;
+};
+template <>
+struct ContactModelsOf<NoFriction> {
+  using type = std::variant<FrictionlessModel>;
+};
+template <class L>
+  requires requires { L::speed_dependent; }
+struct ContactModelsOf<L> {
+  using type = std::variant<FrictionalModel<L>>;
+};
+
+/// Every contact model the registry's force laws (contact/friction_registry.hpp) give: derived
+/// from ForceLaw, so that a new law needs no line here.
+using AnyContactModel = ForEachForceLaw<ContactModelsOf>;
 
 /// A speed law, tabulated; throws InputError for bad parameters.
 SpeedTable make_speed_table(const SpeedLawSpec& speed);

@@ -23,8 +23,24 @@ namespace granrheo::contact {
 /// No tangential impulse at all (smooth spheres).
 struct SmoothSurface {};
 
-/// The force laws of the registry that take mu_p of the normal force alone.
-using RigidFrictionLaw = std::variant<SmoothSurface, CoulombFriction, TanhFriction, StepFriction, TableFriction>;
+/// What one force law of the registry is to the rigid rule: none is SmoothSurface, a law of
+/// Fn alone is itself, a law that has its speeds is left out.
+template <class L>
+struct RigidLawOf {
+  using type = std::variant<L>;
+};
+template <>
+struct RigidLawOf<NoFriction> {
+  using type = std::variant<SmoothSurface>;
+};
+template <class L>
+  requires requires { L::speed_dependent; }
+struct RigidLawOf<L> {
+  using type = std::variant<>;
+};
+
+/// The force laws of the registry that take mu_p of the normal force alone (derived from ForceLaw).
+using RigidFrictionLaw = ForEachForceLaw<RigidLawOf>;
 
 struct RoughCollisionParams {
   double restitution = 0.2;             ///< [-] e, in (0, 1]

@@ -87,6 +87,12 @@ TEMPLATE_LIST_TEST_CASE("Every force law of the registry reads, writes, builds a
 TEST_CASE("The registry: one row per alternative, keys of other laws refused, unknown laws listed",
           "[contact][registry]") {
   CHECK(friction_laws().size() == std::variant_size_v<ForceLaw>);
+  // The engines' variants are derived from ForceLaw: none is frictionless (soft) and smooth
+  // (rigid); each law of Fn alone runs alone or with a speed law (soft) and in the rigid rule;
+  // the 2-D table runs alone, on the soft engine only.
+  STATIC_REQUIRE(std::variant_size_v<AnyContactModel> == 1 + 2 * 4 + 1);
+  STATIC_REQUIRE(std::variant_size_v<RigidFrictionLaw> == 1 + 4);
+  STATIC_REQUIRE(std::is_same_v<std::variant_alternative_t<0, RigidFrictionLaw>, SmoothSurface>);
   CHECK_THAT(testing::message_of([] { read_text("law = \"coulomb\"\nmu1 = 0.3\n"); }),
              Catch::Contains("friction.mu1 = 0.3 contradicts friction.law = \"coulomb\""));
   CHECK_THAT(testing::message_of([] { read_text("law = \"table\"\ntable_forces = [0, 1]\ntable_speeds = [0, 1]\n"
