@@ -12,6 +12,7 @@
 #include "core/errors.hpp"
 #include "rheometer/checkpoint_archive.hpp"
 #include "rheometer/checkpoint_file.hpp"
+#include "rheometer/engine_capabilities.hpp"
 #include "rheometer/engine_choice.hpp"
 #include "rheometer/observables.hpp"
 #include "rheometer/restart.hpp"
@@ -410,6 +411,14 @@ class ShearLoop {
   double start_cpu_ = 0.0, next_progress_ = 0.0, shear_start_wall_ = 0.0;
 };
 
+// The engine of the scene, checked against its capability row once more: a scene changed
+// after it was read (a program's, a test's) is refused as a read one would be.
+EngineChoice checked_choice(const Scene& scene) {
+  const EngineChoice choice = choose_engine(scene);
+  if (const auto refusal = engine_refusal(scene, choice.kind)) throw InputError(scene.source + ": " + refusal->message);
+  return choice;
+}
+
 void use_threads(const Scene& scene, EngineKind kind) {
   if (kind == EngineKind::rigid) return;  // one thread always
   if (scene.threads > 0) omp_set_num_threads(scene.threads);
@@ -422,7 +431,7 @@ RunOutcome run_shear_cell(const Scene& scene, const std::function<void(const Run
 }
 
 RunOutcome run_shear_cell(const Scene& scene, const CheckpointControl& control, bool resume, const RunHooks& hooks) {
-  const EngineChoice choice = choose_engine(scene);
+  const EngineChoice choice = checked_choice(scene);
   use_threads(scene, choice.kind);
   RunOutcome out;
   if (!resume) {
@@ -441,7 +450,7 @@ RunOutcome run_shear_cell(const Scene& scene, const CheckpointControl& control, 
 }
 
 void prepare_shear_cell(const Scene& scene, const std::function<void(const ShearStart&)>& use) {
-  const EngineChoice choice = choose_engine(scene);
+  const EngineChoice choice = checked_choice(scene);
   use_threads(scene, choice.kind);
   const RunHooks hooks;
   ShearLoop loop(scene, choice.kind, CheckpointControl{}, hooks);

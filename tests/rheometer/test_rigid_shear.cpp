@@ -85,6 +85,10 @@ TEST_CASE("Rigid shear cell: frictionless grains do not spin; impossible request
     CHECK(msg.find("drive.mode = \"pressure\"") != std::string::npos);
     CHECK(msg.find("f1(phi)^(-1/2)") != std::string::npos);
   }
+  // A scene changed after it was read is checked by the run against the same row.
+  Scene changed = s;
+  changed.drive.mode = DriveMode::pressure;
+  CHECK_THROWS_WITH(run_shear_cell(changed), Catch::Contains("does not offer imposed pressure on plates"));
   CHECK_THROWS_AS(parse_scene("[engine]\nkind = \"hard\"\n", "bad"), InputError);
   CHECK_THROWS_AS(parse_scene("[engine]\ntangential_restitution = 2.0\n", "bad"), InputError);
   CHECK_THROWS_AS(parse_scene("[engine]\nsliding_impulse = \"mean\"\n", "bad"), InputError);
