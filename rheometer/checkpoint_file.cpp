@@ -15,7 +15,8 @@ namespace granrheo::rheometer {
 namespace {
 
 constexpr const char* kCheckpointFormat = "granrheo-checkpoint";
-constexpr std::uint32_t kCheckpointVersion = 1;
+// Version 2: the one shear loop's layout (cell, engine with its drives, run).
+constexpr std::uint32_t kCheckpointVersion = 2;
 
 // The scene as far as the physics goes: the scene text without comments, [output], threads
 // and progress_seconds (a resumed run may write elsewhere, checkpoint at another interval or

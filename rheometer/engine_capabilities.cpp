@@ -4,6 +4,7 @@
 #include <array>
 
 #include "contact/friction_registry.hpp"
+#include "core/toml_reader.hpp"
 
 namespace granrheo::rheometer {
 
@@ -125,7 +126,7 @@ std::optional<Refusal> engine_refusal(const Scene& s, EngineKind kind) {
                        others([](const auto& r) { return r.restart_from_run; })};
   if (s.cell.packing_overlap_d > 1e-8 && !row.overlapping_packing)
     return Refusal{{"engine.kind", "cell.packing_overlap_d"},
-                   "cell.packing_overlap_d = " + std::to_string(s.cell.packing_overlap_d) + " is out of range with " +
+                   "cell.packing_overlap_d = " + core::format_double(s.cell.packing_overlap_d) + " is out of range with " +
                        engine + ": allowed <= 1e-8 (hard spheres must start apart)"};
   return std::nullopt;
 }

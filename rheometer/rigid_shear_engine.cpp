@@ -123,6 +123,7 @@ class RigidShearEngine final : public ShearEngine {
 
   EngineCost cost() const override {
     EngineCost c;
+    c.event_driven = true;
     c.events = engine_ ? engine_->stats().collisions : 0;
     c.list_builds = engine_ ? engine_->stats().list_rebuilds : 0;
     return c;

@@ -595,11 +595,23 @@ void write_run_file(const std::string& path, const RunRecord& record) {
                      "' does not exist");
 
   const bool with_xdmf = !record.snapshots.empty();
-  h5::write_file_atomically(path, [&](H5::H5File& file) { write_hdf5(file, record); }, "run file");
+  const auto write_h5 = [&] { h5::write_file_atomically(path, [&](H5::H5File& file) { write_hdf5(file, record); }, "run file"); };
   if (with_xdmf) {
-    core::write_text_atomically(
-        xdmf_path.string(), [&](std::ostream& out) { write_xdmf(out, h5_path.filename().string(), record); }, "run file");
+    // The XDMF temporary first, then the HDF5 file replaced, then the XDMF renamed: a failure
+    // before the last step leaves the earlier pair as it was.
+    core::replace_atomically(
+        xdmf_path.string(),
+        [&](const std::string& tmp) {
+          std::ofstream out(tmp, std::ios::trunc);
+          if (!out) throw InputError("run file " + xdmf_path.string() + " cannot be written: check the directory is writable");
+          write_xdmf(out, h5_path.filename().string(), record);
+          out.close();
+          if (!out) throw InputError("run file " + xdmf_path.string() + ": write failed (disk full?)");
+          write_h5();
+        },
+        "run file");
   } else {
+    write_h5();
     // An XDMF file left by an earlier run would point at snapshots this file lacks.
     std::error_code ignored;
     fs::remove(xdmf_path, ignored);

@@ -119,8 +119,8 @@ void add_cost_attributes(RunOutcome& out) {
   a["wall_seconds"] = c.wall_seconds;
   a["cpu_seconds"] = c.cpu_seconds;
   a["steps"] = static_cast<double>(c.steps);
-  if (c.events > 0) a["collisions_per_second"] = c.events_per_second;
-  else a["particle_steps_per_second"] = c.particle_steps_per_second;
+  a["particle_steps_per_second"] = c.particle_steps_per_second;
+  if (c.event_driven) a["collisions_per_second"] = c.events_per_second;
 }
 
 }  // namespace granrheo::rheometer

@@ -43,6 +43,7 @@ struct EngineCost {
   std::size_t steps = 0;          ///< time steps, settling included
   std::size_t shear_steps = 0;    ///< time steps of the shear stage
   std::size_t events = 0;         ///< collisions of an event-driven engine
+  bool event_driven = false;      ///< the work is counted in events, not steps
   std::size_t list_builds = 0;
   long servo_evaluations = 0;     ///< right-hand sides of the drives' ODEs
   int threads = 1;

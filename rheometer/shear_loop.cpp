@@ -176,7 +176,13 @@ class ShearLoop {
     msg << ", gdot d sqrt(rho_p/E) = " << rate * cell_.diameter * std::sqrt(scene_.grains.density / modulus);
     msg << engine_->failure_hint();
     if (what.find("overlap limit exceeded") == std::string::npos) return msg.str();  // the cause is named already
-    if (scene_.drive.mode == DriveMode::volume && hooks_.jamming_fraction) {
+    if (scene_.drive.mode == DriveMode::volume && !hooks_.jamming_fraction) {
+      msg << "; imposed volume at global phi = " << global_phi()
+          << ": above jamming the pressure is elastic, set by E (lower drive.volume_fraction), or the drive "
+             "deforms the grains beyond the limit (lower drive.shear_rate, or use stiffer grains)";
+      return msg.str();
+    }
+    if (scene_.drive.mode == DriveMode::volume) {
       // The friction of the most jammed grains: phi_c is lowest for the highest mu_p.
       const double mu_max = contact::friction_law(scene_.friction.law).largest_mu(scene_.friction);
       const double phi_c = hooks_.jamming_fraction(mu_max);
@@ -374,6 +380,7 @@ class ShearLoop {
     c.cpu_seconds = cpu_before_ + process_cpu_seconds() - start_cpu_;
     c.steps = e.steps;
     c.events = e.events;
+    c.event_driven = e.event_driven;
     c.grains = particles_.size();
     c.particle_steps_per_second = static_cast<double>(e.steps) * particles_.size() / c.wall_seconds;
     c.events_per_second = static_cast<double>(e.events) / c.wall_seconds;
@@ -382,7 +389,7 @@ class ShearLoop {
     c.threads = e.threads;
     const bool sheared = stage_ == ShearStage::shear;
     c.shear_steps = sheared ? e.shear_steps : 0;
-    c.shear_wall_seconds = sheared ? (e.events > 0 ? c.wall_seconds : wall_seconds() - shear_start_wall_) : 0.0;
+    c.shear_wall_seconds = sheared ? (e.event_driven ? c.wall_seconds : wall_seconds() - shear_start_wall_) : 0.0;
     add_cost_attributes(out);
 
     out.warnings.insert(out.warnings.begin(), warnings_.begin(), warnings_.end());
@@ -450,10 +457,12 @@ RunOutcome run_shear_cell(const Scene& scene, const CheckpointControl& control, 
 }
 
 void prepare_shear_cell(const Scene& scene, const std::function<void(const ShearStart&)>& use) {
-  const EngineChoice choice = checked_choice(scene);
-  use_threads(scene, choice.kind);
+  // The soft engine's state at strain 0, whatever engine the scene runs with: the cell as a
+  // soft-sphere code (LAMMPS) takes it; the soft row runs every scene another row accepts.
+  if (const auto refusal = engine_refusal(scene, EngineKind::soft)) throw InputError(scene.source + ": " + refusal->message);
+  use_threads(scene, EngineKind::soft);
   const RunHooks hooks;
-  ShearLoop loop(scene, choice.kind, CheckpointControl{}, hooks);
+  ShearLoop loop(scene, EngineKind::soft, CheckpointControl{}, hooks);
   use(loop.prepare());
 }
 

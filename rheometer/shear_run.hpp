@@ -32,6 +32,7 @@ struct RunCost {
   double cpu_seconds = 0.0;           ///< process CPU time (all threads)
   std::size_t steps = 0;              ///< time steps, compression included (0 for the event-driven engine)
   std::size_t events = 0;             ///< collisions of the event-driven engine
+  bool event_driven = false;          ///< an event-driven engine: its work is `events`
   std::size_t grains = 0;             ///< all grains, plates included
   double particle_steps_per_second = 0.0;  ///< grains * steps / wall seconds
   double events_per_second = 0.0;          ///< events / wall seconds

@@ -79,7 +79,7 @@ void print_summary(const rheometer::RunOutcome& out) {
               << std::setprecision(6) << v.mean << std::setw(14) << std::setprecision(2) << v.error
               << "  " << v.unit << "\n";
   const auto& c = out.cost;
-  if (c.events > 0) {  // an event-driven engine
+  if (c.event_driven) {
     const auto& a = out.record.numeric_attributes;
     std::cout << std::setprecision(4) << "\ncost (" << out.record.text_attributes.at("engine") << " engine): " << c.events
               << " collisions of " << c.grains << " grains, wall " << c.wall_seconds << " s, CPU " << c.cpu_seconds

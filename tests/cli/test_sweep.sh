@@ -98,8 +98,10 @@ check "after restart all 4 done" test "$(column killed/index.csv status | grep -
 rm -rf killed
 "$bin" sweep killed.toml --jobs 1 > /dev/null 2>&1 &
 pid=$!
-for _ in $(seq 300); do [[ -n "$(running killed/points)" ]] && break; sleep 0.1; done
-check "a point runs under the sweep before the kill" test -n "$(running killed/points)"
+# The poll's own answer: asked again, it may fall between two points (each lasts ~1 s).
+seen=""
+for _ in $(seq 300); do seen=$(running killed/points); [[ -n "$seen" ]] && break; sleep 0.1; done
+check "a point runs under the sweep before the kill" test -n "$seen"
 sleep 0.5; kill -KILL "$pid"; wait "$pid" 2>/dev/null
 # The running point gets SIGTERM with its parent's death and checkpoints before it ends.
 for _ in $(seq 600); do [[ -z "$(running killed/points)" ]] && break; sleep 0.05; done

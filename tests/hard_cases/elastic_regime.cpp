@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include "hard_cases/hard_case_support.hpp"
+#include "meanfield/coulombian_rheology.hpp"
 #include "rheometer/shear_run.hpp"
 
 using namespace granrheo;
@@ -35,7 +36,10 @@ TEST_CASE("Elastic regime: gdot d sqrt(rho_p/E) = 5e-3 deforms the grains and st
 
 TEST_CASE("Elastic regime: a rate too high for the grains stops with a diagnostic, not garbage",
           "[hard_cases][elastic]") {
-  const std::string what = testing::diagnostic_of([] { rheometer::run_shear_cell(fast_scene(1000.0, 2.0)); });
+  // With the jamming estimate the apps pass in (the paper's phi_c), the cause is told apart.
+  const rheometer::RunHooks hooks{.progress = {}, .jamming_fraction = meanfield::paper_jamming_fraction};
+  const std::string what =
+      testing::diagnostic_of([&] { rheometer::run_shear_cell(fast_scene(1000.0, 2.0), {}, false, hooks); });
   INFO(what);
   CHECK_THAT(what, Catch::Contains("overlap limit exceeded") && Catch::Contains("contact between grains") &&
                        Catch::Contains("gdot d sqrt(rho_p/E) = 0.0158") && Catch::Contains("elastic regime") &&
