@@ -8,7 +8,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")"
 
 packages=(build-essential cmake git libeigen3-dev libsundials-dev libboost-graph-dev
           libhdf5-dev catch2 libtomlplusplus-dev libcli11-dev python3 python3-h5py
-          python3-matplotlib python3-numpy openmpi-bin libopenmpi-dev)
+          python3-matplotlib python3-numpy openmpi-bin libopenmpi-dev libsiconos-numerics-dev)
 [[ "${1:-}" == "--with-lammps" ]] && packages+=(lammps)
 
 missing=()

@@ -194,7 +194,7 @@ const std::array<FrictionLawRow, 6>& rows() {
      .keys = {"table_forces", "table_speeds", "table_mu"},
      .example = "table_forces = [0.0, 1e-3]\ntable_speeds = [0.0, 0.1]\ntable_mu = [[0.2, 0.3], [0.4, 0.5]]",
      .takes_speed_law = false,
-     .engines = {.soft = true, .rigid = false},
+     .engines = {.soft = true, .rigid = false, .contact_dynamics = false},
      .cost_like = "coulomb",
      .read = read_table2d,
      .write = write_table2d,

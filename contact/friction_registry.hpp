@@ -90,6 +90,7 @@ struct FrictionChoice {
 struct FrictionEngines {
   bool soft = true;
   bool rigid = true;  ///< the event-driven engine takes mu_p of the normal force alone
+  bool contact_dynamics = true;  ///< contact dynamics takes mu_p of the normal force alone
 };
 
 /// One law of the registry.

@@ -1,0 +1,130 @@
+#pragma once
+// The non-smooth contact law of contact dynamics (SPEC §7b): Signorini's condition on the
+// normal velocity with Newton's impact law, and Coulomb's cone with mu_p from any force law
+// of the registry, evaluated at the contact's mean force over the step, F_n = r_n / h.
+//
+// The local problem. At one contact, with every other impulse held, the relative velocity
+// after the step is u = u_free + W r, where r [N s] is the impulse on grain i and W [1/kg]
+// the contact's block of the Delassus operator. For two spheres (or a sphere and a body whose
+// velocity is its own unknown of the Gauss-Seidel sweep, rheometer plates) W is diagonal in
+// the contact frame (n, t1, t2) with one tangential value:
+//   W_n = 1/m_i + 1/m_j,   W_t = W_n + R_i^2/I_i + R_j^2/I_j.
+// The normal and tangential parts then decouple and the De Saxce/Alart-Curnier problem has a
+// closed-form solution, exact in one pass (no inner iteration, no tolerance):
+//   r_n = max(0, (w - u_free_n) / W_n)           (Signorini: u_n >= w, r_n >= 0, complementary)
+//   mu  = mu_p(r_n / h)                           (the force law at the solved impulse)
+//   r_t = -u_free_t / W_t  if |r_t| <= mu r_n    (sticking: u_t = 0)
+//   r_t = -mu r_n u_free_t / |u_free_t|  else    (sliding: u_t = u_free_t (1 - mu r_n W_t / |u_free_t|),
+//                                                 parallel to u_free_t, opposite to r_t)
+// r_n does not depend on mu, so a force-dependent mu_p (tanh, step with S* = 0, table) is
+// exactly consistent with the solved r_n: no fixed point between the force and the cone. The
+// floor w is where the impact law and the gap enter (core/contact_dynamics_engine.hpp):
+// w = -e u_n^- at an impact, 0 at a persisting contact, -g/h at a contact still open by g.
+#include <algorithm>
+#include <cmath>
+#include <string_view>
+#include <variant>
+
+#include "contact/friction_registry.hpp"
+#include "contact/material.hpp"
+#include "core/vec3.hpp"
+
+namespace granrheo::contact {
+
+/// Frictionless grains: no tangential impulse, no spin.
+struct NoSlipResistance {
+  static constexpr std::string_view name = "none";
+};
+
+/// What one force law of the registry is to contact dynamics: none has no tangential impulse,
+/// a law of Fn alone is itself, a law of the sliding speed too is left out (its speed is a
+/// result of the same local solve: not offered, the capability row says so).
+template <class L>
+struct NonSmoothLawOf {
+  using type = std::variant<L>;
+};
+template <>
+struct NonSmoothLawOf<NoFriction> {
+  using type = std::variant<NoSlipResistance>;
+};
+template <class L>
+  requires requires { L::speed_dependent; }
+struct NonSmoothLawOf<L> {
+  using type = std::variant<>;
+};
+
+/// The force laws contact dynamics can use (derived from ForceLaw).
+using NonSmoothFrictionLaw = ForEachForceLaw<NonSmoothLawOf>;
+
+/// One contact's impulse [N s] on grain i: normal part r_n >= 0 along n, tangential part r_t
+/// in the tangent plane (global components).
+struct LocalImpulse {
+  double normal = 0.0;
+  core::Vec3 tangential{};
+  bool sliding = false;
+};
+
+/// The non-smooth law of one friction law L: restitution, the step, and the exact local solve.
+template <class L>
+class NonSmoothContact {
+ public:
+  static constexpr bool has_friction = !std::is_same_v<L, NoSlipResistance>;
+
+  /// e in [0, 1]: Newton's restitution at an impact; h [s] the time step (F_n = r_n / h).
+  NonSmoothContact(const L& law, double restitution, double time_step)
+      : law_(law), restitution_(restitution), inv_h_(1.0 / time_step) {
+    require(restitution >= 0.0 && restitution <= 1.0, "material.restitution", restitution,
+            "in [0, 1] for contact dynamics");
+    require(time_step > 0.0, "contact-dynamics time step", time_step, "> 0 s");
+  }
+
+  double restitution() const { return restitution_; }
+  const L& law() const { return law_; }
+  /// [-] mu_p at a mean normal force [N] over the step (0 for frictionless grains).
+  double friction_coefficient(double normal_force) const {
+    if constexpr (has_friction) return law_.mu(normal_force);
+    else return 0.0;
+  }
+
+  /// The exact local solve (header comment). un_free [m/s], ut_free [m/s] (in the tangent
+  /// plane): the contact's velocity with its own impulse removed; inv_wn = 1/W_n, inv_wt =
+  /// 1/W_t [kg]; floor [m/s]: the lowest admissible normal velocity after the step.
+  GRANRHEO_INLINE LocalImpulse solve(double un_free, const core::Vec3& ut_free, double inv_wn, double inv_wt,
+                                     double floor) const {
+    LocalImpulse r;
+    r.normal = std::max(0.0, (floor - un_free) * inv_wn);
+    if constexpr (has_friction) {
+      if (r.normal <= 0.0) return r;
+      const double bound = law_.mu(r.normal * inv_h_) * r.normal;  // mu_p(F_n) r_n
+      const core::Vec3 stick = (-inv_wt) * ut_free;
+      const double s2 = norm2(stick);
+      if (s2 <= bound * bound) {
+        r.tangential = stick;
+      } else {
+        r.tangential = (bound / std::sqrt(s2)) * stick;
+        r.sliding = true;
+      }
+    }
+    return r;
+  }
+
+ private:
+  L law_;
+  double restitution_;
+  double inv_h_;  // [1/s]
+};
+
+/// The law of every alternative of NonSmoothFrictionLaw, as one variant for the engines' visit.
+template <class L>
+struct NonSmoothContactOf;
+template <class... L>
+struct NonSmoothContactOf<std::variant<L...>> {
+  using type = std::variant<NonSmoothContact<L>...>;
+};
+using AnyNonSmoothContact = typename NonSmoothContactOf<NonSmoothFrictionLaw>::type;
+
+/// The non-smooth law of the scene's friction law (none, coulomb, tanh, step, table) for a
+/// material's restitution and the step h [s]; InputError for a law it cannot take.
+AnyNonSmoothContact make_nonsmooth_contact(const FrictionSpec& friction, const Material& material, double time_step);
+
+}  // namespace granrheo::contact

@@ -1,0 +1,570 @@
+#pragma once
+// Contact dynamics (Moreau-Jean), SPEC §7b: rigid grains with enduring contacts, one implicit
+// step h that does not depend on any stiffness.
+//
+// One step:
+//  1. Free velocities v_free = v^- + h a (a: a body acceleration, test-only gravity) and, for
+//     the rigid bodies made of frozen grains (plates), V_free = V^- + h F_ext / M on their free axes.
+//  2. Contacts predicted over the step: every listed pair whose gap g, closed at the free
+//     normal velocity for a whole step, becomes negative (g + h min(u_n, 0) < 0).
+//  3. Each contact gets the floor w of its normal velocity after the step: w = -e u_n^- at an
+//     impact (a new contact approaching at u_n^- < 0; Newton's law), w = 0 where it persists
+//     (e = 0), w = -g/h where a persisting or pushed contact is still open by g > 0 (it may
+//     close within the step). Impulses start from the last step's (warm start).
+//  4. Nonlinear Gauss-Seidel: each contact's exact local solve (contact/nonsmooth_contact.hpp)
+//     with every other impulse held, its change applied to both grains' velocities and spins at
+//     once; after every sweep the bodies' free velocity components solve their own equation
+//     M (V - V_free) = sum of the grains' impulses on them (the body's block of the same
+//     problem). Converged when a sweep changed the grains' and bodies' momenta by less than
+//     `tolerance` times the sum of the impulses (the impulses' own change is reported beside:
+//     in a hyperstatic packing they drift along forces the rigid limit leaves undetermined).
+//  5. Positions q^+ = q^- + h (theta v^+ + (1 - theta) v^-); spheres need no orientation.
+//
+// Two threads: the contacts are coloured each step (greedy, in list order) so that no two
+// contacts of a colour share a free grain; a colour's contacts are solved in parallel, the
+// colours in order. Colours, order and every sum are made serially, so the result does not
+// depend on the thread count: bit for bit.
+#include <omp.h>
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <sstream>
+#include <vector>
+
+#include "core/box.hpp"
+#include "core/errors.hpp"
+#include "core/neighbor_list.hpp"
+#include "core/particles.hpp"
+#include "core/soft_sphere_engine.hpp"
+#include "core/vec3.hpp"
+
+namespace granrheo::core {
+
+/// A contact's impulse [N s] on grain i at the last step, global components: the warm start.
+struct ImpulseHistory {
+  Vec3 impulse{};
+  bool active() const { return impulse.x != 0.0 || impulse.y != 0.0 || impulse.z != 0.0; }
+  ImpulseHistory swapped() const { return {-1.0 * impulse}; }
+};
+
+/// A rigid body of frozen grains (a rheometer plate) translating at `velocity`; each axis
+/// flagged free is an unknown of the contact problem, of mass `mass` loaded by `external_force`.
+struct ContactBody {
+  Vec3 velocity{};                  ///< [m/s]
+  std::array<bool, 3> free{};       ///< axes whose velocity the contact problem solves
+  double mass = 0.0;                ///< [kg], used on free axes
+  Vec3 external_force{};            ///< [N] on free axes
+  Vec3 impulse_from_grains{};       ///< [N s] the grains' impulse on the body over the last step (output)
+};
+
+struct ContactDynamicsOptions {
+  double time_step = 0.0;          ///< [s] h
+  double theta = 0.5;              ///< [-] in [0.5, 1]
+  double skin = 0.0;               ///< [m] Verlet skin
+  double tolerance = 1e-6;         ///< [-] relative change of the impulses in a sweep
+  int max_iterations = 10000;      ///< sweeps per step before the step fails
+  Vec3 body_acceleration{};        ///< [m/s^2] on free grains (test-only gravity)
+  double max_step_fraction = 0.5;  ///< [radii] the farthest a grain may move in one step
+  /// [-] in (0, 1]: each local solve moves the impulse this fraction of the way to its exact
+  /// solution (1: plain Gauss-Seidel; below 1 damps the cycles friction can make)
+  double relaxation = 1.0;
+  /// [m] pairs whose gap, closed at their normal velocity for a step, stays below this are
+  /// contacts of the step. An open contact's floor -g/h lets it close: a larger distance
+  /// costs contacts, not accuracy. Touching grains (g = 0 to round-off) need it > 0.
+  double detection_distance = 0.0;
+};
+
+struct ContactDynamicsStats {
+  std::size_t steps = 0;
+  std::size_t sweeps = 0;            ///< Gauss-Seidel sweeps, all steps
+  std::size_t contact_updates = 0;   ///< local solves, all steps
+  std::size_t list_builds = 0;
+  std::size_t contacts = 0;          ///< contacts of the last step
+  std::size_t colours = 0;           ///< colours of the last step
+  int last_sweeps = 0;               ///< sweeps of the last step
+  /// [-] the convergence measure of the last sweep of the last step: the grains' (and bodies')
+  /// momentum changed by the sweep, sum m |dv| + I |dw| / R, over the sum of the impulses |r|
+  double last_change = 0.0;
+  /// [-] the impulses' change in that sweep, sum |dr| / sum |r|: in a hyperstatic packing the
+  /// impulses drift along the null space of the Delassus operator (forces the rigid limit leaves
+  /// undetermined) while no grain's velocity changes, so this is reported, not the criterion
+  double last_impulse_change = 0.0;
+  double mean_overlap = 0.0;         ///< [-] mean max(0, -g) / d over the last step's contacts
+  double max_overlap_fraction = 0.0; ///< [-] largest -g / min(d_i, d_j) there
+};
+
+template <class Law>
+class ContactDynamicsEngine {
+ public:
+  static constexpr bool friction = Law::has_friction;
+
+  /// body_by_id[id] is 0 for a grain of no body, k for body k - 1 (frozen grains only).
+  ContactDynamicsEngine(Particles& particles, const Box& box, const Law& law, const ContactDynamicsOptions& opt,
+                        std::vector<ContactBody> bodies = {}, std::vector<std::uint8_t> body_by_id = {})
+      : p_(particles), box_(box), law_(law), opt_(opt), list_(opt.skin), bodies_(std::move(bodies)),
+        body_by_id_(std::move(body_by_id)) {
+    require(opt.time_step > 0.0, "contact-dynamics time step", opt.time_step, "> 0 s");
+    require(opt.theta >= 0.5 && opt.theta <= 1.0, "engine.cd_theta", opt.theta, "in [0.5, 1]");
+    require(opt.skin > 0.0, "neighbour skin", opt.skin, "> 0 m");
+    require(opt.tolerance > 0.0, "engine.cd_tolerance", opt.tolerance, "> 0");
+    require(opt.max_iterations >= 1, "engine.cd_max_iterations", opt.max_iterations, ">= 1");
+    require(opt.relaxation > 0.0 && opt.relaxation <= 1.0, "engine.cd_relaxation", opt.relaxation, "in (0, 1]");
+    require(opt.detection_distance > 0.0 && opt.detection_distance < opt.skin, "contact detection distance",
+            opt.detection_distance, "in (0, skin) m");
+    if (body_by_id_.empty()) body_by_id_.assign(p_.size(), 0);
+    for (double r : p_.radius) max_radius_ = std::max(max_radius_, r);
+    rebuild(true);
+  }
+
+  const Box& box() const { return box_; }
+  const ContactDynamicsOptions& options() const { return opt_; }
+  const Law& law() const { return law_; }
+  const ContactDynamicsStats& stats() const { return stats_; }
+  std::vector<ContactBody>& bodies() { return bodies_; }
+  const std::vector<ContactBody>& bodies() const { return bodies_; }
+  double time_step() const { return opt_.time_step; }
+
+  /// Lees-Edwards images (Box::set_lees_edwards), the rebuild test's mean flow, as in the soft engine.
+  void set_lees_edwards(double velocity, double offset) { box_.set_lees_edwards(velocity, offset); }
+  void set_affine_flow(double rate, double origin_z) {
+    affine_rate_ = rate;
+    affine_origin_z_ = origin_z;
+  }
+  /// The next step also records every contact with its mean force r / h (recorded_contacts()).
+  void record_contacts_at_next_step() { record_next_ = true; }
+  const std::vector<ContactForce>& recorded_contacts() const { return recorded_; }
+  /// [-] mu_p and sliding flag of recorded contact k (same order as recorded_contacts()).
+  const std::vector<std::uint8_t>& recorded_sliding() const { return recorded_sliding_; }
+
+  /// The contacts of a step, structure of arrays (the problem and its solution, for tests
+  /// and diagnostics).
+  struct StepContacts {
+    std::vector<std::uint32_t> i, j, entry;
+    std::vector<Vec3> normal;       // unit, from j to i
+    std::vector<Vec3> branch;       // [m] x_i - x_j (minimum image)
+    std::vector<double> shift;      // [m/s] Lees-Edwards: v_rel.x -= shift
+    std::vector<double> arm_i, arm_j;  // [m] centre to contact point, R + g/2: they sum to |x_i - x_j|
+    std::vector<double> wn, wt;     // [1/kg] Delassus diagonal
+    std::vector<double> floor;      // [m/s]
+    std::vector<double> rn;         // [N s]
+    std::vector<Vec3> rt;           // [N s]
+    std::vector<double> change;     // [N s] |delta r| of the last sweep
+    std::vector<std::uint8_t> sliding;
+    std::vector<std::int16_t> body_i, body_j;  // body index of a grain, -1 none
+    void clear() {
+      for (auto* v : {&i, &j, &entry}) v->clear();
+      for (auto* v : {&normal, &branch, &rt}) v->clear();
+      for (auto* v : {&shift, &arm_i, &arm_j, &wn, &wt, &floor, &rn, &change}) v->clear();
+      sliding.clear(), body_i.clear(), body_j.clear();
+    }
+    std::size_t size() const { return i.size(); }
+  };
+
+  /// The last step's contacts and the velocities it started from (before the body force).
+  const StepContacts& last_contacts() const { return c_; }
+  const std::vector<Vec3>& velocity_before_step() const { return old_velocity_; }
+  const std::vector<Vec3>& spin_before_step() const { return old_spin_; }
+
+  /// One Moreau-Jean step. Throws SimulationError when the solver does not converge within
+  /// max_iterations sweeps (naming the contacts that changed most) or a grain moves too far.
+  void step() {
+    if (needs_rebuild()) rebuild(false);
+    const double h = opt_.time_step;
+    const std::size_t n = p_.size();
+    old_velocity_ = p_.velocity;
+    if constexpr (friction) old_spin_ = p_.angular_velocity;
+    for (std::size_t i = 0; i < n; ++i)
+      if (!p_.frozen[i]) p_.velocity[i] += h * opt_.body_acceleration;
+    for (std::size_t b = 0; b < bodies_.size(); ++b) {
+      ContactBody& body = bodies_[b];
+      body_old_velocity_[b] = body.velocity;
+      for (int a = 0; a < 3; ++a)
+        if (body.free[a]) body.velocity[a] += h * body.external_force[a] / body.mass;
+      body_free_velocity_[b] = body.velocity;
+      set_body_velocity(b);
+    }
+    gather_contacts();
+    colour_contacts();
+    warm_start();
+    solve();
+    finish_step();
+  }
+
+  /// Saves or loads the state between steps (Archive: rheometer/checkpoint_archive.hpp).
+  template <class Archive>
+  void serialize(Archive& ar) {
+    list_.serialize(ar, p_.size());
+    ar("build_position", build_position_);
+    ar("steps_since_build", steps_since_build_);
+    double offset = box_.shear_offset(), velocity = box_.shear_velocity();
+    ar("shear_offset", offset);
+    ar("shear_velocity", velocity);
+    if constexpr (Archive::loading)
+      if (box_.sheared()) box_.set_lees_edwards(velocity, offset);
+    std::vector<Vec3> bv, bi;
+    for (const ContactBody& b : bodies_) bv.push_back(b.velocity), bi.push_back(b.impulse_from_grains);
+    ar("body_velocity", bv);
+    ar("body_impulse", bi);
+    if constexpr (Archive::loading) {
+      if (bv.size() != bodies_.size() || bi.size() != bodies_.size())
+        throw InputError("checkpoint: the contact-dynamics bodies do not match the scene (damaged file)");
+      for (std::size_t b = 0; b < bodies_.size(); ++b) bodies_[b].velocity = bv[b], bodies_[b].impulse_from_grains = bi[b];
+      refresh_bodies();
+    }
+    ar("record_next", record_next_);
+    ar("cd_stats", stats_);
+  }
+
+ private:
+  void rebuild(bool resort) {
+    list_.rebuild(p_, box_, resort);
+    build_position_ = p_.position;
+    steps_since_build_ = 0;
+    refresh_bodies();
+    ++stats_.list_builds;
+  }
+
+  // Which slots hold each body's grains (after a build's re-sort or a load).
+  void refresh_bodies() {
+    body_slot_.assign(p_.size(), -1);
+    body_grains_.assign(bodies_.size(), {});
+    for (std::size_t s = 0; s < p_.size(); ++s) {
+      const std::uint32_t id = p_.id[s];
+      const int b = id < body_by_id_.size() ? body_by_id_[id] : 0;
+      if (b > 0 && p_.frozen[s] && static_cast<std::size_t>(b) <= bodies_.size()) {
+        body_slot_[s] = static_cast<std::int16_t>(b - 1);
+        body_grains_[static_cast<std::size_t>(b - 1)].push_back(static_cast<std::uint32_t>(s));
+      }
+    }
+    body_old_velocity_.resize(bodies_.size());
+    body_free_velocity_.resize(bodies_.size());
+  }
+
+  void set_body_velocity(std::size_t b) {
+    for (std::uint32_t s : body_grains_[b]) p_.velocity[s] = bodies_[b].velocity;
+  }
+
+  // The list holds every pair that can touch while no grain has moved, relative to the mean
+  // flow, farther than the skin allows (as the soft engine's test).
+  bool needs_rebuild() const {
+    const double tau = static_cast<double>(steps_since_build_) * opt_.time_step;
+    const double shear = std::abs(affine_rate_) * tau;
+    const double margin = opt_.skin * (1.0 - shear) - shear * 2.0 * max_radius_;
+    if (margin <= 0.0) return true;
+    const double shift_per_z = affine_rate_ * tau;
+    double disp2 = 0.0;
+    for (std::size_t i = 0; i < p_.size(); ++i) {
+      Vec3 rho = p_.position[i] - build_position_[i];
+      rho.x -= shift_per_z * (build_position_[i].z - affine_origin_z_);
+      disp2 = std::max(disp2, norm2(rho));
+    }
+    return 2.0 * std::sqrt(disp2) > margin;
+  }
+
+  Vec3 relative_velocity(std::size_t k) const {
+    const std::uint32_t i = c_.i[k], j = c_.j[k];
+    Vec3 u = p_.velocity[i] - p_.velocity[j];
+    u.x -= c_.shift[k];
+    if constexpr (friction)
+      u -= cross(c_.arm_i[k] * p_.angular_velocity[i] + c_.arm_j[k] * p_.angular_velocity[j], c_.normal[k]);
+    return u;
+  }
+
+  // Impulse dr on i (and -dr on j) at the contact: velocities and spins of both grains.
+  void apply(std::size_t k, const Vec3& dr) {
+    const std::uint32_t i = c_.i[k], j = c_.j[k];
+    p_.velocity[i] += p_.inv_mass[i] * dr;
+    p_.velocity[j] -= p_.inv_mass[j] * dr;
+    if constexpr (friction) {
+      // Both spins turn by -a I^-1 (n x dr): the arms sum to the centres' distance, so that
+      // the pair of impulses changes no angular momentum.
+      const Vec3 arm = cross(c_.normal[k], dr);
+      p_.angular_velocity[i] -= (c_.arm_i[k] * p_.inv_inertia[i]) * arm;
+      p_.angular_velocity[j] -= (c_.arm_j[k] * p_.inv_inertia[j]) * arm;
+    }
+  }
+
+  void gather_contacts() {
+    const double h = opt_.time_step, e = law_.restitution();
+    c_.clear();
+    const auto& start = list_.pairs().row_start();
+    const auto& nbr = list_.pairs().neighbour();
+    ImpulseHistory* hist = list_.history();
+    std::uint8_t* touching = list_.touching();
+    double overlap_sum = 0.0, overlap_max = 0.0;
+    for (std::uint32_t i = 0; i < p_.size(); ++i)
+      for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
+        const std::uint32_t j = nbr[k];
+        const Vec3 raw = p_.position[i] - p_.position[j];
+        const Vec3 d = box_.minimum_image(raw);
+        const double dist = norm(d);
+        const double gap = dist - p_.radius[i] - p_.radius[j];
+        const Vec3 normal = (1.0 / dist) * d;
+        const double shift = box_.sheared() ? box_.z_image(raw.z) * box_.shear_velocity() : 0.0;
+        // Normal velocity before the step and with the body forces of the step.
+        const double un_before = dot(old_velocity_[i] - old_velocity_[j], normal) - shift * normal.x;
+        const double un_free = dot(p_.velocity[i] - p_.velocity[j], normal) - shift * normal.x;
+        const bool persists = touching[k] != 0;
+        if (gap + h * std::min(un_free, 0.0) >= opt_.detection_distance) {
+          touching[k] = 0;
+          hist[k] = {};
+          continue;
+        }
+        c_.i.push_back(i);
+        c_.j.push_back(j);
+        c_.entry.push_back(k);
+        c_.normal.push_back(normal);
+        c_.branch.push_back(d);
+        c_.shift.push_back(shift);
+        const double ai = p_.radius[i] + 0.5 * gap, aj = p_.radius[j] + 0.5 * gap;
+        c_.arm_i.push_back(ai);
+        c_.arm_j.push_back(aj);
+        const double wn = p_.inv_mass[i] + p_.inv_mass[j];
+        const double wt = friction ? wn + ai * ai * p_.inv_inertia[i] + aj * aj * p_.inv_inertia[j] : wn;
+        c_.wn.push_back(wn);
+        c_.wt.push_back(wt);
+        double floor = gap > 0.0 ? -gap / h : 0.0;
+        if (!persists && un_before < 0.0 && gap + h * un_before <= 0.0) floor = -e * un_before;  // an impact: Newton's law
+        c_.floor.push_back(floor);
+        const Vec3 r0 = persists ? hist[k].impulse : Vec3{};
+        const double rn = std::max(0.0, dot(r0, normal));
+        c_.rn.push_back(rn);
+        c_.rt.push_back(friction ? r0 - dot(r0, normal) * normal : Vec3{});
+        c_.change.push_back(0.0);
+        c_.sliding.push_back(0);
+        c_.body_i.push_back(body_slot_[i]);
+        c_.body_j.push_back(body_slot_[j]);
+        const double overlap = std::max(0.0, -gap);
+        overlap_sum += overlap / (p_.radius[i] + p_.radius[j]);
+        overlap_max = std::max(overlap_max, overlap / (2.0 * std::min(p_.radius[i], p_.radius[j])));
+      }
+    stats_.contacts = c_.size();
+    stats_.mean_overlap = c_.size() ? overlap_sum / static_cast<double>(c_.size()) : 0.0;
+    stats_.max_overlap_fraction = overlap_max;
+  }
+
+  // Greedy colouring in list order: a contact takes the first colour neither of its free
+  // grains has; frozen grains (fixed, or a body solved between sweeps) constrain nothing.
+  // Contacts beyond 64 colours go to one last colour solved by one thread.
+  void colour_contacts() {
+    constexpr int overflow = 64;
+    used_.assign(p_.size(), 0);
+    colour_.resize(c_.size());
+    std::array<std::uint32_t, overflow + 2> count{};
+    for (std::size_t k = 0; k < c_.size(); ++k) {
+      const std::uint32_t i = c_.i[k], j = c_.j[k];
+      const std::uint64_t taken = (p_.frozen[i] ? 0 : used_[i]) | (p_.frozen[j] ? 0 : used_[j]);
+      const int c = taken == ~std::uint64_t{0} ? overflow : std::countr_one(taken);
+      colour_[k] = static_cast<std::uint8_t>(c);
+      if (c < overflow) {
+        const std::uint64_t bit = std::uint64_t{1} << c;
+        if (!p_.frozen[i]) used_[i] |= bit;
+        if (!p_.frozen[j]) used_[j] |= bit;
+      }
+      ++count[static_cast<std::size_t>(c) + 1];
+    }
+    for (std::size_t c = 1; c < count.size(); ++c) count[c] += count[c - 1];
+    runs_.clear();
+    for (int c = 0; c <= overflow; ++c)
+      if (count[static_cast<std::size_t>(c) + 1] > count[static_cast<std::size_t>(c)])
+        runs_.push_back({count[static_cast<std::size_t>(c)], count[static_cast<std::size_t>(c) + 1], c == overflow});
+    order_.resize(c_.size());
+    for (std::size_t k = 0; k < c_.size(); ++k) order_[count[colour_[k]]++] = static_cast<std::uint32_t>(k);
+    stats_.colours = runs_.size();
+  }
+
+  void warm_start() {
+    for (std::size_t k = 0; k < c_.size(); ++k) {
+      const Vec3 r = c_.rn[k] * c_.normal[k] + c_.rt[k];
+      if (r.x != 0.0 || r.y != 0.0 || r.z != 0.0) apply(k, r);
+    }
+    update_bodies();
+  }
+
+  // One contact's local solve and the change of its impulse applied; returns |delta r|.
+  GRANRHEO_INLINE double relax(std::size_t k) {
+    const Vec3 n = c_.normal[k];
+    const Vec3 u = relative_velocity(k);
+    const double un = dot(u, n);
+    const double un_free = un - c_.wn[k] * c_.rn[k];
+    Vec3 ut_free{};
+    if constexpr (friction) ut_free = (u - un * n) - c_.wt[k] * c_.rt[k];
+    auto r = law_.solve(un_free, ut_free, 1.0 / c_.wn[k], 1.0 / c_.wt[k], c_.floor[k]);
+    const double w = opt_.relaxation;
+    if (w != 1.0) {  // a convex combination of two impulses of the cone stays in it
+      r.normal = w * r.normal + (1.0 - w) * c_.rn[k];
+      r.tangential = w * r.tangential + (1.0 - w) * c_.rt[k];
+    }
+    const Vec3 dr = (r.normal - c_.rn[k]) * n + (r.tangential - c_.rt[k]);
+    c_.rn[k] = r.normal;
+    c_.rt[k] = r.tangential;
+    c_.sliding[k] = r.sliding;
+    apply(k, dr);
+    return norm(dr);
+  }
+
+  // The bodies' free velocity components from the grains' impulses on them (contacts in
+  // their fixed order: the sums do not depend on the threads); returns sum M |delta V|.
+  double update_bodies() {
+    if (bodies_.empty()) return 0.0;
+    body_sum_.assign(bodies_.size(), Vec3{});
+    for (std::size_t k = 0; k < c_.size(); ++k) {
+      if (c_.body_i[k] < 0 && c_.body_j[k] < 0) continue;
+      const Vec3 r = c_.rn[k] * c_.normal[k] + c_.rt[k];
+      if (c_.body_i[k] >= 0) body_sum_[static_cast<std::size_t>(c_.body_i[k])] += r;
+      if (c_.body_j[k] >= 0) body_sum_[static_cast<std::size_t>(c_.body_j[k])] -= r;
+    }
+    double moved = 0.0;
+    for (std::size_t b = 0; b < bodies_.size(); ++b) {
+      ContactBody& body = bodies_[b];
+      body.impulse_from_grains = body_sum_[b];
+      bool changed = false;
+      for (int a = 0; a < 3; ++a) {
+        if (!body.free[a]) continue;
+        const double v = body_free_velocity_[b][a] + body_sum_[b][a] / body.mass;
+        moved += body.mass * std::abs(v - body.velocity[a]);
+        changed |= v != body.velocity[a];
+        body.velocity[a] = v;
+      }
+      if (changed) set_body_velocity(b);
+    }
+    return moved;
+  }
+
+  void solve() {
+    int sweeps = 0;
+    double relative = 0.0, impulse_relative = 0.0;
+    bool converged = c_.size() == 0;
+    const int threads = omp_get_max_threads();
+    while (!converged && sweeps < opt_.max_iterations) {
+      sweep_velocity_ = p_.velocity;
+      if constexpr (friction) sweep_spin_ = p_.angular_velocity;
+#pragma omp parallel num_threads(threads)
+      for (const ColourRun& run : runs_) {
+        const std::int64_t first = run.first, last = run.last;
+        // The same loop for any thread count: each copy of relax() is compiled once, so that
+        // contracted multiply-adds cannot differ between one and two threads.
+        if (run.serial) {  // the overflow colour: one thread
+#pragma omp single
+          for (std::int64_t q = first; q < last; ++q) c_.change[order_[q]] = relax(order_[q]);
+        } else {
+#pragma omp for schedule(static)
+          for (std::int64_t q = first; q < last; ++q) c_.change[order_[q]] = relax(order_[q]);
+        }
+      }
+      ++sweeps;
+      double momentum = update_bodies(), impulse_change = 0.0, total = 0.0;
+      for (std::size_t i = 0; i < p_.size(); ++i) {
+        if (p_.frozen[i]) continue;
+        momentum += norm(p_.velocity[i] - sweep_velocity_[i]) * p_.mass[i];
+        if constexpr (friction)
+          if (p_.inv_inertia[i] > 0.0)  // a locked spin does not change
+            momentum += norm(p_.angular_velocity[i] - sweep_spin_[i]) / (p_.inv_inertia[i] * p_.radius[i]);
+      }
+      for (std::size_t k = 0; k < c_.size(); ++k) {
+        impulse_change += c_.change[k];
+        total += std::abs(c_.rn[k]) + norm(c_.rt[k]);
+      }
+      for (const ContactBody& b : bodies_) total += norm(b.impulse_from_grains);
+      relative = total > 0.0 ? momentum / total : 0.0;
+      impulse_relative = total > 0.0 ? impulse_change / total : 0.0;
+      converged = relative <= opt_.tolerance;
+    }
+    stats_.sweeps += static_cast<std::size_t>(sweeps);
+    stats_.contact_updates += static_cast<std::size_t>(sweeps) * c_.size();
+    stats_.last_sweeps = sweeps;
+    stats_.last_change = relative;
+    stats_.last_impulse_change = impulse_relative;
+    if (!converged) report_divergence(sweeps, relative);
+  }
+
+  [[noreturn]] void report_divergence(int sweeps, double relative) const {
+    std::vector<std::size_t> worst(c_.size());
+    for (std::size_t k = 0; k < worst.size(); ++k) worst[k] = k;
+    const std::size_t shown = std::min<std::size_t>(3, worst.size());
+    std::partial_sort(worst.begin(), worst.begin() + static_cast<std::ptrdiff_t>(shown), worst.end(),
+                      [&](std::size_t a, std::size_t b) { return c_.change[a] > c_.change[b]; });
+    std::ostringstream msg;
+    msg.precision(4);
+    msg << "contact dynamics did not converge in " << sweeps << " Gauss-Seidel sweeps (engine.cd_max_iterations): "
+        << "the last sweep changed the grains' momenta by " << relative << " of the impulses' sum > tolerance "
+        << opt_.tolerance << " (engine.cd_tolerance) over "
+        << c_.size() << " contacts; the contacts that changed most:";
+    for (std::size_t q = 0; q < shown; ++q) {
+      const std::size_t k = worst[q];
+      msg << " grains " << p_.id[c_.i[k]] << "-" << p_.id[c_.j[k]] << " (r_n " << c_.rn[k] << " N s, change "
+          << c_.change[k] << " N s" << (c_.sliding[k] ? ", sliding" : "") << ")" << (q + 1 < shown ? "," : "");
+    }
+    msg << "; a packing jammed by the drive has no rigid solution (lower the volume fraction or impose the "
+           "pressure), otherwise raise engine.cd_max_iterations or shorten the step (time.cd_strain_per_step)";
+    throw SimulationError(msg.str());
+  }
+
+  void finish_step() {
+    const double h = opt_.time_step, theta = opt_.theta;
+    const std::size_t n = p_.size();
+    std::size_t fast = n;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3 v = theta * p_.velocity[i] + (1.0 - theta) * old_velocity_[i];
+      const double limit = opt_.max_step_fraction * p_.radius[i];
+      if (!(norm2(v) * h * h < limit * limit)) fast = std::min(fast, i);  // also NaN
+      p_.position[i] += h * v;
+    }
+    if (box_.sheared()) box_.advance_shear(h);
+    ImpulseHistory* hist = list_.history();
+    std::uint8_t* touching = list_.touching();
+    if (record_next_) recorded_.clear(), recorded_sliding_.clear();
+    for (std::size_t k = 0; k < c_.size(); ++k) {
+      const Vec3 r = c_.rn[k] * c_.normal[k] + c_.rt[k];
+      hist[c_.entry[k]] = {r};
+      touching[c_.entry[k]] = c_.rn[k] > 0.0;
+      if (record_next_ && c_.rn[k] > 0.0) {
+        recorded_.push_back({c_.i[k], c_.j[k], c_.branch[k], (1.0 / h) * r});
+        recorded_sliding_.push_back(c_.sliding[k]);
+      }
+    }
+    record_next_ = false;
+    ++steps_since_build_;
+    ++stats_.steps;
+    if (fast < n) {
+      std::ostringstream msg;
+      msg << "grain " << p_.id[fast] << " moved " << norm(p_.velocity[fast]) * h / p_.radius[fast]
+          << " radii in one contact-dynamics step (limit " << opt_.max_step_fraction
+          << "): shorten the step (time.cd_strain_per_step)";
+      throw SimulationError(msg.str());
+    }
+  }
+
+  Particles& p_;
+  Box box_;
+  Law law_;
+  ContactDynamicsOptions opt_;
+  NeighborList<ImpulseHistory> list_;
+  std::vector<ContactBody> bodies_;
+  std::vector<std::uint8_t> body_by_id_;
+  std::vector<std::int16_t> body_slot_;
+  std::vector<std::vector<std::uint32_t>> body_grains_;
+  std::vector<Vec3> body_old_velocity_, body_free_velocity_, body_sum_;
+  std::vector<Vec3> old_velocity_, old_spin_, build_position_, sweep_velocity_, sweep_spin_;
+  std::size_t steps_since_build_ = 0;
+  double max_radius_ = 0.0;
+  double affine_rate_ = 0.0, affine_origin_z_ = 0.0;
+  StepContacts c_;
+  std::vector<std::uint64_t> used_;
+  std::vector<std::uint8_t> colour_;
+  struct ColourRun {
+    std::uint32_t first, last;  // positions in order_
+    bool serial;                // the overflow colour
+  };
+  std::vector<ColourRun> runs_;
+  std::vector<std::uint32_t> order_;
+  bool record_next_ = false;
+  std::vector<ContactForce> recorded_;
+  std::vector<std::uint8_t> recorded_sliding_;
+  ContactDynamicsStats stats_;
+};
+
+}  // namespace granrheo::core
