@@ -173,7 +173,10 @@ const std::array<FrictionLawRow, 6>& rows() {
      .summary = "mu1 below F*, mu2 above (the sharp limit of tanh)",
      .keys = {"mu1", "mu2", "critical_force", "critical_force_pd2", "critical_force_ed2"},
      .example = "mu1 = 0.2\nmu2 = 0.7\ncritical_force = 5e-4",
-     .engines = {},
+     // Contact dynamics: contacts whose r_n / h sits on the jump flip mu_p from sweep to sweep
+     // and Gauss-Seidel cycles (measured: no step of the quick cell's compression converged,
+     // damped or ramped over 1% of F*); the tanh law at small S*/F* converges.
+     .engines = {.soft = true, .rigid = true, .contact_dynamics = false},
      .cost_like = "step",
      .read = read_step,
      .write = write_step,
@@ -326,6 +329,22 @@ FrictionChoice make_friction(const FrictionSpec& f) {
                      ": allowed friction.speed_law = \"none\"" +
                      (row.name == "none" ? " (no friction to modulate)" : " (the table has its speeds)"));
   return {row.make(f), f.speed};
+}
+
+std::vector<std::string> friction_laws_for(bool FrictionEngines::*engine) {
+  std::vector<std::string> names;
+  for (const auto& law : friction_laws())
+    if (law.engines.*engine) names.emplace_back(law.name);
+  return names;
+}
+
+void require_law_for(const FrictionSpec& f, bool FrictionEngines::*engine, const std::string& where,
+                     const std::string& speed_reason) {
+  require(!f.speed.active(), "friction.speed_law", f.speed.law, "none " + where + " (" + speed_reason + ")");
+  if (friction_law(f.law).engines.*engine) return;
+  std::string allowed;
+  for (const std::string& name : friction_laws_for(engine)) allowed += (allowed.empty() ? "" : ", ") + name;
+  require(false, "friction.law", f.law, allowed + " " + where);
 }
 
 }  // namespace granrheo::contact

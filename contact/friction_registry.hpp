@@ -121,6 +121,14 @@ std::vector<std::string> friction_law_names();
 /// Every key of [friction]: law, every law's keys and the speed keys (the scene's schema).
 std::vector<std::string> friction_keys();
 
+/// The names of the laws whose row names an engine (e.g. &FrictionEngines::rigid).
+std::vector<std::string> friction_laws_for(bool FrictionEngines::*engine);
+/// Throws InputError naming friction.law, the value and the laws the engine takes (`where`:
+/// "in the rigid limit", "with contact dynamics") unless the scene's law and speed law suit it;
+/// `speed_reason` says why a speed law does not.
+void require_law_for(const FrictionSpec& f, bool FrictionEngines::*engine, const std::string& where,
+                     const std::string& speed_reason);
+
 /// Reads [friction]: the law, its keys, a speed law; a key of another law is refused naming
 /// the law it belongs to.
 void read_friction(const core::Reader& r, FrictionSpec& f, const ForceScales& scales);

@@ -3,14 +3,7 @@
 namespace granrheo::contact {
 
 AnyNonSmoothContact make_nonsmooth_contact(const FrictionSpec& f, const Material& m, double time_step) {
-  require(!f.speed.active(), "friction.speed_law", f.speed.law,
-          "none with contact dynamics (it takes mu_p of the normal force alone)");
-  if (!friction_law(f.law).engines.contact_dynamics) {
-    std::string allowed;
-    for (const auto& row : friction_laws())
-      if (row.engines.contact_dynamics) allowed += (allowed.empty() ? "" : ", ") + std::string(row.name);
-    require(false, "friction.law", f.law, allowed + " with contact dynamics");
-  }
+  require_law_for(f, &FrictionEngines::contact_dynamics, "with contact dynamics", "it takes mu_p of the normal force alone");
   return std::visit(
       [&](const auto& l) -> AnyNonSmoothContact {
         using L = std::decay_t<decltype(l)>;

@@ -95,7 +95,7 @@ class NonSmoothContact {
     r.normal = std::max(0.0, (floor - un_free) * inv_wn);
     if constexpr (has_friction) {
       if (r.normal <= 0.0) return r;
-      const double bound = law_.mu(r.normal * inv_h_) * r.normal;  // mu_p(F_n) r_n
+      const double bound = friction_coefficient(r.normal * inv_h_) * r.normal;  // mu_p(F_n) r_n
       const core::Vec3 stick = (-inv_wt) * ut_free;
       const double s2 = norm2(stick);
       if (s2 <= bound * bound) {
@@ -123,8 +123,9 @@ struct NonSmoothContactOf<std::variant<L...>> {
 };
 using AnyNonSmoothContact = typename NonSmoothContactOf<NonSmoothFrictionLaw>::type;
 
-/// The non-smooth law of the scene's friction law (none, coulomb, tanh, step, table) for a
-/// material's restitution and the step h [s]; InputError for a law it cannot take.
+/// The non-smooth law of the scene's friction law (none, coulomb, tanh, table: the registry's
+/// rows for contact dynamics) for a material's restitution and the step h [s]; InputError for
+/// a law it cannot take.
 AnyNonSmoothContact make_nonsmooth_contact(const FrictionSpec& friction, const Material& material, double time_step);
 
 }  // namespace granrheo::contact

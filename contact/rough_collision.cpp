@@ -87,14 +87,7 @@ RoughCollision make_rough_collision(const Material& m, const FrictionSpec& f, co
   p.tc_keeps_friction = o.tc_keeps_friction;
   p.tc_smooth_fraction = o.tc_smooth_fraction;
   p.coulomb_budget = o.soft_coulomb_budget ? coulomb_budget_factor(m.restitution) : 1.0;
-  require(!f.speed.active(), "friction.speed_law", f.speed.law,
-          "none in the rigid limit (its collision rule takes mu_p of the impulse alone)");
-  if (!friction_law(f.law).engines.rigid) {
-    std::string allowed;
-    for (const auto& row : friction_laws())
-      if (row.engines.rigid) allowed += (allowed.empty() ? "" : ", ") + std::string(row.name);
-    require(false, "friction.law", f.law, allowed + " in the rigid limit");
-  }
+  require_law_for(f, &FrictionEngines::rigid, "in the rigid limit", "its collision rule takes mu_p of the impulse alone");
   const RigidFrictionLaw law = std::visit(
       [](const auto& l) -> RigidFrictionLaw {
         using L = std::decay_t<decltype(l)>;

@@ -13,17 +13,22 @@
 //     close within the step). Impulses start from the last step's (warm start).
 //  4. Nonlinear Gauss-Seidel: each contact's exact local solve (contact/nonsmooth_contact.hpp)
 //     with every other impulse held, its change applied to both grains' velocities and spins at
-//     once; after every sweep the bodies' free velocity components solve their own equation
-//     M (V - V_free) = sum of the grains' impulses on them (the body's block of the same
-//     problem). Converged when a sweep changed the grains' and bodies' momenta by less than
-//     `tolerance` times the sum of the impulses (the impulses' own change is reported beside:
-//     in a hyperstatic packing they drift along forces the rigid limit leaves undetermined).
+//     once; after every sweep the bodies' free velocity components take a step towards their
+//     own equation M (V - V_free) = sum of the grains' impulses on them (the body's block of
+//     the same problem, damped by its contacts' response: update_bodies()). Converged when a
+//     sweep changed the grains' and bodies' momenta by less than `tolerance` times the sum of
+//     the impulses (the impulses' own change is reported beside: in a hyperstatic packing they
+//     drift along forces the rigid limit leaves undetermined).
 //  5. Positions q^+ = q^- + h (theta v^+ + (1 - theta) v^-); spheres need no orientation.
 //
-// Two threads: the contacts are coloured each step (greedy, in list order) so that no two
-// contacts of a colour share a free grain; a colour's contacts are solved in parallel, the
-// colours in order. Colours, order and every sum are made serially, so the result does not
-// depend on the thread count: bit for bit.
+// Two threads: the grains are kept sorted along the cells (re-sorted at every list build), so
+// that the first and second halves of the arrays are two slabs of the cell. Each step's
+// contacts fall in three groups: those whose free grains all lie in the first half, those in
+// the second, and the interface between them. The two halves are swept in parallel (each in
+// list order, sharing no free grain), then the interface on one thread: a Gauss-Seidel sweep
+// in a fixed order, with two waits. The halves, the order and every sum do not depend on the
+// thread count, so neither does the result: bit for bit. (Colouring the contacts instead, a
+// wait after each colour, took 5.47 s on two threads for 4.88 s on one: quick cell, 500 steps.)
 #include <omp.h>
 
 #include <algorithm>
@@ -71,6 +76,10 @@ struct ContactDynamicsOptions {
   /// [-] in (0, 1]: each local solve moves the impulse this fraction of the way to its exact
   /// solution (1: plain Gauss-Seidel; below 1 damps the cycles friction can make)
   double relaxation = 1.0;
+  /// [-] the largest interpenetration (of the smaller diameter) a step may start from: rigid
+  /// grains interpenetrate by O(h u) at impacts and persist there while they flow; beyond this
+  /// the drive is forcing more than the contacts can hold (a jammed packing) and the run stops.
+  double max_overlap_fraction = 0.05;
   /// [m] pairs whose gap, closed at their normal velocity for a step, stays below this are
   /// contacts of the step. An open contact's floor -g/h lets it close: a larger distance
   /// costs contacts, not accuracy. Touching grains (g = 0 to round-off) need it > 0.
@@ -83,7 +92,8 @@ struct ContactDynamicsStats {
   std::size_t contact_updates = 0;   ///< local solves, all steps
   std::size_t list_builds = 0;
   std::size_t contacts = 0;          ///< contacts of the last step
-  std::size_t colours = 0;           ///< colours of the last step
+  std::size_t interface_contacts = 0;  ///< contacts of the last step between the two halves
+  std::size_t relaxed_steps = 0;       ///< retries of steps that did not converge (solve_step())
   int last_sweeps = 0;               ///< sweeps of the last step
   /// [-] the convergence measure of the last sweep of the last step: the grains' (and bodies')
   /// momentum changed by the sweep, sum m |dv| + I |dw| / R, over the sum of the impulses |r|
@@ -148,6 +158,7 @@ class ContactDynamicsEngine {
     std::vector<double> shift;      // [m/s] Lees-Edwards: v_rel.x -= shift
     std::vector<double> arm_i, arm_j;  // [m] centre to contact point, R + g/2: they sum to |x_i - x_j|
     std::vector<double> wn, wt;     // [1/kg] Delassus diagonal
+    std::vector<double> inv_wn, inv_wt;  // [kg] their inverses
     std::vector<double> floor;      // [m/s]
     std::vector<double> rn;         // [N s]
     std::vector<Vec3> rt;           // [N s]
@@ -157,7 +168,7 @@ class ContactDynamicsEngine {
     void clear() {
       for (auto* v : {&i, &j, &entry}) v->clear();
       for (auto* v : {&normal, &branch, &rt}) v->clear();
-      for (auto* v : {&shift, &arm_i, &arm_j, &wn, &wt, &floor, &rn, &change}) v->clear();
+      for (auto* v : {&shift, &arm_i, &arm_j, &wn, &wt, &inv_wn, &inv_wt, &floor, &rn, &change}) v->clear();
       sliding.clear(), body_i.clear(), body_j.clear();
     }
     std::size_t size() const { return i.size(); }
@@ -171,7 +182,7 @@ class ContactDynamicsEngine {
   /// One Moreau-Jean step. Throws SimulationError when the solver does not converge within
   /// max_iterations sweeps (naming the contacts that changed most) or a grain moves too far.
   void step() {
-    if (needs_rebuild()) rebuild(false);
+    if (needs_rebuild()) rebuild(true);  // re-sorted: the halves stay two slabs
     const double h = opt_.time_step;
     const std::size_t n = p_.size();
     old_velocity_ = p_.velocity;
@@ -187,9 +198,8 @@ class ContactDynamicsEngine {
       set_body_velocity(b);
     }
     gather_contacts();
-    colour_contacts();
-    warm_start();
-    solve();
+    partition_contacts();
+    solve_step();
     finish_step();
   }
 
@@ -215,6 +225,8 @@ class ContactDynamicsEngine {
       refresh_bodies();
     }
     ar("record_next", record_next_);
+    ar("affine_rate", affine_rate_);
+    ar("affine_origin_z", affine_origin_z_);
     ar("cd_stats", stats_);
   }
 
@@ -295,6 +307,7 @@ class ContactDynamicsEngine {
     ImpulseHistory* hist = list_.history();
     std::uint8_t* touching = list_.touching();
     double overlap_sum = 0.0, overlap_max = 0.0;
+    std::uint32_t worst_i = 0, worst_j = 0;
     for (std::uint32_t i = 0; i < p_.size(); ++i)
       for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
         const std::uint32_t j = nbr[k];
@@ -326,6 +339,8 @@ class ContactDynamicsEngine {
         const double wt = friction ? wn + ai * ai * p_.inv_inertia[i] + aj * aj * p_.inv_inertia[j] : wn;
         c_.wn.push_back(wn);
         c_.wt.push_back(wt);
+        c_.inv_wn.push_back(1.0 / wn);
+        c_.inv_wt.push_back(1.0 / wt);
         double floor = gap > 0.0 ? -gap / h : 0.0;
         if (!persists && un_before < 0.0 && gap + h * un_before <= 0.0) floor = -e * un_before;  // an impact: Newton's law
         c_.floor.push_back(floor);
@@ -339,41 +354,69 @@ class ContactDynamicsEngine {
         c_.body_j.push_back(body_slot_[j]);
         const double overlap = std::max(0.0, -gap);
         overlap_sum += overlap / (p_.radius[i] + p_.radius[j]);
-        overlap_max = std::max(overlap_max, overlap / (2.0 * std::min(p_.radius[i], p_.radius[j])));
+        const double fraction = overlap / (2.0 * std::min(p_.radius[i], p_.radius[j]));
+        if (fraction > overlap_max) overlap_max = fraction, worst_i = i, worst_j = j;
       }
     stats_.contacts = c_.size();
     stats_.mean_overlap = c_.size() ? overlap_sum / static_cast<double>(c_.size()) : 0.0;
     stats_.max_overlap_fraction = overlap_max;
+    if (overlap_max > opt_.max_overlap_fraction) {
+      std::ostringstream msg;
+      msg << "overlap limit exceeded at contact-dynamics step " << stats_.steps << ": contact between grains "
+          << p_.id[worst_i] << " and " << p_.id[worst_j] << " has overlap " << overlap_max
+          << " of the smaller diameter (limit " << opt_.max_overlap_fraction
+          << "): rigid grains interpenetrate this far only where the drive forces the packing beyond what its "
+             "contacts can hold, a jammed packing";
+      throw SimulationError(msg.str());
+    }
   }
 
-  // Greedy colouring in list order: a contact takes the first colour neither of its free
-  // grains has; frozen grains (fixed, or a body solved between sweeps) constrain nothing.
-  // Contacts beyond 64 colours go to one last colour solved by one thread.
-  void colour_contacts() {
-    constexpr int overflow = 64;
-    used_.assign(p_.size(), 0);
-    colour_.resize(c_.size());
-    std::array<std::uint32_t, overflow + 2> count{};
+  // The contacts in the order of the sweep: the first half's, the second half's, the
+  // interface's (each group in list order). A frozen grain belongs to no half: plate grains
+  // move only between sweeps.
+  void partition_contacts() {
+    const std::size_t split = p_.size() / 2;
+    std::array<std::uint32_t, 4> count{};
+    part_.resize(c_.size());
     for (std::size_t k = 0; k < c_.size(); ++k) {
       const std::uint32_t i = c_.i[k], j = c_.j[k];
-      const std::uint64_t taken = (p_.frozen[i] ? 0 : used_[i]) | (p_.frozen[j] ? 0 : used_[j]);
-      const int c = taken == ~std::uint64_t{0} ? overflow : std::countr_one(taken);
-      colour_[k] = static_cast<std::uint8_t>(c);
-      if (c < overflow) {
-        const std::uint64_t bit = std::uint64_t{1} << c;
-        if (!p_.frozen[i]) used_[i] |= bit;
-        if (!p_.frozen[j]) used_[j] |= bit;
-      }
-      ++count[static_cast<std::size_t>(c) + 1];
+      const int side_i = p_.frozen[i] ? -1 : (i < split ? 0 : 1), side_j = p_.frozen[j] ? -1 : (j < split ? 0 : 1);
+      const int part = side_i < 0 ? side_j : side_j < 0 ? side_i : side_i == side_j ? side_i : 2;
+      part_[k] = static_cast<std::uint8_t>(part);
+      ++count[static_cast<std::size_t>(part) + 1];
     }
-    for (std::size_t c = 1; c < count.size(); ++c) count[c] += count[c - 1];
-    runs_.clear();
-    for (int c = 0; c <= overflow; ++c)
-      if (count[static_cast<std::size_t>(c) + 1] > count[static_cast<std::size_t>(c)])
-        runs_.push_back({count[static_cast<std::size_t>(c)], count[static_cast<std::size_t>(c) + 1], c == overflow});
+    for (std::size_t g = 1; g < count.size(); ++g) count[g] += count[g - 1];
+    part_start_ = count;
     order_.resize(c_.size());
-    for (std::size_t k = 0; k < c_.size(); ++k) order_[count[colour_[k]]++] = static_cast<std::uint32_t>(k);
-    stats_.colours = runs_.size();
+    for (std::size_t k = 0; k < c_.size(); ++k) order_[count[part_[k]]++] = static_cast<std::uint32_t>(k);
+    stats_.interface_contacts = part_start_[3] - part_start_[2];
+  }
+
+  // The step's solve, warm-started. A force-dependent friction law (d(mu_p F)/dF up to ~3 at
+  // the tanh law's transition) can make plain Gauss-Seidel cycle: a step that does not
+  // converge is solved again from the same start with each local solve moving 0.7 times as
+  // far (down to 0.7^3 of engine.cd_relaxation) before it fails.
+  void solve_step() {
+    relaxation_ = opt_.relaxation;
+    constexpr int retries = 3;
+    for (int attempt = 0;; ++attempt) {
+      if (attempt > 0) {  // back to the free velocities and the warm impulses
+        p_.velocity = free_velocity_;
+        if constexpr (friction) p_.angular_velocity = free_spin_;
+        c_.rn = warm_rn_;
+        c_.rt = warm_rt_;
+        for (std::size_t b = 0; b < bodies_.size(); ++b) bodies_[b].velocity = body_free_velocity_[b], set_body_velocity(b);
+        relaxation_ *= 0.7;
+        ++stats_.relaxed_steps;
+      } else {
+        free_velocity_ = p_.velocity;
+        if constexpr (friction) free_spin_ = p_.angular_velocity;
+        warm_rn_ = c_.rn;
+        warm_rt_ = c_.rt;
+      }
+      warm_start();
+      if (solve(attempt == retries)) return;
+    }
   }
 
   void warm_start() {
@@ -392,8 +435,8 @@ class ContactDynamicsEngine {
     const double un_free = un - c_.wn[k] * c_.rn[k];
     Vec3 ut_free{};
     if constexpr (friction) ut_free = (u - un * n) - c_.wt[k] * c_.rt[k];
-    auto r = law_.solve(un_free, ut_free, 1.0 / c_.wn[k], 1.0 / c_.wt[k], c_.floor[k]);
-    const double w = opt_.relaxation;
+    auto r = law_.solve(un_free, ut_free, c_.inv_wn[k], c_.inv_wt[k], c_.floor[k]);
+    const double w = relaxation_;
     if (w != 1.0) {  // a convex combination of two impulses of the cone stays in it
       r.normal = w * r.normal + (1.0 - w) * c_.rn[k];
       r.tangential = w * r.tangential + (1.0 - w) * c_.rt[k];
@@ -408,14 +451,28 @@ class ContactDynamicsEngine {
 
   // The bodies' free velocity components from the grains' impulses on them (contacts in
   // their fixed order: the sums do not depend on the threads); returns sum M |delta V|.
+  // The exact block would set V = V_free + S / M at once, with the contacts' impulses S held;
+  // but the contacts answer a change of V with impulses that undo it, and a body lighter than
+  // the grains it touches would then overshoot from sweep to sweep (measured: a plate of 0.1
+  // times its grains' mass diverged). The step is therefore taken with the contacts' response
+  // included, M_eff = M + sum over carrying contacts of n_a^2 / W_n + (1 - n_a^2) / W_t: the
+  // same fixed point, reached without overshoot.
   double update_bodies() {
     if (bodies_.empty()) return 0.0;
     body_sum_.assign(bodies_.size(), Vec3{});
+    body_response_.assign(bodies_.size(), Vec3{});
     for (std::size_t k = 0; k < c_.size(); ++k) {
       if (c_.body_i[k] < 0 && c_.body_j[k] < 0) continue;
-      const Vec3 r = c_.rn[k] * c_.normal[k] + c_.rt[k];
-      if (c_.body_i[k] >= 0) body_sum_[static_cast<std::size_t>(c_.body_i[k])] += r;
-      if (c_.body_j[k] >= 0) body_sum_[static_cast<std::size_t>(c_.body_j[k])] -= r;
+      const Vec3 n = c_.normal[k];
+      const Vec3 r = c_.rn[k] * n + c_.rt[k];
+      Vec3 response{};
+      if (c_.rn[k] > 0.0)
+        for (int a = 0; a < 3; ++a) response[a] = n[a] * n[a] / c_.wn[k] + (friction ? (1.0 - n[a] * n[a]) / c_.wt[k] : 0.0);
+      for (const auto& [body, sign] : {std::pair{c_.body_i[k], 1.0}, std::pair{c_.body_j[k], -1.0}}) {
+        if (body < 0) continue;
+        body_sum_[static_cast<std::size_t>(body)] += sign * r;
+        body_response_[static_cast<std::size_t>(body)] += response;
+      }
     }
     double moved = 0.0;
     for (std::size_t b = 0; b < bodies_.size(); ++b) {
@@ -424,8 +481,9 @@ class ContactDynamicsEngine {
       bool changed = false;
       for (int a = 0; a < 3; ++a) {
         if (!body.free[a]) continue;
-        const double v = body_free_velocity_[b][a] + body_sum_[b][a] / body.mass;
-        moved += body.mass * std::abs(v - body.velocity[a]);
+        const double target = body_free_velocity_[b][a] + body_sum_[b][a] / body.mass;
+        const double v = body.velocity[a] + (target - body.velocity[a]) * body.mass / (body.mass + body_response_[b][a]);
+        moved += body.mass * std::abs(target - body.velocity[a]);  // the residual, not the damped step
         changed |= v != body.velocity[a];
         body.velocity[a] = v;
       }
@@ -434,51 +492,94 @@ class ContactDynamicsEngine {
     return moved;
   }
 
-  void solve() {
+  // The sweeps in one parallel region: the halves' and the interface's ends are the only waits. The
+  // convergence sums are taken in fixed blocks, each summed in order and the blocks summed in
+  // order by one thread, so that they do not depend on the thread count either.
+  // Returns whether it converged; `last`: the last attempt, which reports a failure.
+  bool solve(bool last) {
+    constexpr std::size_t block = 256;
+    constexpr int check_every = 4;
+    const std::size_t n = p_.size(), nc = c_.size();
+    const std::size_t grain_blocks = (n + block - 1) / block, contact_blocks = (nc + block - 1) / block;
+    sweep_velocity_.resize(n);
+    if constexpr (friction) sweep_spin_.resize(n);
+    grain_partial_.assign(grain_blocks, 0.0);
+    contact_partial_.assign(2 * contact_blocks, 0.0);
     int sweeps = 0;
     double relative = 0.0, impulse_relative = 0.0;
-    bool converged = c_.size() == 0;
+    bool converged = nc == 0, stop = converged;
     const int threads = omp_get_max_threads();
-    while (!converged && sweeps < opt_.max_iterations) {
-      sweep_velocity_ = p_.velocity;
-      if constexpr (friction) sweep_spin_ = p_.angular_velocity;
 #pragma omp parallel num_threads(threads)
-      for (const ColourRun& run : runs_) {
-        const std::int64_t first = run.first, last = run.last;
-        // The same loop for any thread count: each copy of relax() is compiled once, so that
-        // contracted multiply-adds cannot differ between one and two threads.
-        if (run.serial) {  // the overflow colour: one thread
-#pragma omp single
-          for (std::int64_t q = first; q < last; ++q) c_.change[order_[q]] = relax(order_[q]);
-        } else {
+    while (!stop) {
+      // The criterion is measured on every fourth sweep (it costs a third of a sweep).
+      const bool measured = sweeps % check_every == check_every - 1 || sweeps + 1 >= opt_.max_iterations;
+      if (measured) {
 #pragma omp for schedule(static)
-          for (std::int64_t q = first; q < last; ++q) c_.change[order_[q]] = relax(order_[q]);
+        for (std::size_t i = 0; i < n; ++i) {
+          sweep_velocity_[i] = p_.velocity[i];
+          if constexpr (friction) sweep_spin_[i] = p_.angular_velocity[i];
         }
       }
-      ++sweeps;
-      double momentum = update_bodies(), impulse_change = 0.0, total = 0.0;
-      for (std::size_t i = 0; i < p_.size(); ++i) {
-        if (p_.frozen[i]) continue;
-        momentum += norm(p_.velocity[i] - sweep_velocity_[i]) * p_.mass[i];
-        if constexpr (friction)
-          if (p_.inv_inertia[i] > 0.0)  // a locked spin does not change
-            momentum += norm(p_.angular_velocity[i] - sweep_spin_[i]) / (p_.inv_inertia[i] * p_.radius[i]);
+      // The same loops for any thread count (each copy of relax() is compiled once, so that
+      // contracted multiply-adds cannot differ between one and two threads).
+#pragma omp for schedule(static, 1)
+      for (int half = 0; half < 2; ++half)
+        for (std::uint32_t q = part_start_[half]; q < part_start_[half + 1]; ++q) c_.change[order_[q]] = relax(order_[q]);
+#pragma omp single
+      for (std::uint32_t q = part_start_[2]; q < part_start_[3]; ++q) c_.change[order_[q]] = relax(order_[q]);
+      if (!measured) {
+#pragma omp single
+        {
+          ++sweeps;
+          update_bodies();
+        }
+        continue;
       }
-      for (std::size_t k = 0; k < c_.size(); ++k) {
-        impulse_change += c_.change[k];
-        total += std::abs(c_.rn[k]) + norm(c_.rt[k]);
+#pragma omp for schedule(static) nowait
+      for (std::size_t b = 0; b < grain_blocks; ++b) {
+        double m = 0.0;
+        for (std::size_t i = b * block; i < std::min(n, (b + 1) * block); ++i) {
+          if (p_.frozen[i]) continue;
+          m += norm(p_.velocity[i] - sweep_velocity_[i]) * p_.mass[i];
+          if constexpr (friction)
+            if (p_.inv_inertia[i] > 0.0)  // a locked spin does not change
+              m += norm(p_.angular_velocity[i] - sweep_spin_[i]) / (p_.inv_inertia[i] * p_.radius[i]);
+        }
+        grain_partial_[b] = m;
       }
-      for (const ContactBody& b : bodies_) total += norm(b.impulse_from_grains);
-      relative = total > 0.0 ? momentum / total : 0.0;
-      impulse_relative = total > 0.0 ? impulse_change / total : 0.0;
-      converged = relative <= opt_.tolerance;
+#pragma omp for schedule(static)
+      for (std::size_t b = 0; b < contact_blocks; ++b) {
+        double change = 0.0, total = 0.0;
+        for (std::size_t k = b * block; k < std::min(nc, (b + 1) * block); ++k) {
+          change += c_.change[k];
+          total += std::abs(c_.rn[k]) + norm(c_.rt[k]);
+        }
+        contact_partial_[2 * b] = change;
+        contact_partial_[2 * b + 1] = total;
+      }
+#pragma omp single
+      {
+        ++sweeps;
+        double momentum = update_bodies(), impulse_change = 0.0, total = 0.0;
+        for (double m : grain_partial_) momentum += m;
+        for (std::size_t b = 0; b < contact_blocks; ++b) {
+          impulse_change += contact_partial_[2 * b];
+          total += contact_partial_[2 * b + 1];
+        }
+        for (const ContactBody& body : bodies_) total += norm(body.impulse_from_grains);
+        relative = total > 0.0 ? momentum / total : 0.0;
+        impulse_relative = total > 0.0 ? impulse_change / total : 0.0;
+        converged = relative <= opt_.tolerance;
+        stop = converged || sweeps >= opt_.max_iterations;
+      }
     }
     stats_.sweeps += static_cast<std::size_t>(sweeps);
-    stats_.contact_updates += static_cast<std::size_t>(sweeps) * c_.size();
+    stats_.contact_updates += static_cast<std::size_t>(sweeps) * nc;
     stats_.last_sweeps = sweeps;
     stats_.last_change = relative;
     stats_.last_impulse_change = impulse_relative;
-    if (!converged) report_divergence(sweeps, relative);
+    if (!converged && last) report_divergence(sweeps, relative);
+    return converged;
   }
 
   [[noreturn]] void report_divergence(int sweeps, double relative) const {
@@ -492,7 +593,8 @@ class ContactDynamicsEngine {
     msg << "contact dynamics did not converge in " << sweeps << " Gauss-Seidel sweeps (engine.cd_max_iterations): "
         << "the last sweep changed the grains' momenta by " << relative << " of the impulses' sum > tolerance "
         << opt_.tolerance << " (engine.cd_tolerance) over "
-        << c_.size() << " contacts; the contacts that changed most:";
+        << c_.size() << " contacts, each local solve moving " << relaxation_
+        << " of the way (after damped retries); the contacts that changed most:";
     for (std::size_t q = 0; q < shown; ++q) {
       const std::size_t k = worst[q];
       msg << " grains " << p_.id[c_.i[k]] << "-" << p_.id[c_.j[k]] << " (r_n " << c_.rn[k] << " N s, change "
@@ -547,19 +649,18 @@ class ContactDynamicsEngine {
   std::vector<std::uint8_t> body_by_id_;
   std::vector<std::int16_t> body_slot_;
   std::vector<std::vector<std::uint32_t>> body_grains_;
-  std::vector<Vec3> body_old_velocity_, body_free_velocity_, body_sum_;
+  std::vector<Vec3> body_old_velocity_, body_free_velocity_, body_sum_, body_response_;
   std::vector<Vec3> old_velocity_, old_spin_, build_position_, sweep_velocity_, sweep_spin_;
+  std::vector<double> grain_partial_, contact_partial_;
+  std::vector<Vec3> free_velocity_, free_spin_, warm_rt_;  // the step's start, for a damped retry
+  std::vector<double> warm_rn_;
+  double relaxation_ = 1.0;
   std::size_t steps_since_build_ = 0;
   double max_radius_ = 0.0;
   double affine_rate_ = 0.0, affine_origin_z_ = 0.0;
   StepContacts c_;
-  std::vector<std::uint64_t> used_;
-  std::vector<std::uint8_t> colour_;
-  struct ColourRun {
-    std::uint32_t first, last;  // positions in order_
-    bool serial;                // the overflow colour
-  };
-  std::vector<ColourRun> runs_;
+  std::vector<std::uint8_t> part_;             // 0, 1: a half; 2: the interface
+  std::array<std::uint32_t, 4> part_start_{};  // the groups' ranges in order_
   std::vector<std::uint32_t> order_;
   bool record_next_ = false;
   std::vector<ContactForce> recorded_;

@@ -8,7 +8,7 @@ target_link_libraries(granrheo_rheometer_io PUBLIC granrheo::contact granrheo::h
 
 # The shear cell: the one shear loop, its engines and drives, observables and analysis.
 add_library(granrheo_rheometer
-            shear_loop.cpp soft_shear_engine.cpp rigid_shear_engine.cpp engine_choice.cpp
+            shear_loop.cpp soft_shear_engine.cpp rigid_shear_engine.cpp contact_dynamics_shear_engine.cpp engine_choice.cpp
             drives/make_drives.cpp drives/pressure_plate.cpp drives/stress_plate.cpp drives/pressure_lees_edwards.cpp
             shear_cell.cpp plates.cpp wall_servo.cpp observables.cpp scene_physics.cpp run_outcome.cpp
             sample_series.cpp statistics.cpp steady_state.cpp restart.cpp interrupt.cpp checkpoint_file.cpp

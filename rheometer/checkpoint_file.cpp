@@ -16,7 +16,7 @@ namespace {
 
 constexpr const char* kCheckpointFormat = "granrheo-checkpoint";
 // Version 2: the one shear loop's layout (cell, engine with its drives, run).
-constexpr std::uint32_t kCheckpointVersion = 2;
+constexpr std::uint32_t kCheckpointVersion = 3;
 
 // The scene as far as the physics goes: the scene text without comments, [output], threads
 // and progress_seconds (a resumed run may write elsewhere, checkpoint at another interval or

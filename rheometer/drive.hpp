@@ -59,6 +59,24 @@ class Drive {
   virtual void add_attributes(RunRecord&) const {}
 };
 
+/// Under imposed shear stress, a layer that stopped flowing (a stress at or below its yield
+/// stress) or creeps far slower than the initial rate ends the run with SimulationError,
+/// instead of running forever (the stress drive of the soft engine and contact dynamics).
+class StallWatch {
+ public:
+  void start(const Scene& scene);
+  /// After a sample: `elapsed` [s] of shear, `gap` [m].
+  void check(const Scene& scene, const ShearState& state, double elapsed, double gap);
+  template <class Archive>
+  void serialize(Archive& ar) {
+    ar("next_stall_check", next_check_);
+    ar("strain_at_stall_check", strain_at_check_);
+  }
+
+ private:
+  double next_check_ = 0.0, strain_at_check_ = 0.0;  // [s] of shear, [-]
+};
+
 /// The scene's drives in the order they act in a step: the horizontal one (imposed shear
 /// stress) before the vertical one (imposed pressure on the plate or the box height). An
 /// imposed volume and an imposed rate need none.

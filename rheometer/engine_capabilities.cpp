@@ -10,21 +10,13 @@ namespace granrheo::rheometer {
 
 namespace {
 
-// The friction laws whose registry row (contact/friction_registry.hpp) names the engine.
-std::vector<std::string> laws_for(bool contact::FrictionEngines::*engine) {
-  std::vector<std::string> names;
-  for (const auto& law : contact::friction_laws())
-    if (law.engines.*engine) names.emplace_back(law.name);
-  return names;
-}
-
-const std::array<EngineCapabilities, 2>& rows() {
-  static const std::array<EngineCapabilities, 2> table = {{
+const std::array<EngineCapabilities, 3>& rows() {
+  static const std::array<EngineCapabilities, 3> table = {{
     {.kind = EngineKind::soft,
      .name = "soft",
      .drives = {DriveKind::pressure_plates, DriveKind::volume_plates, DriveKind::stress_plates,
                 DriveKind::pressure_lees_edwards, DriveKind::volume_lees_edwards},
-     .force_laws = laws_for(&contact::FrictionEngines::soft),
+     .force_laws = contact::friction_laws_for(&contact::FrictionEngines::soft),
      .speed_laws = true,
      .contact_snapshots = true,
      .restart_from_run = true,
@@ -34,13 +26,26 @@ const std::array<EngineCapabilities, 2>& rows() {
     {.kind = EngineKind::rigid,
      .name = "rigid",
      .drives = {DriveKind::volume_plates, DriveKind::volume_lees_edwards},
-     .force_laws = laws_for(&contact::FrictionEngines::rigid),
+     .force_laws = contact::friction_laws_for(&contact::FrictionEngines::rigid),
      .speed_laws = false,
      .contact_snapshots = false,
      .restart_from_run = false,
      .overlapping_packing = false,
      .drive_note = "its pressure-imposed laws follow from a volume sweep by I = f1(phi)^(-1/2), mu = f2/f1 "
                    "(granrheo meanfield, docs/rigid.md)"},
+    // Rigid grains with enduring contacts (SPEC §7b): the plates are bodies of the contact
+    // problem, so pressure and shear stress on the top plate are its free axes; a Lees-Edwards
+    // box's height is not a rigid body (every grain's position scales with it).
+    {.kind = EngineKind::contact_dynamics,
+     .name = "contact_dynamics",
+     .drives = {DriveKind::pressure_plates, DriveKind::volume_plates, DriveKind::stress_plates,
+                DriveKind::volume_lees_edwards},
+     .force_laws = contact::friction_laws_for(&contact::FrictionEngines::contact_dynamics),
+     .speed_laws = false,
+     .contact_snapshots = true,
+     .restart_from_run = false,
+     .overlapping_packing = true,  // overlaps are held as they are, never pushed apart
+     .drive_note = "a Lees-Edwards box under imposed pressure needs the soft engine"},
   }};
   return table;
 }

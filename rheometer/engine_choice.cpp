@@ -33,10 +33,21 @@ RigidCostModel rigid_cost_model(const Scene& s) {
   return m;
 }
 
-EngineChoice choose_engine(const Scene& s) {
-  if (s.engine.kind != EngineKind::automatic)
-    return {s.engine.kind, std::string("engine.kind = \"") + capabilities(s.engine.kind).name + "\""};
-  // The rigid engine's row refuses the scene: the soft engine runs it, and the reason is the row's.
+double contact_dynamics_per_grain_strain(const Scene& s) {
+  // Measured on the quick cell (1566 grains, volume-imposed at global phi 0.555, mu_p = 0.5,
+  // tolerance 1e-4, one core): 5.0e-6 s per grain and step at gamma_dot h = 1e-3, the sweeps
+  // per step growing as (gamma_dot h)^beta (docs/contact_dynamics.md, "What it costs").
+  constexpr double per_grain_step = 5.0e-6, beta = 0.5;
+  const double strain_per_step = s.time.cd_strain_per_step;
+  return per_grain_step * std::pow(strain_per_step / 1e-3, beta) / strain_per_step;
+}
+
+namespace {
+
+// The soft engine against the event-driven one, as before contact dynamics existed: the
+// rigid engine where its row accepts the scene and the measured crossover (or
+// engine.auto_rigid_below) says it is cheaper.
+EngineChoice soft_or_event_driven(const Scene& s) {
   if (const auto refusal = engine_refusal(s, EngineKind::rigid)) {
     std::string why = refusal->message;
     const std::string prefix = "engine.kind = \"rigid\" ";
@@ -59,6 +70,29 @@ EngineChoice choose_engine(const Scene& s) {
     why << "; mind that the rigid P/(rho d^2 gamma_dot^2) was measured 9% (global phi 0.50) and 33% (0.55) "
            "below the soft engine's at the same E, mu within 3% (the TC model's elastic recollisions)";
   return {rigid ? EngineKind::rigid : EngineKind::soft, why.str()};
+}
+
+}  // namespace
+
+EngineChoice choose_engine(const Scene& s) {
+  if (s.engine.kind != EngineKind::automatic)
+    return {s.engine.kind, std::string("engine.kind = \"") + capabilities(s.engine.kind).name + "\""};
+  EngineChoice first = soft_or_event_driven(s);
+  // Contact dynamics where its row accepts the scene and it is cheaper than that choice
+  // (a given engine.auto_rigid_below keeps the soft engine above it).
+  if (engine_refusal(s, EngineKind::contact_dynamics)) return first;
+  const RigidCostModel m = rigid_cost_model(s);
+  const double cd = contact_dynamics_per_grain_strain(s);
+  const double other = first.kind == EngineKind::rigid ? m.rigid_per_grain_strain : m.soft_per_grain_strain;
+  if (cd >= other || (first.kind == EngineKind::soft && s.engine.auto_rigid_below > 0.0 && m.rigidity >= s.engine.auto_rigid_below))
+    return first;
+  std::ostringstream why;
+  why << "engine auto: contact_dynamics, because its expected CPU per grain and unit strain ~" << cd
+      << " s (time.cd_strain_per_step = " << s.time.cd_strain_per_step << ") is below the "
+      << (first.kind == EngineKind::rigid ? "rigid" : "soft") << " engine's ~" << other
+      << " s at rho d^2 gamma_dot^2 / E = " << m.rigidity << " (" << first.reason.substr(first.reason.find("because") + 8)
+      << ")";
+  return {EngineKind::contact_dynamics, why.str()};
 }
 
 }  // namespace granrheo::rheometer

@@ -1,6 +1,6 @@
 #pragma once
 // engine.kind = "auto": among the engines whose capability row accepts the scene
-// (rheometer/engine_capabilities.hpp), the one the measured cost model expects to be cheaper.
+// (rheometer/engine_capabilities.hpp), the one the measured cost models expect to be cheapest.
 #include <string>
 
 #include "rheometer/scene.hpp"
@@ -19,6 +19,11 @@ struct RigidCostModel {
   double crossover = 0.0;              ///< [-] rigidity below which the rigid engine is cheaper
 };
 RigidCostModel rigid_cost_model(const Scene& scene);
+
+/// [s] what contact dynamics is expected to cost per grain and unit strain on one core: its
+/// CPU per grain and step (measured on the quick cell at the default tolerance, growing with
+/// the step's strain as the sweeps do) over time.cd_strain_per_step. It does not depend on E.
+double contact_dynamics_per_grain_strain(const Scene& scene);
 
 /// The engine a scene runs with (engine.kind, or the choice of `auto`), and a sentence saying why.
 struct EngineChoice {

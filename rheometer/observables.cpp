@@ -97,18 +97,30 @@ BulkSample measure_bulk(const core::Particles& p, const ShearCell& cell, const L
     s.velocity_x[b] = count[b] > 0.0 ? vsum[b] / count[b] : std::numeric_limits<double>::quiet_NaN();
   }
 
-  // Contact stress: each branch vector weighted by the fraction of it inside the region.
-  s.stress = s.kinetic_stress;
-  double contact_ends = 0.0;  // free-grain ends of contacts
-  for (const auto& list : contacts)
-    for (const core::ContactForce& c : list) {
-      contact_ends += (p.frozen[c.i] ? 0.0 : 1.0) + (p.frozen[c.j] ? 0.0 : 1.0);
-      const double zi = p.position[c.i].z, zj = p.position[c.j].z;
-      const double w = segment_fraction(zi, zj, z1, z2);
-      if (w > 0.0) add_outer(s.stress, c.force, c.branch, w / volume);
-    }
-  s.contacts_per_grain = free_grains > 0 ? contact_ends / static_cast<double>(free_grains) : 0.0;
+  ContactStress c{s.kinetic_stress, 0.0};  // the contacts' part added to the kinetic one
+  for (const auto& list : contacts) add_contact_stress(c, p, cell, slab, list);
+  s.stress = c.stress;
+  s.contacts_per_grain = free_grains > 0 ? c.free_ends / static_cast<double>(free_grains) : 0.0;
   return s;
+}
+
+ContactStress contact_stress(const core::Particles& p, const ShearCell& cell, const LayerSlab& slab,
+                             const std::vector<core::ContactForce>& contacts) {
+  ContactStress out;
+  add_contact_stress(out, p, cell, slab, contacts);
+  return out;
+}
+
+void add_contact_stress(ContactStress& out, const core::Particles& p, const ShearCell& cell, const LayerSlab& slab,
+                        const std::vector<core::ContactForce>& contacts) {
+  // Each branch vector weighted by the fraction of it inside the central region.
+  const double z1 = slab.central_low(), z2 = slab.central_high();
+  const double volume = cell.area * (z2 - z1);
+  for (const core::ContactForce& c : contacts) {
+    out.free_ends += (p.frozen[c.i] ? 0.0 : 1.0) + (p.frozen[c.j] ? 0.0 : 1.0);
+    const double w = segment_fraction(p.position[c.i].z, p.position[c.j].z, z1, z2);
+    if (w > 0.0) add_outer(out.stress, c.force, c.branch, w / volume);
+  }
 }
 
 void add_collision_stress(BulkSample& s, const ShearCell& cell, const LayerSlab& slab,

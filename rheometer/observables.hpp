@@ -39,6 +39,18 @@ struct BulkSample {
 BulkSample measure_bulk(const core::Particles& p, const ShearCell& cell, const LayerSlab& slab,
                         const std::vector<std::vector<core::ContactForce>>& contacts, int bins);
 
+/// The contact part of the bulk stress, (1/V) sum_c w f_c (x) l_c over the central region
+/// (each branch weighted by the fraction w of it inside), and the contacts' free-grain ends.
+struct ContactStress {
+  std::array<double, 6> stress{};  ///< [Pa] compression positive, as BulkSample::stress
+  double free_ends = 0.0;          ///< ends of the contacts on free grains
+};
+ContactStress contact_stress(const core::Particles& p, const ShearCell& cell, const LayerSlab& slab,
+                             const std::vector<core::ContactForce>& contacts);
+/// The same added to `out`, contact by contact (measure_bulk starts it from the kinetic part).
+void add_contact_stress(ContactStress& out, const core::Particles& p, const ShearCell& cell, const LayerSlab& slab,
+                        const std::vector<core::ContactForce>& contacts);
+
 /// Adds the collisional stress of the rigid engine to a sample measured with no contacts:
 /// sigma += (1/(V T)) sum_collisions w J (x) l over the central region, each branch l weighted
 /// by the fraction w of it inside the region at the collision, T [s] the window the collisions

@@ -20,7 +20,9 @@ namespace granrheo::rheometer {
 
 RunWork run_work(const Scene& s, bool chained) {
   RunWork w;
-  w.rigid = choose_engine(s).kind == EngineKind::rigid;
+  const EngineKind kind = choose_engine(s).kind;
+  w.rigid = kind == EngineKind::rigid;
+  w.contact_dynamics = kind == EngineKind::contact_dynamics;
   const double d = s.grains.diameter;
   const bool volume = s.drive.mode == DriveMode::volume;
   const double phi = volume ? s.drive.volume_fraction : s.cell.packing_fraction;
@@ -32,11 +34,14 @@ RunWork run_work(const Scene& s, bool chained) {
   const double plate_grains =
       s.cell.lees_edwards ? 0.0 : 2.0 * (phi * area * s.cell.plate_thickness_d / grain_volume + area);
   w.grains = w.rigid ? w.free_grains : w.free_grains + plate_grains;
-  w.time_step = scene_time_step(s);
+  w.time_step = w.contact_dynamics ? s.time.cd_strain_per_step / imposed_shear_rate(s, s.cell.height_d * d)
+                                   : scene_time_step(s);
   w.shear_rate = imposed_shear_rate(s, s.cell.height_d * d);
   w.strain = s.run.strain;
   w.transient_strain = s.run.transient_strain >= 0.0 ? s.run.transient_strain : std::min(1.0, 0.5 * s.run.strain);
-  if (w.rigid) return w;  // the rigid engine's work is counted in collisions (estimate_cost)
+  // The rigid engine's work is counted in collisions, contact dynamics' in grains and strain
+  // (estimate_cost).
+  if (w.rigid || w.contact_dynamics) return w;
   const double shear_steps = s.run.strain / (w.shear_rate * w.time_step);
   w.transient_steps = shear_steps * w.transient_strain / s.run.strain;
   w.averaging_steps = shear_steps - w.transient_steps;
@@ -119,6 +124,8 @@ ThroughputCalibration read_calibration(const toml::table& t, const std::string& 
   c.law_factor["coulomb"] = 1.0;
   c.setup_ns_per_grain = positive(top, "setup_ns_per_grain");
   c.rigid_factor = positive(top, "rigid_factor");
+  if (top.has("cd_factor")) c.cd_factor = positive(top, "cd_factor");
+  if (top.has("cd_speedup")) c.cd_speedup = positive(top, "cd_speedup");
   c.volume_factor = positive(top, "volume_factor");
   if (!top.has("rebuild_sensitivity")) top.fail("rebuild_sensitivity", "rebuild_sensitivity is missing: allowed a number");
   c.rebuild_sensitivity = top.number("rebuild_sensitivity", 0.0, core::Range::finite());
@@ -164,6 +171,8 @@ std::string calibration_to_toml(const ThroughputCalibration& c) {
   o << "code_version = " << toml::value<std::string>(c.code_version) << "\n";
   o << "setup_ns_per_grain = " << c.setup_ns_per_grain << "  # [ns] packing, plates, lists\n";
   o << "rigid_factor = " << c.rigid_factor << "  # [-] rigid CPU / the development machine's model\n";
+  o << "cd_factor = " << c.cd_factor << "  # [-] contact-dynamics CPU / the development machine's model\n";
+  o << "cd_speedup = " << c.cd_speedup << "  # [-] contact dynamics' wall-time speedup on all threads\n";
   o << "volume_factor = " << c.volume_factor << "  # [-] imposed volume / imposed pressure, same rate\n";
   o << "rebuild_sensitivity = " << c.rebuild_sensitivity
     << "  # [-] relative cost per unit of gamma_dot h dt / skin (list rebuilds)\n\n";
@@ -226,6 +235,15 @@ CostEstimate estimate_cost(const Scene& s, const ThroughputCalibration& c, bool 
   e.threads = e.work.rigid ? 1 : scene_threads(s);
   e.basis = c.measured ? "calibrated on " + c.machine + " (" + c.date + ")"
                        : "uncalibrated (" + c.machine + "; run granrheo bench --calibrate for this machine)";
+  if (e.work.contact_dynamics) {
+    // Its CPU per free grain and unit strain (the model auto uses), scaled by this machine's
+    // factor; the wall time by its measured speedup.
+    e.cpu_seconds = contact_dynamics_per_grain_strain(s) * c.cd_factor * e.work.free_grains * s.run.strain +
+                    1e-9 * c.setup_ns_per_grain * e.work.free_grains;
+    e.wall_seconds = e.threads > 1 ? e.cpu_seconds / c.cd_speedup : e.cpu_seconds;
+    if (s.drive.mode == DriveMode::pressure) e.notes.push_back("contact dynamics' settling under the plate is not priced");
+    return e;
+  }
   if (e.work.rigid) {
     // The event-driven engine runs on one thread; its CPU per free grain and unit strain is
     // the measured model auto uses, scaled by this machine's factor.
@@ -274,6 +292,13 @@ std::string describe_estimate(const CostEstimate& e) {
   if (w.rigid) {
     o << "cost estimate (rigid engine, one thread): " << w.free_grains << " grains over strain " << w.strain
       << ": CPU " << e.cpu_seconds << " s; " << e.basis << "\n";
+    return o.str();
+  }
+  if (w.contact_dynamics) {
+    o << "cost estimate (contact dynamics, " << e.threads << " thread(s)): " << w.free_grains << " grains over strain "
+      << w.strain << " in steps of " << w.time_step << " s: wall " << e.wall_seconds << " s, CPU " << e.cpu_seconds
+      << " s; " << e.basis << "\n";
+    for (const auto& note : e.notes) o << "  (" << note << ")\n";
     return o.str();
   }
   o << "cost estimate: " << w.grains << " grains x " << w.steps() << " steps = " << w.particle_steps()

@@ -15,6 +15,7 @@ namespace granrheo::rheometer {
 /// The work of one run, from its scene alone.
 struct RunWork {
   bool rigid = false;              ///< event-driven engine (after engine.kind = "auto" is resolved)
+  bool contact_dynamics = false;   ///< contact dynamics (its work: grains times strain, no DEM steps)
   double grains = 0.0;             ///< soft: all grains, plate grains included; rigid: free grains
   double free_grains = 0.0;        ///< the flowing layer
   double compression_steps = 0.0;  ///< DEM steps settling the plate (pressure mode, fresh start)
@@ -53,6 +54,9 @@ struct ThroughputCalibration {
   std::map<std::string, double> law_factor;  ///< cost of a friction law / cost of "coulomb"
   double setup_ns_per_grain = 0.0;  ///< [ns] packing, plates and lists before the first step
   double rigid_factor = 1.0;  ///< measured rigid CPU / rigid_cost_model() of the development machine
+  /// Measured contact-dynamics CPU / contact_dynamics_per_grain_strain() of the development
+  /// machine, and its wall-time speedup on the calibration's threads (optional in the file).
+  double cd_factor = 1.0, cd_speedup = 1.36;
   /// Imposed volume: cost per particle-step / that of the calibration's imposed pressure at the
   /// same rate (no servo ODE each step, a slightly looser layer).
   double volume_factor = 1.0;

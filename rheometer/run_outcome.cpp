@@ -121,6 +121,7 @@ void add_cost_attributes(RunOutcome& out) {
   a["steps"] = static_cast<double>(c.steps);
   a["particle_steps_per_second"] = c.particle_steps_per_second;
   if (c.event_driven) a["collisions_per_second"] = c.events_per_second;
+  if (c.contact_updates > 0) a["contact_updates_per_second"] = c.contact_updates_per_second;
 }
 
 }  // namespace granrheo::rheometer

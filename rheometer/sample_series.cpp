@@ -24,7 +24,11 @@ SampleSeries SampleSeries::from_table(const TimeSeries& t) {
   SampleSeries s;
   for (const SampleColumn& c : sample_columns) {
     const auto it = std::find(t.names.begin(), t.names.end(), c.name);
-    if (it == t.names.end()) throw InputError(std::string("run file series: no column ") + c.name);
+    if (it == t.names.end()) {
+      if (!c.optional) throw InputError(std::string("run file series: no column ") + c.name);
+      (s.*c.column).assign(t.columns.empty() ? 0 : t.columns.front().size(), 0.0);
+      continue;
+    }
     s.*c.column = t.columns[static_cast<std::size_t>(it - t.names.begin())];
   }
   return s;

@@ -19,6 +19,9 @@ struct Sample {
   double kinetic_pressure = 0.0;                                       ///< [Pa] kinetic part of sigma_zz
   double volume_fraction = 0.0, volume_fraction_global = 0.0, shear_rate = 0.0, contacts_per_grain = 0.0;
   double kinetic_energy = 0.0, plate_velocity_z = 0.0, max_overlap = 0.0;
+  /// Contact dynamics' solver over the window: mean Gauss-Seidel sweeps per step, the largest
+  /// convergence measure a step ended at, the mean interpenetration (0 for other engines).
+  double solver_sweeps = 0.0, solver_residual = 0.0, mean_overlap = 0.0;
   std::vector<double> velocity_profile, volume_fraction_profile;  ///< per bin
 };
 
@@ -30,6 +33,7 @@ struct SampleSeries {
   std::vector<double> kinetic_pressure;                      ///< [Pa] kinetic part of sigma_zz
   std::vector<double> volume_fraction, volume_fraction_global, shear_rate, contacts_per_grain;
   std::vector<double> kinetic_energy, plate_velocity_z, max_overlap;
+  std::vector<double> solver_sweeps, solver_residual, mean_overlap;
   std::vector<std::vector<double>> velocity_profile, volume_fraction_profile;  ///< per sample, per bin
 
   std::size_t size() const { return strain.size(); }
@@ -51,6 +55,8 @@ struct SampleColumn {
   const char* unit;
   double Sample::*value;
   std::vector<double> SampleSeries::*column;
+  /// Absent from run files of earlier versions (read as zeros there).
+  bool optional = false;
 };
 
 /// The scalar columns, in the run file's order.
@@ -75,6 +81,9 @@ inline constexpr SampleColumn sample_columns[] = {
     {"kinetic_energy", "J", &Sample::kinetic_energy, &SampleSeries::kinetic_energy},
     {"plate_velocity_z", "m/s", &Sample::plate_velocity_z, &SampleSeries::plate_velocity_z},
     {"max_overlap_fraction", "-", &Sample::max_overlap, &SampleSeries::max_overlap},
+    {"solver_sweeps", "-", &Sample::solver_sweeps, &SampleSeries::solver_sweeps, true},
+    {"solver_residual", "-", &Sample::solver_residual, &SampleSeries::solver_residual, true},
+    {"mean_overlap_fraction", "-", &Sample::mean_overlap, &SampleSeries::mean_overlap, true},
 };
 
 /// Saves or loads every column (Archive: rheometer/checkpoint_archive.hpp), checking on load

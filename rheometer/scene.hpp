@@ -70,6 +70,9 @@ struct TimeSpec {
   double dt_fraction = 0.1;  ///< [-] dt = fraction * Rayleigh time (used when time_step = 0)
   double time_step = 0.0;    ///< [s] explicit dt, 0: from dt_fraction
   double skin_d = 0.1;       ///< [d] Verlet skin
+  /// [-] contact dynamics: the step h = this / gamma_dot, the strain of a step (the relative
+  /// displacement of neighbours in it, in d)
+  double cd_strain_per_step = 1e-3;
 };
 
 struct RunSpec {
@@ -85,13 +88,23 @@ struct RunSpec {
   std::string start_from;
 };
 
-/// Which engine integrates the grains (SPEC §7): the soft Hertz-Mindlin engine, the
-/// event-driven rigid limit, or the cheaper of the two for the scene.
-enum class EngineKind { soft, rigid, automatic };
+/// Which engine integrates the grains (SPEC §7, §7b): the soft Hertz-Mindlin engine, the
+/// event-driven rigid limit, contact dynamics (the rigid limit with enduring contacts), or
+/// the cheapest of those for the scene.
+enum class EngineKind { soft, rigid, contact_dynamics, automatic };
+
+/// The contact-dynamics solver (core/contact_dynamics_engine.hpp).
+struct ContactDynamicsSpec {
+  double tolerance = 1e-4;    ///< [-] momentum change of a Gauss-Seidel sweep over the impulses' sum
+  int max_iterations = 5000;  ///< sweeps per step before the step fails
+  double theta = 0.5;         ///< [-] q+ = q- + h (theta v+ + (1 - theta) v-), in [0.5, 1]
+  double relaxation = 1.0;    ///< [-] fraction of the way to each local solution, in (0, 1]
+};
 
 struct EngineSpec {
   EngineKind kind = EngineKind::soft;
   contact::WaltonOptions collision;  ///< the rigid engine's collision rule
+  ContactDynamicsSpec cd;            ///< the contact-dynamics solver
   /// [-] `auto` takes the rigid engine when rho d^2 gamma_dot^2 / E is below this; 0: below
   /// the measured cost crossover at the scene's phi (rigid_cost_model()).
   double auto_rigid_below = 0.0;

@@ -292,7 +292,9 @@ SceneSection time_section() {
                       s.time.time_step = r.number("time_step", s.time.time_step, Range::gt(0));
                     },
                     [](std::ostream&, const Scene&) {}},  // written with dt_fraction: one of the two
-                   number_key("skin_d", [](auto& s) -> auto& { return s.time.skin_d; }, Range::oc(0, 1))},
+                   number_key("skin_d", [](auto& s) -> auto& { return s.time.skin_d; }, Range::oc(0, 1)),
+                   number_key("cd_strain_per_step", [](auto& s) -> auto& { return s.time.cd_strain_per_step; },
+                              Range::oc(0, 0.05), "  # contact dynamics: h = this / gamma_dot")},
           .before =
               [](const Reader& r, const Scene&) {
                 if (r.has("dt_fraction") && r.has("time_step"))
@@ -306,7 +308,8 @@ SceneSection engine_section() {
       .echo_rank = 8,
       .keys = {choice_key("kind", "engine",
                           std::vector<std::pair<std::string, EngineKind>>{
-                              {"soft", EngineKind::soft}, {"rigid", EngineKind::rigid}, {"auto", EngineKind::automatic}},
+                              {"soft", EngineKind::soft}, {"rigid", EngineKind::rigid},
+                              {"contact_dynamics", EngineKind::contact_dynamics}, {"auto", EngineKind::automatic}},
                           [](auto& s) -> auto& { return s.engine.kind; }),
                number_key("tangential_restitution", [](auto& s) -> auto& { return s.engine.collision.tangential_restitution; },
                           Range::cc(-1, 1), "  # beta0, rigid engine"),
@@ -319,7 +322,21 @@ SceneSection engine_section() {
                           [](auto& s) -> auto& { return s.engine.collision.soft_coulomb_budget; },
                           "  # mu_p kappa(e) J_n as the soft bound, or mu_p J_n"),
                number_key("auto_rigid_below", [](auto& s) -> auto& { return s.engine.auto_rigid_below; }, Range::ge(0),
-                          "  # rho d^2 gamma_dot^2 / E; 0: the measured crossover")},
+                          "  # rho d^2 gamma_dot^2 / E; 0: the measured crossover"),
+               number_key("cd_tolerance", [](auto& s) -> auto& { return s.engine.cd.tolerance; }, Range::oo(0, 1),
+                          "  # contact dynamics: momentum change of a sweep / impulses"),
+               {"cd_max_iterations",
+                [](const Reader& r, Scene& s) {
+                  if (auto n = r.integer("cd_max_iterations")) {
+                    if (*n < 1 || *n > 100000000) r.out_of_range("cd_max_iterations", "in [1, 100000000]");
+                    s.engine.cd.max_iterations = static_cast<int>(*n);
+                  }
+                },
+                [](std::ostream& o, const Scene& s) {
+                  o << "cd_max_iterations = " << s.engine.cd.max_iterations << "  # Gauss-Seidel sweeps per step\n";
+                }},
+               number_key("cd_theta", [](auto& s) -> auto& { return s.engine.cd.theta; }, Range::cc(0.5, 1)),
+               number_key("cd_relaxation", [](auto& s) -> auto& { return s.engine.cd.relaxation; }, Range::oc(0, 1))},
       .after =
           [](const Reader& r, Scene& s) {
             // auto may pick the rigid engine, whose grains start apart (the packing is built before the choice).

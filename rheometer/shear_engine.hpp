@@ -3,7 +3,8 @@
 // rheometer/shear_loop.cpp asks of an engine, once per sampling window. The soft-sphere
 // engine (rheometer/soft_shear_engine.cpp, a template on the contact model) and the
 // event-driven engine (rheometer/rigid_shear_engine.cpp) implement it; what each can do is
-// its row in rheometer/engine_capabilities.hpp. One virtual call per window costs nothing.
+// its row in rheometer/engine_capabilities.hpp; contact dynamics is
+// rheometer/contact_dynamics_shear_engine.cpp. One virtual call per window costs nothing.
 #include <memory>
 #include <optional>
 #include <string>
@@ -28,6 +29,9 @@ struct EngineSample {
   BulkSample bulk;                         ///< central-region stress, phi, profiles
   double kinetic_energy = 0.0;             ///< [J] all grains, at the window's end
   double max_overlap = 0.0;                ///< [-] largest delta / min(d_i, d_j), last evaluation
+  /// Contact dynamics: mean sweeps per step, the largest convergence measure a step ended at,
+  /// the mean interpenetration (0 for other engines).
+  double solver_sweeps = 0.0, solver_residual = 0.0, mean_overlap = 0.0;
 };
 
 /// One window of the settling stage (imposed pressure on plates, before the shear).
@@ -45,6 +49,7 @@ struct EngineCost {
   std::size_t events = 0;         ///< collisions of an event-driven engine
   bool event_driven = false;      ///< the work is counted in events, not steps
   std::size_t list_builds = 0;
+  std::size_t contact_updates = 0;  ///< local solves of contact dynamics
   long servo_evaluations = 0;     ///< right-hand sides of the drives' ODEs
   int threads = 1;
 };
@@ -53,7 +58,7 @@ class ShearEngine {
  public:
   virtual ~ShearEngine() = default;
 
-  /// "soft" or "rigid": the result file's engine attribute.
+  /// "soft", "rigid" or "contact_dynamics": the result file's engine attribute.
   virtual const char* name() const = 0;
   /// The grains as they are between windows.
   virtual const core::Particles& particles() const = 0;
@@ -97,5 +102,7 @@ std::unique_ptr<ShearEngine> make_soft_shear_engine(const Scene& scene, const Sh
                                                     const std::optional<RestartState>& restart, ShearState& state);
 std::unique_ptr<ShearEngine> make_rigid_shear_engine(const Scene& scene, const ShearCell& cell,
                                                      core::Particles& particles);
+std::unique_ptr<ShearEngine> make_contact_dynamics_shear_engine(const Scene& scene, const ShearCell& cell,
+                                                                core::Particles& particles, ShearState& state);
 
 }  // namespace granrheo::rheometer

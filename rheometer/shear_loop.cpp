@@ -58,8 +58,10 @@ class ShearLoop {
       if (!scene_.run.start_from.empty()) restart = restore_final_state(particles_, cell_, scene_.run.start_from);
     }
     state_.top_plane = cell_.top_plane;
-    engine_ = kind == EngineKind::rigid ? make_rigid_shear_engine(scene_, cell_, particles_)
-                                        : make_soft_shear_engine(scene_, cell_, particles_, restart, state_);
+    if (kind == EngineKind::rigid) engine_ = make_rigid_shear_engine(scene_, cell_, particles_);
+    else if (kind == EngineKind::contact_dynamics)
+      engine_ = make_contact_dynamics_shear_engine(scene_, cell_, particles_, state_);
+    else engine_ = make_soft_shear_engine(scene_, cell_, particles_, restart, state_);
     start_wall_ = std::chrono::steady_clock::now();
     start_cpu_ = process_cpu_seconds();
   }
@@ -170,12 +172,28 @@ class ShearLoop {
     std::ostringstream msg;
     msg << "; the " << engine_->name() << " shear cell was at strain " << (series_.size() ? series_.strain.back() : 0.0);
     const double modulus = scene_.material.youngs_modulus;
-    if (series_.size()) msg << " with P_top = " << series_.p_top.back() << " Pa (P/E = " << series_.p_top.back() / modulus << ")";
+    const bool rigid_grains = kind_ == EngineKind::contact_dynamics;  // E plays no part
+    if (series_.size()) {
+      msg << " with P_top = " << series_.p_top.back() << " Pa";
+      if (!rigid_grains) msg << " (P/E = " << series_.p_top.back() / modulus << ")";
+    }
     msg << " and global phi " << global_phi();
     const double rate = imposed_shear_rate(scene_, gap());
-    msg << ", gdot d sqrt(rho_p/E) = " << rate * cell_.diameter * std::sqrt(scene_.grains.density / modulus);
+    if (!rigid_grains) msg << ", gdot d sqrt(rho_p/E) = " << rate * cell_.diameter * std::sqrt(scene_.grains.density / modulus);
     msg << engine_->failure_hint();
     if (what.find("overlap limit exceeded") == std::string::npos) return msg.str();  // the cause is named already
+    if (kind_ == EngineKind::contact_dynamics) {
+      // Rigid grains: no elastic regime, the only cause is a packing the drive jams.
+      msg << "; at global phi = " << global_phi();
+      if (scene_.drive.mode == DriveMode::volume && hooks_.jamming_fraction) {
+        const double mu_max = contact::friction_law(scene_.friction.law).largest_mu(scene_.friction);
+        msg << " (rigid grains with mu_p = " << mu_max << " jam at phi_c = " << hooks_.jamming_fraction(mu_max)
+            << "; the central phi is higher than the global)";
+      }
+      msg << ": above jamming rigid grains cannot flow at an imposed volume; lower drive.volume_fraction or impose "
+             "the pressure (drive.mode = \"pressure\")";
+      return msg.str();
+    }
     if (scene_.drive.mode == DriveMode::volume && !hooks_.jamming_fraction) {
       msg << "; imposed volume at global phi = " << global_phi()
           << ": above jamming the pressure is elastic, set by E (lower drive.volume_fraction), or the drive "
@@ -280,6 +298,9 @@ class ShearLoop {
     s.kinetic_energy = m.kinetic_energy;
     s.plate_velocity_z = state_.plate_vz;
     s.max_overlap = m.max_overlap;
+    s.solver_sweeps = m.solver_sweeps;
+    s.solver_residual = m.solver_residual;
+    s.mean_overlap = m.mean_overlap;
     s.velocity_profile = std::move(m.bulk.velocity_x);
     s.volume_fraction_profile = std::move(m.bulk.volume_fraction_bins);
     series_.push(std::move(s));
@@ -384,6 +405,8 @@ class ShearLoop {
     c.grains = particles_.size();
     c.particle_steps_per_second = static_cast<double>(e.steps) * particles_.size() / c.wall_seconds;
     c.events_per_second = static_cast<double>(e.events) / c.wall_seconds;
+    c.contact_updates = e.contact_updates;
+    c.contact_updates_per_second = static_cast<double>(e.contact_updates) / c.wall_seconds;
     c.list_builds = e.list_builds;
     c.servo_evaluations = e.servo_evaluations;
     c.threads = e.threads;
@@ -448,7 +471,8 @@ RunOutcome run_shear_cell(const Scene& scene, const CheckpointControl& control, 
     const int threads = check_checkpoint_header(in, scene, control.path);
     ShearLoop loop(scene, choice.kind, control, hooks, &in);
     out = loop.resume(in);
-    if (choice.kind != EngineKind::rigid && threads != omp_get_max_threads())
+    // The rigid engine runs on one thread; contact dynamics gives the same bits on any count.
+    if (choice.kind == EngineKind::soft && threads != omp_get_max_threads())
       out.warnings.push_back("resumed on " + std::to_string(omp_get_max_threads()) + " threads from a checkpoint of " +
                              std::to_string(threads) + ": the result is not bit-identical to an uninterrupted run");
   }

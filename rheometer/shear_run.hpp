@@ -36,6 +36,8 @@ struct RunCost {
   std::size_t grains = 0;             ///< all grains, plates included
   double particle_steps_per_second = 0.0;  ///< grains * steps / wall seconds
   double events_per_second = 0.0;          ///< events / wall seconds
+  std::size_t contact_updates = 0;         ///< contact dynamics' local solves
+  double contact_updates_per_second = 0.0; ///< those / wall seconds
   std::size_t list_builds = 0;
   long servo_evaluations = 0;         ///< right-hand sides of the plate ODE
   int threads = 1;

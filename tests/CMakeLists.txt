@@ -35,7 +35,8 @@ target_link_libraries(test_rheometer_io PRIVATE granrheo::rheometer_io)
 
 granrheo_test_binary(test_rheometer main.cpp rheometer/test_building_blocks.cpp
                      rheometer/test_shear_cell.cpp rheometer/test_rigid_shear.cpp
-                     rheometer/test_fuzz_checkpoints.cpp rheometer/test_table_law.cpp)
+                     rheometer/test_fuzz_checkpoints.cpp rheometer/test_table_law.cpp
+                     rheometer/test_contact_dynamics_shear.cpp)
 target_link_libraries(test_rheometer PRIVATE granrheo::rheometer granrheo::meanfield)
 add_test(NAME cli_scene_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_scene_bad_input.sh $<TARGET_FILE:granrheo>)
 add_test(NAME cli_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_sweep.sh $<TARGET_FILE:granrheo>)
@@ -53,7 +54,7 @@ granrheo_test_binary(test_hard_cases main.cpp hard_cases/sharp_friction_transiti
                      hard_cases/elastic_regime.cpp hard_cases/large_initial_overlap.cpp
                      hard_cases/grazing_collisions.cpp hard_cases/fast_periodic_crossing.cpp
                      hard_cases/light_plate.cpp hard_cases/inelastic_collapse.cpp
-                     hard_cases/non_finite_input.cpp)
+                     hard_cases/non_finite_input.cpp hard_cases/contact_dynamics_cases.cpp)
 target_link_libraries(test_hard_cases PRIVATE granrheo::rheometer granrheo::meanfield)
 # Beyond the paper's drives: imposed shear stress (tests/drives/).
 granrheo_test_binary(test_drives main.cpp drives/test_stress_imposed.cpp drives/test_speed_dependent_friction.cpp

@@ -127,10 +127,12 @@ std::vector<std::string> findings(const KnobPlan& plan, const std::vector<KnobRo
     s << fr.resolved << " of " << rows.size() - 1 << " values differ from the reference by more than 2 sigma";
     if (fr.law) {
       const auto& law = *fr.law;
-      s << "; |systematic| = " << percent(law.prefactor, 3) << " x (" << (plan.knob == Knob::stiffness ? "P/E" : plan.knob == Knob::cell ? "d/L" : "dt/t_R")
+      s << "; |systematic| = " << percent(law.prefactor, 3) << " x ("
+        << (plan.knob == Knob::stiffness ? "P/E" : plan.knob == Knob::cell ? "d/L" : plan.knob == Knob::cd_step ? "gamma_dot h" : "dt/t_R")
         << ")^" << law.exponent << " (+-" << law.exponent_error << ")";
       const double at = law.inverse(0.005);
       if (plan.knob == Knob::dt) s << "; exceeds 0.5% at dt/t_R = " << at;
+      if (plan.knob == Knob::cd_step) s << "; exceeds 0.5% at gamma_dot h = " << at;
       if (plan.knob == Knob::stiffness) s << "; exceeds 0.5% below E/P = " << 1.0 / at;
       if (plan.knob == Knob::cell) s << "; exceeds 0.5% below L = " << 1.0 / at << " d";
     } else if (fr.resolved == 0) {
@@ -280,7 +282,7 @@ void add_accuracy_command(CLI::App& app) {
                   "and P/(rho d^2 gdot^2) against CPU seconds (docs/accuracy.md)");
   cmd->add_option("scene", opt->scene, "scene file")->required();
   add_scene_overrides(cmd, opt->overrides);
-  cmd->add_option("--knob", opt->knob, "dt | stiffness | cell | strain | skin")->required();
+  cmd->add_option("--knob", opt->knob, "dt | stiffness | cell | strain | skin | cd_step (contact dynamics' gamma_dot h)")->required();
   cmd->add_option("--values", opt->values,
                   "the knob's values (dt/t_R, E/P, L/d, averaging strain, skin/d); default: the issue's ranges")
       ->delimiter(',');

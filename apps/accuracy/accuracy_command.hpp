@@ -1,5 +1,5 @@
 #pragma once
-// `granrheo accuracy SCENE --knob dt|stiffness|cell|strain|skin [--values ...]`: what
+// `granrheo accuracy SCENE --knob dt|stiffness|cell|strain|skin|cd_step [--values ...]`: what
 // accuracy costs, one knob at a time (docs/accuracy.md).
 #include <CLI/CLI.hpp>
 

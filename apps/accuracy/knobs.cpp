@@ -30,7 +30,8 @@ Knob parse_knob(const std::string& name) {
   if (name == "cell") return Knob::cell;
   if (name == "strain") return Knob::strain;
   if (name == "skin") return Knob::skin;
-  throw InputError("--knob " + name + " is not a known knob: allowed dt, stiffness, cell, strain, skin");
+  if (name == "cd_step") return Knob::cd_step;
+  throw InputError("--knob " + name + " is not a known knob: allowed dt, stiffness, cell, strain, skin, cd_step");
 }
 
 std::string knob_name(Knob k) {
@@ -40,6 +41,7 @@ std::string knob_name(Knob k) {
     case Knob::cell: return "cell";
     case Knob::strain: return "strain";
     case Knob::skin: return "skin";
+    case Knob::cd_step: return "cd_step";
   }
   return "";
 }
@@ -51,6 +53,7 @@ std::vector<double> default_values(Knob k) {
     case Knob::cell: return {8, 10, 15, 20, 30};
     case Knob::strain: return {2.5, 5, 10, 20, 40};
     case Knob::skin: return {0.05, 0.1, 0.2, 0.3, 0.5};
+    case Knob::cd_step: return {3e-4, 1e-3, 3e-3, 1e-2, 3e-2};
   }
   return {};
 }
@@ -144,6 +147,18 @@ KnobPlan plan_knob(Knob k, const rheometer::Scene& scene, std::vector<double> va
           std::min_element(values.begin(), values.end(),
                            [&](double a, double b) { return std::abs(a - scene.time.skin_d) < std::abs(b - scene.time.skin_d); }) -
           values.begin());
+      break;
+    case Knob::cd_step:
+      // Contact dynamics' step h = value / gamma_dot (time.cd_strain_per_step): the relative
+      // displacement of neighbours in a step, in d. The smallest is the reference.
+      plan.axis = "gamma_dot h (contact dynamics)";
+      plan.question = "how large may contact dynamics' step be: the error of each observable against gamma_dot h = " +
+                      number(values.front());
+      for (double v : values) {
+        require_in("cd_step", v, 0.0, 0.05, "0 < gamma_dot h <= 0.05");
+        add(v, "cd_step-" + number(v), {"engine.kind=\"contact_dynamics\"", "time.cd_strain_per_step=" + number(v)});
+      }
+      plan.reference = 0;
       break;
   }
   return plan;

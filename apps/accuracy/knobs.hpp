@@ -8,14 +8,14 @@
 
 namespace granrheo::apps {
 
-enum class Knob { dt, stiffness, cell, strain, skin };
+enum class Knob { dt, stiffness, cell, strain, skin, cd_step };
 
-/// "dt", "stiffness", "cell", "strain", "skin"; throws InputError naming --knob otherwise.
+/// "dt", "stiffness", "cell", "strain", "skin", "cd_step"; throws InputError naming --knob otherwise.
 Knob parse_knob(const std::string& name);
 std::string knob_name(Knob k);
 
 struct KnobPoint {
-  double value = 0.0;                  ///< as the user gives it (dt / t_R, E / P, L / d, strain, skin / d)
+  double value = 0.0;                  ///< as the user gives it (dt / t_R, E / P, L / d, strain, skin / d, gamma_dot h)
   std::string name;                    ///< of the sweep point
   std::vector<std::string> set, unset; ///< overrides of the base scene
   bool rigid = false;                  ///< the event-driven engine (the E -> infinity point)
@@ -32,7 +32,7 @@ struct KnobPlan {
 };
 
 /// The default values of a knob (issue ranges: dt/t_R 0.02..0.3, E/P 1e2..1e5, L 8..30 d,
-/// averaging strain 2.5..40, skin 0.05..0.5 d).
+/// averaging strain 2.5..40, skin 0.05..0.5 d, contact dynamics' gamma_dot h 3e-4..3e-2).
 std::vector<double> default_values(Knob k);
 
 /// The points for `values` (empty: the defaults) on `scene`. Throws InputError naming --values

@@ -149,6 +149,21 @@ int calibrate(const std::vector<int>& thread_counts, const std::string& path) {
     std::cout << "rigid engine: CPU " << out.cost.cpu_seconds << " s for strain " << s.run.strain << ", "
               << c.rigid_factor << " x the development machine's model\n";
   }
+  // Contact dynamics against the development machine's model on the same cell: CPU on one
+  // thread, and the wall-time speedup on all of them.
+  {
+    const std::vector<std::string> cd = {"engine.kind=\"contact_dynamics\"",
+                                         "drive={mode=\"volume\", volume_fraction=0.55, shear_rate=10.0}"};
+    rheometer::Scene one = calibration_scene("quick", 0.5, 1, cd), all = calibration_scene("quick", 0.5, most, cd);
+    const rheometer::RunOutcome a = rheometer::run_shear_cell(one), b = rheometer::run_shear_cell(all);
+    const double model = rheometer::contact_dynamics_per_grain_strain(one) *
+                         a.record.numeric_attributes.at("grains_free") * one.run.strain;
+    c.cd_factor = a.cost.cpu_seconds / model;
+    c.cd_speedup = a.cost.wall_seconds / b.cost.wall_seconds;
+    std::cout << "contact dynamics: CPU " << a.cost.cpu_seconds << " s for strain " << one.run.strain << ", "
+              << c.cd_factor << " x the development machine's model; " << c.cd_speedup << " x faster on " << most
+              << " threads\n";
+  }
   std::filesystem::create_directories(std::filesystem::absolute(path).parent_path());
   write_atomically(path, [&](std::ostream& out) { out << rheometer::calibration_to_toml(c); });
   std::cout << "wrote " << path << "\n";

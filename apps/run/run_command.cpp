@@ -96,6 +96,12 @@ void print_summary(const rheometer::RunOutcome& out) {
             << c.servo_evaluations << " servo RHS evaluations\n";
   std::cout << "shear stage: shear_steps=" << c.shear_steps << " shear_particle_steps_per_s="
             << static_cast<double>(c.shear_steps) * c.grains / c.shear_wall_seconds << "\n";
+  if (c.contact_updates > 0) {
+    const auto& a = out.record.numeric_attributes;
+    std::cout << "contact dynamics: " << c.contact_updates << " contact updates, " << c.contact_updates_per_second
+              << " per second (" << c.contact_updates_per_second / c.threads << " per thread), "
+              << a.at("cd_sweeps_per_step") << " Gauss-Seidel sweeps per step\n";
+  }
   for (const auto& w : out.warnings) std::cout << "warning: " << w << "\n";
 }
 

@@ -19,8 +19,7 @@ class StressPlate final : public Drive {
 
   void start_shear(DriveHost& host, ShearState& state) override {
     make_servo(host, state.top_velocity);
-    strain_at_stall_check_ = 0.0;
-    next_stall_check_ = 1.0 / host.scene().drive.initial_shear_rate;
+    watch_.start(host.scene());
   }
 
   // The held force with the contacts' damping only: the plate slides past the grains it
@@ -40,33 +39,10 @@ class StressPlate final : public Drive {
     check_plate_step(host, state.top_velocity, "v_x");
   }
 
-  // Once per time of one strain unit at the initial rate the layer must have sheared by
-  // 0.01, and it must reach run.strain within 20 times the time the initial rate needs.
   void check(DriveHost& host, ShearState& state) override {
-    const Scene& scene = host.scene();
-    const double gap = host.cell().gap(state.top_plane);
-    host.set_affine_flow(state.top_velocity / gap);
-    const double unit = 1.0 / scene.drive.initial_shear_rate;  // [s] one strain unit at the initial rate
+    host.set_affine_flow(state.top_velocity / host.cell().gap(state.top_plane));
     const double elapsed = static_cast<double>(host.steps() - host.shear_start_step()) * host.time_step();
-    const bool too_long = elapsed >= stalled_time_factor * scene.run.strain * unit;
-    if (elapsed < next_stall_check_ && !too_long) return;
-    const bool stopped = state.strain - strain_at_stall_check_ < 0.01;
-    next_stall_check_ = elapsed + unit;
-    strain_at_stall_check_ = state.strain;
-    if (!stopped && !too_long) return;
-    std::ostringstream msg;
-    msg << "under drive.shear_stress = " << scene.drive.rate_value << " Pa the layer ";
-    if (stopped)
-      msg << "stopped flowing: it sheared by less than 0.01 in the last " << unit << " s (one strain unit at "
-          << "drive.initial_shear_rate = " << scene.drive.initial_shear_rate << " 1/s)";
-    else
-      msg << "sheared to strain " << state.strain << " of run.strain = " << scene.run.strain << " in "
-          << stalled_time_factor << " times the time drive.initial_shear_rate = " << scene.drive.initial_shear_rate
-          << " 1/s needs";
-    msg << "; the plate's shear rate V_top/h is now " << state.top_velocity / gap
-        << " 1/s: the imposed stress is at or below the layer's yield stress (it jammed), or "
-           "drive.initial_shear_rate is far above the rate this stress gives";
-    throw SimulationError(msg.str());
+    watch_.check(host.scene(), state, elapsed, host.cell().gap(state.top_plane));
   }
 
   void save(CheckpointWriter& out) override { serialize(out); }
@@ -82,8 +58,7 @@ class StressPlate final : public Drive {
   template <class Archive>
   void serialize(Archive& ar) {
     servo_->serialize(ar);
-    ar("next_stall_check", next_stall_check_);
-    ar("strain_at_stall_check", strain_at_stall_check_);
+    watch_.serialize(ar);
   }
 
   void make_servo(DriveHost& host, double v) {
@@ -95,13 +70,43 @@ class StressPlate final : public Drive {
                                          host.cell().diameter, s.layer_stiffness);
   }
 
-  static constexpr double stalled_time_factor = 20.0;
   std::unique_ptr<WallServo> servo_;
-  double imposed_stress_ = 0.0;                                  // [Pa]
-  double next_stall_check_ = 0.0, strain_at_stall_check_ = 0.0;  // [s] of shear, [-]
+  double imposed_stress_ = 0.0;  // [Pa]
+  StallWatch watch_;
 };
 
 }  // namespace
+
+void StallWatch::start(const Scene& scene) {
+  strain_at_check_ = 0.0;
+  next_check_ = 1.0 / scene.drive.initial_shear_rate;
+}
+
+// Once per time of one strain unit at the initial rate the layer must have sheared by 0.01,
+// and it must reach run.strain within 20 times the time the initial rate needs.
+void StallWatch::check(const Scene& scene, const ShearState& state, double elapsed, double gap) {
+  constexpr double stalled_time_factor = 20.0;
+  const double unit = 1.0 / scene.drive.initial_shear_rate;  // [s] one strain unit at the initial rate
+  const bool too_long = elapsed >= stalled_time_factor * scene.run.strain * unit;
+  if (elapsed < next_check_ && !too_long) return;
+  const bool stopped = state.strain - strain_at_check_ < 0.01;
+  next_check_ = elapsed + unit;
+  strain_at_check_ = state.strain;
+  if (!stopped && !too_long) return;
+  std::ostringstream msg;
+  msg << "under drive.shear_stress = " << scene.drive.rate_value << " Pa the layer ";
+  if (stopped)
+    msg << "stopped flowing: it sheared by less than 0.01 in the last " << unit << " s (one strain unit at "
+        << "drive.initial_shear_rate = " << scene.drive.initial_shear_rate << " 1/s)";
+  else
+    msg << "sheared to strain " << state.strain << " of run.strain = " << scene.run.strain << " in "
+        << stalled_time_factor << " times the time drive.initial_shear_rate = " << scene.drive.initial_shear_rate
+        << " 1/s needs";
+  msg << "; the plate's shear rate V_top/h is now " << state.top_velocity / gap
+      << " 1/s: the imposed stress is at or below the layer's yield stress (it jammed), or "
+         "drive.initial_shear_rate is far above the rate this stress gives";
+  throw SimulationError(msg.str());
+}
 
 std::unique_ptr<Drive> make_stress_plate_drive() { return std::make_unique<StressPlate>(); }
 

@@ -95,7 +95,7 @@ expect "$tmp/table2d_rigid.toml" 'engine.kind = "rigid" does not offer friction.
 # run --estimate, and by a sweep before any point runs.
 scene rigid_pressure '[engine]\nkind = "rigid"'
 expect "$tmp/rigid_pressure.toml" 'engine.kind = "rigid" does not offer imposed pressure on plates (drive.mode = "pressure"): it supports imposed volume between plates'
-expect "$tmp/rigid_pressure.toml" 'engine.kind = "soft" or "auto" does' --estimate
+expect "$tmp/rigid_pressure.toml" 'engine.kind = "soft" or "contact_dynamics" or "auto" does' --estimate
 scene rigid_contacts 'output.snapshot_strain = 1\noutput.snapshot_contacts = true\n[drive]\nmode = "volume"\nshear_rate = 10\n[engine]\nkind = "rigid"'
 expect "$tmp/rigid_contacts.toml" 'engine.kind = "rigid" has no lasting contacts: output.snapshot_contacts = true is not offered'
 # Imposed shear stress: its starting rate is required, and only there; soft engine, plates.

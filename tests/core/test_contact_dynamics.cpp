@@ -199,9 +199,11 @@ TEST_CASE("Contact dynamics gives the same grains bit for bit on one and two thr
     const double h = 1e-4;
     auto o = options(h, {0, 0, -g});
     o.tolerance = 1e-6;
+    o.max_overlap_fraction = 0.5;  // the cloud starts with 2% overlaps and 0.5 m/s impacts
     core::ContactDynamicsEngine engine(p, box, coulomb(0.5, 0.2, h), o);
     for (int s = 0; s < 300; ++s) engine.step();
-    CHECK(engine.stats().colours > 1);
+    CHECK(engine.stats().interface_contacts > 0);
+    CHECK(engine.stats().interface_contacts < engine.stats().contacts / 2);
     out.push_back(p);
   }
   omp_set_num_threads(omp_get_num_procs());

@@ -168,6 +168,7 @@ Engine make_engine(core::Particles& p, const core::Box& box, double h, const Vec
   o.tolerance = tolerance;
   o.max_iterations = 100000;
   o.body_acceleration = gravity;
+  o.max_overlap_fraction = 0.5;  // the clouds start with 2% overlaps and 0.5 m/s impacts
   return Engine(p, box, Coulomb(contact::CoulombFriction(0.5), 0.3, h), o);
 }
 

@@ -95,5 +95,5 @@ TEST_CASE("Capability rows: every drive and law is run by some engine, so auto a
   // The rigid row's refusal of imposed pressure says what to do instead.
   const std::string what = testing::message_of([] { parse_scene("[engine]\nkind = \"rigid\"\n", "p.toml"); });
   CHECK(what.find("f1(phi)^(-1/2)") != std::string::npos);
-  CHECK(what.find("engine.kind = \"soft\" or \"auto\" does") != std::string::npos);
+  CHECK(what.find("engine.kind = \"soft\" or \"contact_dynamics\" or \"auto\" does") != std::string::npos);
 }

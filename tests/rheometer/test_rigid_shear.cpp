@@ -159,10 +159,18 @@ TEST_CASE("engine auto: rigid where rho d^2 gamma_dot^2 / E is small, soft other
   CHECK(given.kind == EngineKind::soft);
   CHECK(given.reason.find("engine.auto_rigid_below") != std::string::npos);
   s.drive.mode = DriveMode::pressure;
-  s.material.youngs_modulus = 1e12;
+  s.material.youngs_modulus = 1e8;  // k = 2.5e-9: soft ~2.2e-3 s per grain and strain, contact dynamics ~5e-3
   const EngineChoice pressure = choose_engine(s);
   CHECK(pressure.kind == EngineKind::soft);
   CHECK(pressure.reason.find("does not offer imposed pressure") != std::string::npos);
+  // Stiffer: the event-driven engine cannot, contact dynamics (whose cost does not grow with E)
+  // is cheaper than the soft engine, and the reason gives both costs.
+  s.engine.auto_rigid_below = 0.0;
+  s.material.youngs_modulus = 1e13;
+  const EngineChoice stiffest = choose_engine(s);
+  CHECK(stiffest.kind == EngineKind::contact_dynamics);
+  CHECK(stiffest.reason.find("engine auto: contact_dynamics, because its expected CPU per grain and unit strain") !=
+        std::string::npos);
   CHECK(rigidity_number(rigid_scene("")) == Approx(2.5e-10).epsilon(1e-9));
 }
 
