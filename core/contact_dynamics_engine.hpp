@@ -402,7 +402,7 @@ class ContactDynamicsEngine {
     for (int attempt = 0;; ++attempt) {
       if (attempt > 0) {  // back to the free velocities and the warm impulses
         p_.velocity = free_velocity_;
-        if constexpr (friction) p_.angular_velocity = free_spin_;
+        if constexpr (friction) p_.angular_velocity = old_spin_;  // the body force does not turn grains
         c_.rn = warm_rn_;
         c_.rt = warm_rt_;
         for (std::size_t b = 0; b < bodies_.size(); ++b) bodies_[b].velocity = body_free_velocity_[b], set_body_velocity(b);
@@ -410,7 +410,6 @@ class ContactDynamicsEngine {
         ++stats_.relaxed_steps;
       } else {
         free_velocity_ = p_.velocity;
-        if constexpr (friction) free_spin_ = p_.angular_velocity;
         warm_rn_ = c_.rn;
         warm_rt_ = c_.rt;
       }
@@ -652,7 +651,7 @@ class ContactDynamicsEngine {
   std::vector<Vec3> body_old_velocity_, body_free_velocity_, body_sum_, body_response_;
   std::vector<Vec3> old_velocity_, old_spin_, build_position_, sweep_velocity_, sweep_spin_;
   std::vector<double> grain_partial_, contact_partial_;
-  std::vector<Vec3> free_velocity_, free_spin_, warm_rt_;  // the step's start, for a damped retry
+  std::vector<Vec3> free_velocity_, warm_rt_;  // the step's start, for a damped retry
   std::vector<double> warm_rn_;
   double relaxation_ = 1.0;
   std::size_t steps_since_build_ = 0;

@@ -325,7 +325,7 @@ class ContactDynamicsShearEngine final : public ShearEngine {
 }  // namespace
 
 std::unique_ptr<ShearEngine> make_contact_dynamics_shear_engine(const Scene& scene, const ShearCell& cell,
-                                                                core::Particles& particles, ShearState&) {
+                                                                core::Particles& particles) {
   const double h = contact_dynamics_step(scene, cell);
   const contact::AnyNonSmoothContact law = contact::make_nonsmooth_contact(scene.friction, scene_material(scene), h);
   return std::visit(

@@ -103,6 +103,6 @@ std::unique_ptr<ShearEngine> make_soft_shear_engine(const Scene& scene, const Sh
 std::unique_ptr<ShearEngine> make_rigid_shear_engine(const Scene& scene, const ShearCell& cell,
                                                      core::Particles& particles);
 std::unique_ptr<ShearEngine> make_contact_dynamics_shear_engine(const Scene& scene, const ShearCell& cell,
-                                                                core::Particles& particles, ShearState& state);
+                                                                core::Particles& particles);
 
 }  // namespace granrheo::rheometer
