@@ -173,10 +173,8 @@ const std::array<FrictionLawRow, 6>& rows() {
      .summary = "mu1 below F*, mu2 above (the sharp limit of tanh)",
      .keys = {"mu1", "mu2", "critical_force", "critical_force_pd2", "critical_force_ed2"},
      .example = "mu1 = 0.2\nmu2 = 0.7\ncritical_force = 5e-4",
-     // Contact dynamics: contacts whose r_n / h sits on the jump flip mu_p from sweep to sweep
-     // and Gauss-Seidel cycles (measured: no step of the quick cell's compression converged,
-     // damped or ramped over 1% of F*); the tanh law at small S*/F* converges.
-     .engines = {.soft = true, .rigid = true, .contact_dynamics = false},
+     // Contact dynamics fills the jump (mu_p in [mu_1, mu_2] at F* exactly: contact/nonsmooth_contact.hpp).
+     .engines = {.soft = true, .rigid = true, .contact_dynamics = true},
      .cost_like = "step",
      .read = read_step,
      .write = write_step,

@@ -16,13 +16,30 @@
 //   r_t = -u_free_t / W_t  if |r_t| <= mu r_n    (sticking: u_t = 0)
 //   r_t = -mu r_n u_free_t / |u_free_t|  else    (sliding: u_t = u_free_t (1 - mu r_n W_t / |u_free_t|),
 //                                                 parallel to u_free_t, opposite to r_t)
-// r_n does not depend on mu, so a force-dependent mu_p (tanh, step with S* = 0, table) is
-// exactly consistent with the solved r_n: no fixed point between the force and the cone. The
+// r_n does not depend on mu, so a force-dependent mu_p (tanh, table) is exactly consistent
+// with the solved r_n: no fixed point between the force and the cone within one contact. The
 // floor w is where the impact law and the gap enter (core/contact_dynamics_engine.hpp):
 // w = -e u_n^- at an impact, 0 at a persisting contact, -g/h at a contact still open by g.
+//
+// A force-dependent law across contacts. Within one contact mu_p(r_n / h) is exact, but
+// between contacts there is a fixed point: a contact just below a rise of mu_p slides at the
+// lower value and passes load to its neighbours, which load it back up the rise, where it
+// holds more and sheds the load again. Plain Gauss-Seidel cycles where d(mu_p F)/dF is large
+// (the tanh law's transition at small S*/F*); at the step law's jump (S* = 0) the
+// discontinuous problem may have no solution at all. Its rigid limit is the filled graph,
+// mu_p in [mu_1, mu_2] at F_n = F* exactly (Filippov's convention: a soft contact whose force
+// hovers at F* slides with the time average of the two values). The local solve reaches both
+// by a bisection on each contact's mu within the step (FrictionBisection): mu moves to the
+// law's value mu_p(r_n / h) by a gain that halves each time that value lies on the other side
+// of mu than at the contact's last solve. A contact whose target never turns back uses the
+// law's value exactly; one that keeps turning converges, bracketed, to the mu of the fixed
+// point (for a continuous law mu = mu_p(r_n / h) there; at the jump an intermediate mu with
+// r_n / h -> F*).
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string_view>
+#include <type_traits>
 #include <variant>
 
 #include "contact/friction_registry.hpp"
@@ -56,6 +73,18 @@ struct NonSmoothLawOf<L> {
 /// The force laws contact dynamics can use (derived from ForceLaw).
 using NonSmoothFrictionLaw = ForEachForceLaw<NonSmoothLawOf>;
 
+/// The friction coefficient one contact uses over the sweeps of a step, for a force-dependent
+/// law (header comment): the current mu [-], its gain [-] (0: not yet set this step) and the
+/// side of the last target (+1 above mu, -1 below, 0 none yet).
+struct FrictionBisection {
+  double mu = 0.0;
+  double gain = 0.0;
+  std::int8_t side = 0;
+};
+
+/// No state over the sweeps: a constant mu_p, or none.
+struct NoSweepState {};
+
 /// One contact's impulse [N s] on grain i: normal part r_n >= 0 along n, tangential part r_t
 /// in the tangent plane (global components).
 struct LocalImpulse {
@@ -69,6 +98,10 @@ template <class L>
 class NonSmoothContact {
  public:
   static constexpr bool has_friction = !std::is_same_v<L, NoSlipResistance>;
+  /// mu_p depends on F_n: the local solve bisects on each contact's mu (FrictionBisection).
+  static constexpr bool force_dependent = has_friction && !std::is_same_v<L, CoulombFriction>;
+  /// What one contact carries from sweep to sweep within a step (reset at each step).
+  using SweepState = std::conditional_t<force_dependent, FrictionBisection, NoSweepState>;
 
   /// e in [0, 1]: Newton's restitution at an impact; h [s] the time step (F_n = r_n / h).
   NonSmoothContact(const L& law, double restitution, double time_step)
@@ -89,13 +122,16 @@ class NonSmoothContact {
   /// The exact local solve (header comment). un_free [m/s], ut_free [m/s] (in the tangent
   /// plane): the contact's velocity with its own impulse removed; inv_wn = 1/W_n, inv_wt =
   /// 1/W_t [kg]; floor [m/s]: the lowest admissible normal velocity after the step.
+  /// state: the contact's over the step's sweeps (a force-dependent law's mu).
   GRANRHEO_INLINE LocalImpulse solve(double un_free, const core::Vec3& ut_free, double inv_wn, double inv_wt,
-                                     double floor) const {
+                                     double floor, SweepState& state) const {
     LocalImpulse r;
     r.normal = std::max(0.0, (floor - un_free) * inv_wn);
     if constexpr (has_friction) {
       if (r.normal <= 0.0) return r;
-      const double bound = friction_coefficient(r.normal * inv_h_) * r.normal;  // mu_p(F_n) r_n
+      double mu = friction_coefficient(r.normal * inv_h_);  // mu_p(F_n)
+      if constexpr (force_dependent) mu = bisect(state, mu);
+      const double bound = mu * r.normal;
       const core::Vec3 stick = (-inv_wt) * ut_free;
       const double s2 = norm2(stick);
       if (s2 <= bound * bound) {
@@ -108,7 +144,42 @@ class NonSmoothContact {
     return r;
   }
 
+  /// [-] How far a contact's mu lies from the law's graph, filled over its jumps, at the
+  /// solved normal impulse [N s]: the distance to the law's values over F_n (1 +- jump_resolution)
+  /// (0 on the graph, for a constant mu_p, or a contact not carrying).
+  double graph_distance(double normal_impulse, const SweepState& s) const {
+    if constexpr (force_dependent) {
+      if (s.gain == 0.0 || normal_impulse <= 0.0) return 0.0;
+      const double f = normal_impulse * inv_h_;
+      const double a = law_.mu(f * (1.0 - jump_resolution)), b = law_.mu(f), c = law_.mu(f * (1.0 + jump_resolution));
+      const double lo = std::min({a, b, c}), hi = std::max({a, b, c});
+      return s.mu < lo ? lo - s.mu : s.mu > hi ? s.mu - hi : 0.0;
+    } else {
+      return 0.0;
+    }
+  }
+  static void reset(SweepState& s) { s = {}; }
+  /// [-] the force resolution of a jump: a contact within F* (1 +- 1e-3) counts as at F*.
+  static constexpr double jump_resolution = 1e-2;
+
  private:
+  // mu moves towards the law's value by the gain, which halves whenever that value lies on the
+  // other side of mu than at the last solve (header comment).
+  GRANRHEO_INLINE static double bisect(FrictionBisection& s, double target) {
+    if (s.gain == 0.0) {
+      s = {target, 1.0, 0};
+      return target;
+    }
+    const double d = target - s.mu;
+    const std::int8_t side = d > 0.0 ? 1 : d < 0.0 ? -1 : 0;
+    if (side != 0) {
+      if (side == -s.side) s.gain *= 0.5;
+      s.side = side;
+      s.mu += s.gain * d;
+    }
+    return s.mu;
+  }
+
   L law_;
   double restitution_;
   double inv_h_;  // [1/s]

@@ -94,7 +94,7 @@ struct ContactDynamicsStats {
   std::size_t contacts = 0;          ///< contacts of the last step
   std::size_t interface_contacts = 0;  ///< contacts of the last step between the two halves
   std::size_t relaxed_steps = 0;       ///< retries of steps that did not converge (solve_step())
-  int last_sweeps = 0;               ///< sweeps of the last step
+  int last_sweeps = 0;               ///< sweeps of the last step (its retries and rounds included)
   /// [-] the convergence measure of the last sweep of the last step: the grains' (and bodies')
   /// momentum changed by the sweep, sum m |dv| + I |dw| / R, over the sum of the impulses |r|
   double last_change = 0.0;
@@ -102,6 +102,15 @@ struct ContactDynamicsStats {
   /// impulses drift along the null space of the Delassus operator (forces the rigid limit leaves
   /// undetermined) while no grain's velocity changes, so this is reported, not the criterion
   double last_impulse_change = 0.0;
+  /// A force-dependent law: contacts set back onto mu_p's graph after a converged solve, and
+  /// those still off it after the last round (accepted as they are), all steps
+  std::size_t friction_resets = 0;
+  std::size_t off_graph_contacts = 0;
+  /// [-] the sliding contacts' friction impulse off the graph, sum |mu - graph| r_n over
+  /// sum mu r_n: the last step's, and the largest of all steps
+  double friction_defect = 0.0;
+  double largest_friction_defect = 0.0;
+  double friction_defect_sum = 0.0;  ///< [-] the steps' friction_defect summed (mean: / steps)
   double mean_overlap = 0.0;         ///< [-] mean max(0, -g) / d over the last step's contacts
   double max_overlap_fraction = 0.0; ///< [-] largest -g / min(d_i, d_j) there
 };
@@ -165,11 +174,12 @@ class ContactDynamicsEngine {
     std::vector<double> change;     // [N s] |delta r| of the last sweep
     std::vector<std::uint8_t> sliding;
     std::vector<std::int16_t> body_i, body_j;  // body index of a grain, -1 none
+    std::vector<typename Law::SweepState> state;  // the law's own state over the sweeps (a filled jump)
     void clear() {
       for (auto* v : {&i, &j, &entry}) v->clear();
       for (auto* v : {&normal, &branch, &rt}) v->clear();
       for (auto* v : {&shift, &arm_i, &arm_j, &wn, &wt, &inv_wn, &inv_wt, &floor, &rn, &change}) v->clear();
-      sliding.clear(), body_i.clear(), body_j.clear();
+      sliding.clear(), body_i.clear(), body_j.clear(), state.clear();
     }
     std::size_t size() const { return i.size(); }
   };
@@ -352,6 +362,7 @@ class ContactDynamicsEngine {
         c_.sliding.push_back(0);
         c_.body_i.push_back(body_slot_[i]);
         c_.body_j.push_back(body_slot_[j]);
+        c_.state.emplace_back();
         const double overlap = std::max(0.0, -gap);
         overlap_sum += overlap / (p_.radius[i] + p_.radius[j]);
         const double fraction = overlap / (2.0 * std::min(p_.radius[i], p_.radius[j]));
@@ -398,6 +409,7 @@ class ContactDynamicsEngine {
   // far (down to 0.7^3 of engine.cd_relaxation) before it fails.
   void solve_step() {
     relaxation_ = opt_.relaxation;
+    stats_.last_sweeps = 0;
     constexpr int retries = 3;
     for (int attempt = 0;; ++attempt) {
       if (attempt > 0) {  // back to the free velocities and the warm impulses
@@ -405,6 +417,7 @@ class ContactDynamicsEngine {
         if constexpr (friction) p_.angular_velocity = old_spin_;  // the body force does not turn grains
         c_.rn = warm_rn_;
         c_.rt = warm_rt_;
+        c_.state.assign(c_.size(), {});
         for (std::size_t b = 0; b < bodies_.size(); ++b) bodies_[b].velocity = body_free_velocity_[b], set_body_velocity(b);
         relaxation_ *= 0.7;
         ++stats_.relaxed_steps;
@@ -414,8 +427,41 @@ class ContactDynamicsEngine {
         warm_rt_ = c_.rt;
       }
       warm_start();
-      if (solve(attempt == retries)) return;
+      if (solve(attempt == retries) && settle_friction(attempt == retries)) return;
     }
+  }
+
+  // A force-dependent law: contacts whose mu the sweeps left off the law's filled graph
+  // (contact/nonsmooth_contact.hpp: a gain spent in the sweeps' transient, far from where the
+  // contact ends) are set back to the law's value and the sweeps go on, three rounds at most;
+  // what remains is measured (stats). Quick cell, step law at F*/(P d^2) = 1, I = 0.1: the
+  // friction impulse off the graph was 0.52% of the sliding contacts' on average with no
+  // round, 0.09% with three, at 244 and 305 sweeps a step. Returns whether the solve converges.
+  bool settle_friction(bool last) {
+    if constexpr (Law::force_dependent) {
+      constexpr int friction_rounds = 3;
+      for (int round = 0;; ++round) {
+        std::size_t off = 0;
+        double defect = 0.0, friction = 0.0;
+        for (std::size_t k = 0; k < c_.size(); ++k) {
+          const double distance = law_.graph_distance(c_.rn[k], c_.state[k]);
+          if (c_.sliding[k]) defect += distance * c_.rn[k], friction += c_.state[k].mu * c_.rn[k];
+          if (distance > 0.0) ++off;
+        }
+        if (off == 0 || round == friction_rounds) {
+          stats_.off_graph_contacts += off;
+          stats_.friction_defect = friction > 0.0 ? defect / friction : 0.0;
+          stats_.largest_friction_defect = std::max(stats_.largest_friction_defect, stats_.friction_defect);
+          stats_.friction_defect_sum += stats_.friction_defect;
+          return true;
+        }
+        for (std::size_t k = 0; k < c_.size(); ++k)
+          if (law_.graph_distance(c_.rn[k], c_.state[k]) > 0.0) Law::reset(c_.state[k]);
+        stats_.friction_resets += off;
+        if (!solve(last)) return false;
+      }
+    }
+    return true;
   }
 
   void warm_start() {
@@ -434,7 +480,7 @@ class ContactDynamicsEngine {
     const double un_free = un - c_.wn[k] * c_.rn[k];
     Vec3 ut_free{};
     if constexpr (friction) ut_free = (u - un * n) - c_.wt[k] * c_.rt[k];
-    auto r = law_.solve(un_free, ut_free, c_.inv_wn[k], c_.inv_wt[k], c_.floor[k]);
+    auto r = law_.solve(un_free, ut_free, c_.inv_wn[k], c_.inv_wt[k], c_.floor[k], c_.state[k]);
     const double w = relaxation_;
     if (w != 1.0) {  // a convex combination of two impulses of the cone stays in it
       r.normal = w * r.normal + (1.0 - w) * c_.rn[k];
@@ -574,7 +620,7 @@ class ContactDynamicsEngine {
     }
     stats_.sweeps += static_cast<std::size_t>(sweeps);
     stats_.contact_updates += static_cast<std::size_t>(sweeps) * nc;
-    stats_.last_sweeps = sweeps;
+    stats_.last_sweeps += sweeps;
     stats_.last_change = relative;
     stats_.last_impulse_change = impulse_relative;
     if (!converged && last) report_divergence(sweeps, relative);

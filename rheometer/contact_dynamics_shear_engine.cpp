@@ -208,6 +208,10 @@ class ContactDynamicsShearEngine final : public ShearEngine {
     a["cd_theta"] = scene_.engine.cd.theta;
     a["cd_sweeps_per_step"] = st.steps ? static_cast<double>(st.sweeps) / static_cast<double>(st.steps) : 0.0;
     a["cd_contact_updates"] = static_cast<double>(st.contact_updates);
+    a["cd_friction_resets"] = static_cast<double>(st.friction_resets);
+    a["cd_off_graph_contacts"] = static_cast<double>(st.off_graph_contacts);
+    a["cd_largest_friction_defect"] = st.largest_friction_defect;
+    a["cd_mean_friction_defect"] = st.steps ? st.friction_defect_sum / static_cast<double>(st.steps) : 0.0;
     a["compression_steps"] = static_cast<double>(compression_steps_);
     if (cell_.lees_edwards) a["lees_edwards_offset"] = engine_.box().shear_offset();  // [m] +z image along x, at the end
     if (stress_imposed_) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "contact/friction_registry.hpp"
 #include "rheometer/engine_capabilities.hpp"
 #include "rheometer/scene_physics.hpp"
 
@@ -35,11 +36,17 @@ RigidCostModel rigid_cost_model(const Scene& s) {
 
 double contact_dynamics_per_grain_strain(const Scene& s) {
   // Measured on the quick cell (1566 grains, volume-imposed at global phi 0.555, mu_p = 0.5,
-  // tolerance 1e-4, one core): 5.0e-6 s per grain and step at gamma_dot h = 1e-3, the sweeps
-  // per step growing as (gamma_dot h)^beta (docs/contact_dynamics.md, "What it costs").
-  constexpr double per_grain_step = 5.0e-6, beta = 0.5;
+  // tolerance 1e-4, one core): 5.0e-6 s per grain and step at gamma_dot h = 1e-3. The cost of
+  // a step is its sweeps (docs/contact_dynamics.md, "What accuracy costs"; quick cell, I = 0.1):
+  // 146, 164, 198 a step at gamma_dot h = 1e-3, 3e-3, 1e-2 (as (gamma_dot h)^0.13); 164 and
+  // 50 at tolerance 1e-4 and 1e-3 (as tolerance^-0.52); Coulomb 146, tanh (S*/F* = 0.1) 200,
+  // step 194 at F*/(P d^2) = 1 (the bisection onto the filled jump and its rounds included).
+  constexpr double per_grain_step = 5.0e-6, beta = 0.13, tolerance_exponent = -0.52;
   const double strain_per_step = s.time.cd_strain_per_step;
-  return per_grain_step * std::pow(strain_per_step / 1e-3, beta) / strain_per_step;
+  const std::string_view law = contact::friction_law(s.friction.law).cost_like;
+  const double law_factor = law == "step" ? 194.0 / 146.0 : law == "tanh" ? 200.0 / 146.0 : 1.0;
+  return per_grain_step * law_factor * std::pow(strain_per_step / 1e-3, beta) *
+         std::pow(s.engine.cd.tolerance / 1e-4, tolerance_exponent) / strain_per_step;
 }
 
 namespace {

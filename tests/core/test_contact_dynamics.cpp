@@ -215,3 +215,41 @@ TEST_CASE("Contact dynamics gives the same grains bit for bit on one and two thr
     CHECK(out[0].angular_velocity[i].y == out[1].angular_velocity[i].y);
   }
 }
+
+TEST_CASE("The step law's jump is filled: a contact whose force keeps crossing F* bisects onto an intermediate mu",
+          "[core][contact_dynamics][step]") {
+  // The local solve of one contact, called as Gauss-Seidel calls it: its free velocity (so
+  // its r_n) set by the other contacts. A force that crosses F* once keeps the law's value; a
+  // force that keeps crossing halves the gain at each turn and mu converges inside [mu1, mu2].
+  const double h = 1e-4, f_star = 1e-3, mu1 = 0.2, mu2 = 0.8, inv_w = 1e-6;  // [s], [N], [-], [kg]
+  using Step = contact::NonSmoothContact<contact::StepFriction>;
+  const Step law(contact::StepFriction(mu1, mu2, f_star), 0.0, h);
+  const auto solve = [&](double force, Step::SweepState& s) {
+    return law.solve(-force * h / inv_w, {1.0, 0.0, 0.0}, inv_w, inv_w, 0.0, s);  // sliding far beyond the cone
+  };
+  Step::SweepState once;
+  for (const double force : {0.5 * f_star, 0.9 * f_star, 1.5 * f_star, 2.0 * f_star, 3.0 * f_star}) {
+    const contact::LocalImpulse r = solve(force, once);
+    CHECK(r.sliding);
+    CHECK(norm(r.tangential) / r.normal == Approx(force < f_star ? mu1 : mu2).epsilon(1e-14));
+  }
+  CHECK(law.graph_distance(3.0 * f_star * h, once) == 0.0);
+  Step::SweepState turning;
+  double mu = 0.0;
+  for (int sweep = 0; sweep < 60; ++sweep) {
+    const double force = (sweep % 2 ? 1.0 + 1e-4 : 1.0 - 1e-4) * f_star;
+    const contact::LocalImpulse r = solve(force, turning);
+    mu = norm(r.tangential) / r.normal;
+    CHECK(mu >= mu1);
+    CHECK(mu <= mu2);
+  }
+  CHECK(turning.gain < 1e-15);
+  CHECK(mu > mu1 + 0.1 * (mu2 - mu1));
+  CHECK(mu < mu2 - 0.1 * (mu2 - mu1));
+  // On the filled graph while the force sits at F* (within 1%), off it once the force leaves.
+  CHECK(law.graph_distance(f_star * h, turning) == 0.0);
+  CHECK(law.graph_distance(1.5 * f_star * h, turning) == Approx(mu2 - mu));
+  CHECK(law.graph_distance(0.5 * f_star * h, turning) == Approx(mu - mu1));
+  Step::reset(turning);
+  CHECK(norm(solve(0.5 * f_star, turning).tangential) / (0.5 * f_star * h) == Approx(mu1).epsilon(1e-14));
+}

@@ -126,7 +126,7 @@ FrictionContactProblem* siconos_problem(const Problem& pr) {
 }
 
 struct Solved {
-  std::vector<double> r;
+  std::vector<double> r, u;  // impulses and velocities
   int info = -1, iterations = 0;
   double error = 0.0;
 };
@@ -139,8 +139,8 @@ Solved siconos_nsgs(const Problem& pr, double tolerance) {
   opt->iparam[SICONOS_FRICTION_3D_IPARAM_ERROR_EVALUATION] = SICONOS_FRICTION_3D_NSGS_ERROR_EVALUATION_FULL;
   Solved s;
   s.r.assign(pr.r.size(), 0.0);
-  std::vector<double> u(pr.r.size(), 0.0);
-  s.info = fc3d_driver(problem, s.r.data(), u.data(), opt);
+  s.u.assign(pr.r.size(), 0.0);
+  s.info = fc3d_driver(problem, s.r.data(), s.u.data(), opt);
   s.iterations = opt->iparam[SICONOS_IPARAM_ITER_DONE];
   s.error = opt->dparam[SICONOS_DPARAM_RESIDU];
   solver_options_delete(opt);

@@ -25,26 +25,37 @@ rheometer::Scene cd_scene(const std::string& body, const std::string& engine = "
 
 }  // namespace
 
-TEST_CASE("Contact dynamics, step law: mu_p jumps exactly at F* = r_n / h in the local solve; the cell refuses it",
+TEST_CASE("Contact dynamics, step law: mu_p jumps exactly at F* = r_n / h in the local solve, and the cell shears",
           "[hard_cases][contact_dynamics][step]") {
   const double h = 1e-4, fstar = 1e-3;  // [s], [N]
-  const contact::NonSmoothContact<contact::StepFriction> law(contact::StepFriction(0.2, 0.7, fstar), 0.0, h);
+  using Step = contact::NonSmoothContact<contact::StepFriction>;
+  const Step law(contact::StepFriction(0.2, 0.7, fstar), 0.0, h);
   const double inv_w = 1e-6;  // [kg]
   for (const double ratio : {0.999999, 1.000001}) {
     // u_free_n such that r_n = ratio F* h exactly; a tangential push far beyond the cone.
     const double rn = ratio * fstar * h;
-    const contact::LocalImpulse r = law.solve(-rn / inv_w, {1.0, 0.0, 0.0}, inv_w, inv_w, 0.0);
+    Step::SweepState first;  // the first solve of the step: the law's own value
+    const contact::LocalImpulse r = law.solve(-rn / inv_w, {1.0, 0.0, 0.0}, inv_w, inv_w, 0.0, first);
     CHECK(r.normal == Approx(rn).epsilon(1e-12));
     CHECK(r.sliding);
     CHECK(norm(r.tangential) == Approx((ratio < 1.0 ? 0.2 : 0.7) * r.normal).epsilon(1e-12));
   }
-  // In a packing, contacts on the jump flip mu_p from sweep to sweep and Gauss-Seidel cycles:
-  // the capability row refuses the law when the scene is read, naming the engines that run it.
-  const std::string what = testing::message_of([] {
-    cd_scene("[friction]\nlaw = \"step\"\ncritical_force_pd2 = 1.0\n[drive]\npressure = 100.0\ninertial_number = 0.1\n");
-  });
-  CHECK_THAT(what, Catch::Contains("engine.kind = \"contact_dynamics\" does not offer friction.law = \"step\"") &&
-                       Catch::Contains("\"tanh\""));
+  // The quick cell at F*/(P d^2) = 1, where many contacts carry about F*: contacts on the
+  // jump end on the filled graph (mu in [mu1, mu2] at F*), the friction impulse off it is
+  // measured and small (docs/contact_dynamics.md: 0.09% on average), every step converges.
+  const rheometer::RunOutcome out = rheometer::run_shear_cell(
+      cd_scene("[friction]\nlaw = \"step\"\nmu1 = 0.2\nmu2 = 0.7\ncritical_force_pd2 = 1.0\n[drive]\npressure = 100.0\n"
+               "inertial_number = 0.1\n[run]\nstrain = 0.6\ntransient_strain = 0.2\nsample_strain = 0.01\n"
+               "progress_seconds = 0.0\n"));
+  const auto& a = out.record.numeric_attributes;
+  const double mu = out.result("mu").mean;
+  INFO("mu = " << mu << ", " << a.at("cd_sweeps_per_step") << " sweeps a step, " << a.at("cd_friction_resets")
+               << " contacts set back onto the graph, " << a.at("cd_off_graph_contacts") << " left off it, friction defect mean "
+               << a.at("cd_mean_friction_defect") << ", largest " << a.at("cd_largest_friction_defect"));
+  CHECK(mu > 0.25);
+  CHECK(mu < 0.7);
+  CHECK(a.at("cd_friction_resets") > 0.0);  // the jump is exercised
+  CHECK(a.at("cd_mean_friction_defect") < 5e-3);
 }
 
 TEST_CASE("Contact dynamics above jamming: an imposed volume the rigid grains cannot flow in stops, naming phi_c",

@@ -110,3 +110,36 @@ TEST_CASE("Contact dynamics: Lees-Edwards and imposed shear stress run; what its
                Catch::Contains("friction.speed_law = \"log\" is not offered"));
   }
 }
+
+TEST_CASE("Rigid versus soft, imposed pressure: contact dynamics is the soft engine's limit E -> infinity",
+          "[rheometer][contact_dynamics][soft]") {
+  // The quick cell at P = 1000 Pa, I = 0.1, mu_p = 0.5, the same packing for both engines
+  // (cell.packing_overlap_d = 1e-8). The soft mu rises and phi falls with E/P as (P/E)^0.5
+  // (docs/contact_dynamics.md: steps of 0.0069, 0.0038 in mu and 0.0040, 0.0013 in phi per
+  // decade from E/P = 1e4), so the soft runs at E/P = 1e4 and 1e5 are extrapolated as a
+  // geometric series of ratio 10^-0.5: x_inf = x(1e5) + (x(1e5) - x(1e4)) / (sqrt(10) - 1).
+  // Strain-10 runs measured mu 0.9% and phi 0.0034 from that extrapolation (a third point at
+  // 1e6 gives the same limit); phi scatters by +-0.0015 between realizations of the same flow
+  // (four contact-dynamics runs). So mu within 3% (the 1.5% SPEC agreement and two standard
+  // errors of strain-6 runs) and phi within 0.005 (0.002 and twice the realization scatter).
+  const auto scene = [](const std::string& engine, const std::string& extra) {
+    return parse_scene("preset = \"quick\"\nseed = 1\n[engine]\nkind = \"" + engine + "\"\n[cell]\npacking_overlap_d = 1e-8\n" +
+                           extra + "[friction]\nlaw = \"coulomb\"\nmu = 0.5\n[drive]\npressure = 1000.0\n"
+                           "inertial_number = 0.1\n[run]\nstrain = 6.0\ntransient_strain = 2.0\nprogress_seconds = 0.0\n",
+                       engine + " " + extra);
+  };
+  const RunOutcome rigid = run_shear_cell(scene("contact_dynamics", ""));
+  const RunOutcome soft4 = run_shear_cell(scene("soft", "[material]\nyoungs_modulus = 1e7\n"));
+  const RunOutcome soft5 = run_shear_cell(scene("soft", "[material]\nyoungs_modulus = 1e8\n"));
+  const auto limit = [&](const std::string& q) {
+    const double a = soft4.result(q).mean, b = soft5.result(q).mean;
+    return b + (b - a) / (std::sqrt(10.0) - 1.0);
+  };
+  const double mu = rigid.result("mu").mean, phi = rigid.result("volume_fraction").mean;
+  WARN("contact dynamics mu " << mu << " +- " << rigid.result("mu").error << ", phi " << phi << "; soft mu "
+       << soft4.result("mu").mean << ", " << soft5.result("mu").mean << " -> " << limit("mu") << ", phi "
+       << soft4.result("volume_fraction").mean << ", " << soft5.result("volume_fraction").mean << " -> "
+       << limit("volume_fraction"));
+  CHECK(mu / limit("mu") == Approx(1.0).margin(0.03));
+  CHECK(phi == Approx(limit("volume_fraction")).margin(0.005));
+}

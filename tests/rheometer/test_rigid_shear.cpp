@@ -99,8 +99,10 @@ TEST_CASE("Rigid shear cell: frictionless grains do not spin; impossible request
   CHECK(parse_scene("[cell]\npacking_overlap_d = 1e-8\n", "soft, hard-sphere packing").cell.packing_overlap_d == 1e-8);
 }
 
-TEST_CASE("Rigid versus soft, shear: the event-driven Bagnold pressure is the soft one's stiff limit",
-          "[rheometer][rigid][soft]") {
+TEST_CASE("Rigid versus soft, shear: the event-driven Bagnold pressure's known gap to the soft engine",
+          "[rheometer][rigid][soft][slow]") {
+  // Slow (40 s), and a known gap rather than an agreement: the rigid limit of dense flows is
+  // contact dynamics ("Rigid versus soft, imposed pressure", test_contact_dynamics_shear.cpp).
   // Volume-imposed shear at global phi 0.50 (bulk ~0.515), mu_p = 0.5, e = 0.2, through both
   // engines from the same scene at rho d^2 gdot^2 / E = 2.5e-9 (E = 1e8; for the rigid
   // engine E sets t_c). The rigid rule is the soft model's limit only with frictional TC
