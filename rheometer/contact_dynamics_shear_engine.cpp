@@ -68,7 +68,8 @@ std::vector<std::uint8_t> plate_membership(const ShearCell& cell, std::size_t n)
 template <class Law>
 class ContactDynamicsShearEngine final : public ShearEngine {
  public:
-  ContactDynamicsShearEngine(const Scene& scene, const ShearCell& cell, core::Particles& particles, const Law& law)
+  ContactDynamicsShearEngine(const Scene& scene, const ShearCell& cell, core::Particles& particles, const Law& law,
+                             const std::optional<RestartState>& restart)
       : scene_(scene),
         cell_(cell),
         p_(particles),
@@ -76,7 +77,8 @@ class ContactDynamicsShearEngine final : public ShearEngine {
                 plate_membership(cell, particles.size())),
         h_(engine_.time_step()),
         pressure_imposed_(scene.drive.mode == DriveMode::pressure),
-        stress_imposed_(scene.drive.stress_imposed()) {
+        stress_imposed_(scene.drive.stress_imposed()),
+        restart_(restart) {
     if (!cell_.lees_edwards && pressure_imposed_) {
       core::ContactBody& top = engine_.bodies()[top_body];
       top.free[2] = true;
@@ -88,7 +90,8 @@ class ContactDynamicsShearEngine final : public ShearEngine {
   const core::Particles& particles() const override { return p_; }
   core::Box box() const override { return engine_.box(); }
 
-  bool settles() const override { return !cell_.lees_edwards && pressure_imposed_; }
+  // A restart's plate already carries the load (run.start_from).
+  bool settles() const override { return !cell_.lees_edwards && pressure_imposed_ && !restart_; }
 
   SettlingWindow settle(ShearState& state, RunClock& clock) override {
     if (window_step_ == 0) reset_window();
@@ -115,8 +118,16 @@ class ContactDynamicsShearEngine final : public ShearEngine {
     const double gap = cell_.gap(state.top_plane);
     const double rate = imposed_shear_rate(scene_, gap);
     state.top_velocity = rate * gap;
-    for (std::size_t i = 0; i < p_.size(); ++i)
-      if (!p_.frozen[i]) p_.velocity[i].x = state.top_velocity * (p_.position[i].z - cell_.bottom_plane) / gap;
+    if (restart_ && restart_->top_velocity > 0.0) {
+      // The earlier run's flow with its affine part set to this rate, the fluctuations kept (as
+      // the soft engine does, rheometer/soft_shear_engine.cpp).
+      const double added = (state.top_velocity - restart_->top_velocity) / gap;  // [1/s]
+      for (std::size_t i = 0; i < p_.size(); ++i)
+        if (!p_.frozen[i]) p_.velocity[i].x += added * (p_.position[i].z - cell_.bottom_plane);
+    } else {
+      for (std::size_t i = 0; i < p_.size(); ++i)
+        if (!p_.frozen[i]) p_.velocity[i].x = state.top_velocity * (p_.position[i].z - cell_.bottom_plane) / gap;
+    }
     if (cell_.lees_edwards) {
       for (Vec3& v : p_.velocity) v.x -= 0.5 * state.top_velocity;  // centred on zero momentum
       engine_.set_lees_edwards(state.top_velocity, 0.0);
@@ -317,6 +328,7 @@ class ContactDynamicsShearEngine final : public ShearEngine {
   core::ContactDynamicsEngine<Law> engine_;
   double h_;
   bool pressure_imposed_, stress_imposed_;
+  std::optional<RestartState> restart_;  // run.start_from
   StallWatch watch_;
   std::size_t window_step_ = 0, sample_every_ = 0, settling_steps_ = 0, compression_steps_ = 0;
   std::size_t steps_ = 0, shear_start_steps_ = 0;
@@ -329,13 +341,14 @@ class ContactDynamicsShearEngine final : public ShearEngine {
 }  // namespace
 
 std::unique_ptr<ShearEngine> make_contact_dynamics_shear_engine(const Scene& scene, const ShearCell& cell,
-                                                                core::Particles& particles) {
+                                                                core::Particles& particles,
+                                                                const std::optional<RestartState>& restart) {
   const double h = contact_dynamics_step(scene, cell);
   const contact::AnyNonSmoothContact law = contact::make_nonsmooth_contact(scene.friction, scene_material(scene), h);
   return std::visit(
       [&](const auto& l) -> std::unique_ptr<ShearEngine> {
         using L = std::decay_t<decltype(l)>;
-        return std::make_unique<ContactDynamicsShearEngine<L>>(scene, cell, particles, l);
+        return std::make_unique<ContactDynamicsShearEngine<L>>(scene, cell, particles, l, restart);
       },
       law);
 }

@@ -43,7 +43,7 @@ const std::array<EngineCapabilities, 3>& rows() {
      .force_laws = contact::friction_laws_for(&contact::FrictionEngines::contact_dynamics),
      .speed_laws = false,
      .contact_snapshots = true,
-     .restart_from_run = false,
+     .restart_from_run = true,     // from a run of any engine on the same cell
      .overlapping_packing = true,  // overlaps are held as they are, never pushed apart
      .drive_note = "a Lees-Edwards box under imposed pressure needs the soft engine"},
   }};

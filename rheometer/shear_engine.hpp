@@ -103,6 +103,7 @@ std::unique_ptr<ShearEngine> make_soft_shear_engine(const Scene& scene, const Sh
 std::unique_ptr<ShearEngine> make_rigid_shear_engine(const Scene& scene, const ShearCell& cell,
                                                      core::Particles& particles);
 std::unique_ptr<ShearEngine> make_contact_dynamics_shear_engine(const Scene& scene, const ShearCell& cell,
-                                                                core::Particles& particles);
+                                                                core::Particles& particles,
+                                                                const std::optional<RestartState>& restart);
 
 }  // namespace granrheo::rheometer

@@ -60,7 +60,7 @@ class ShearLoop {
     state_.top_plane = cell_.top_plane;
     if (kind == EngineKind::rigid) engine_ = make_rigid_shear_engine(scene_, cell_, particles_);
     else if (kind == EngineKind::contact_dynamics)
-      engine_ = make_contact_dynamics_shear_engine(scene_, cell_, particles_);
+      engine_ = make_contact_dynamics_shear_engine(scene_, cell_, particles_, restart);
     else engine_ = make_soft_shear_engine(scene_, cell_, particles_, restart, state_);
     start_wall_ = std::chrono::steady_clock::now();
     start_cpu_ = process_cpu_seconds();

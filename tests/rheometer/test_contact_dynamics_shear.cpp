@@ -5,10 +5,14 @@
 #include <omp.h>
 
 #include <catch2/catch.hpp>
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
 #include <string>
 
 #include "core/errors.hpp"
+#include "rheometer/run_file.hpp"
 #include "rheometer/scene.hpp"
 #include "rheometer/shear_run.hpp"
 #include "support/checkpoint_round_trip.hpp"
@@ -109,6 +113,44 @@ TEST_CASE("Contact dynamics: Lees-Edwards and imposed shear stress run; what its
     CHECK_THAT(testing::message_of([&] { cd_scene(volume_drive, 0.6, 0.2, speed); }),
                Catch::Contains("friction.speed_law = \"log\" is not offered"));
   }
+}
+
+TEST_CASE("Contact dynamics starts from an earlier run's final state, its own or the soft engine's (run.start_from)",
+          "[rheometer][contact_dynamics][restart]") {
+  // The quick cell under imposed pressure: the restarted run has no settling stage (the plate
+  // carries the load from its first step) and goes on with the earlier flow, at the load.
+  const std::string tmp =
+      std::filesystem::temp_directory_path() / ("granrheo_cd_restart_" + std::to_string(::getpid()) + ".h5");
+  const auto restarted = [&](const RunOutcome& earlier) {
+    REQUIRE(earlier.record.has_final_state);
+    write_run_file(tmp, earlier.record);
+    Scene s = cd_scene(std::string(pressure_drive), 0.4, 0.0);
+    s.run.start_from = tmp;
+    return run_shear_cell(s);
+  };
+  SECTION("from contact dynamics") {
+    const RunOutcome first = run_shear_cell(cd_scene(pressure_drive, 0.4));
+    const RunOutcome next = restarted(first);
+    INFO("P_top " << next.result("pressure").mean << " Pa, mu " << next.result("mu").mean << " against "
+                  << first.result("mu").mean);
+    CHECK(first.record.numeric_attributes.at("compression_steps") > 0.0);
+    CHECK(next.record.numeric_attributes.at("compression_steps") == 0.0);
+    CHECK(next.result("pressure").mean == Approx(100.0).epsilon(0.05));
+    CHECK(next.result("mu").mean == Approx(first.result("mu").mean).epsilon(0.25));
+  }
+  SECTION("from the soft engine: a soft-prepared flow, its overlaps held") {
+    Scene soft = cd_scene(pressure_drive, 0.4);
+    soft.engine.kind = EngineKind::soft;
+    const RunOutcome first = run_shear_cell(soft);
+    const RunOutcome next = restarted(first);
+    INFO("P_top " << next.result("pressure").mean << " Pa, mu " << next.result("mu").mean << " against soft "
+                  << first.result("mu").mean);
+    CHECK(next.record.text_attributes.at("engine") == "contact_dynamics");
+    CHECK(next.record.numeric_attributes.at("compression_steps") == 0.0);
+    CHECK(next.result("pressure").mean == Approx(100.0).epsilon(0.05));
+    CHECK(next.result("mu").mean == Approx(first.result("mu").mean).epsilon(0.25));
+  }
+  std::filesystem::remove(tmp);
 }
 
 TEST_CASE("Rigid versus soft, imposed pressure: contact dynamics is the soft engine's limit E -> infinity",
