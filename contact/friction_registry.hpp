@@ -8,6 +8,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <variant>
 #include <vector>
 
@@ -48,6 +49,26 @@ struct ForEachAlternative<Trait, std::variant<L...>> {
 };
 template <template <class> class Trait>
 using ForEachForceLaw = typename ForEachAlternative<Trait, ForceLaw>::type;
+
+/// The laws of an engine that takes mu_p of the normal force alone: none becomes the engine's
+/// own frictionless type, a law of Fn is itself, a law that has its sliding speeds is left out.
+template <class Frictionless>
+struct NormalForceLaws {
+  template <class L>
+  struct Of {
+    using type = std::variant<L>;
+  };
+  template <class L>
+    requires std::is_same_v<L, NoFriction>
+  struct Of<L> {
+    using type = std::variant<Frictionless>;
+  };
+  template <class L>
+    requires requires { L::speed_dependent; }
+  struct Of<L> {
+    using type = std::variant<>;
+  };
+};
 
 /// friction.law = "table": mu_p at table_forces [N], monotone cubic between them.
 struct TableSpec {

@@ -53,25 +53,10 @@ struct NoSlipResistance {
   static constexpr std::string_view name = "none";
 };
 
-/// What one force law of the registry is to contact dynamics: none has no tangential impulse,
-/// a law of Fn alone is itself, a law of the sliding speed too is left out (its speed is a
-/// result of the same local solve: not offered, the capability row says so).
-template <class L>
-struct NonSmoothLawOf {
-  using type = std::variant<L>;
-};
-template <>
-struct NonSmoothLawOf<NoFriction> {
-  using type = std::variant<NoSlipResistance>;
-};
-template <class L>
-  requires requires { L::speed_dependent; }
-struct NonSmoothLawOf<L> {
-  using type = std::variant<>;
-};
-
-/// The force laws contact dynamics can use (derived from ForceLaw).
-using NonSmoothFrictionLaw = ForEachForceLaw<NonSmoothLawOf>;
+/// The force laws contact dynamics can use (derived from ForceLaw: none has no tangential
+/// impulse, a law of Fn alone is itself; a law of the sliding speed too is left out, its speed
+/// being a result of the same local solve: the capability row says so).
+using NonSmoothFrictionLaw = ForEachForceLaw<NormalForceLaws<NoSlipResistance>::Of>;
 
 /// The friction coefficient one contact uses over the sweeps of a step, for a force-dependent
 /// law (header comment): the current mu [-], its gain [-] (0: not yet set this step) and the

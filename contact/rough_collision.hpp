@@ -23,24 +23,9 @@ namespace granrheo::contact {
 /// No tangential impulse at all (smooth spheres).
 struct SmoothSurface {};
 
-/// What one force law of the registry is to the rigid rule: none is SmoothSurface, a law of
-/// Fn alone is itself, a law that has its speeds is left out.
-template <class L>
-struct RigidLawOf {
-  using type = std::variant<L>;
-};
-template <>
-struct RigidLawOf<NoFriction> {
-  using type = std::variant<SmoothSurface>;
-};
-template <class L>
-  requires requires { L::speed_dependent; }
-struct RigidLawOf<L> {
-  using type = std::variant<>;
-};
-
-/// The force laws of the registry that take mu_p of the normal force alone (derived from ForceLaw).
-using RigidFrictionLaw = ForEachForceLaw<RigidLawOf>;
+/// The force laws of the registry that take mu_p of the normal force alone (derived from
+/// ForceLaw: none is SmoothSurface, a law with its sliding speeds is left out).
+using RigidFrictionLaw = ForEachForceLaw<NormalForceLaws<SmoothSurface>::Of>;
 
 struct RoughCollisionParams {
   double restitution = 0.2;             ///< [-] e, in (0, 1]

@@ -43,7 +43,7 @@
 #include "core/errors.hpp"
 #include "core/neighbor_list.hpp"
 #include "core/particles.hpp"
-#include "core/soft_sphere_engine.hpp"
+#include "core/contact_force.hpp"
 #include "core/vec3.hpp"
 
 namespace granrheo::core {

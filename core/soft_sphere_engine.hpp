@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/box.hpp"
+#include "core/contact_force.hpp"
 #include "core/errors.hpp"
 #include "core/neighbor_list.hpp"
 #include "core/pair_input.hpp"
@@ -38,14 +39,6 @@ struct EngineOptions {
   double max_overlap_fraction = 0.1; ///< limit on delta / min(d_i, d_j) before the run stops
   /// Limit on |v| dt / R: a grain moving farther than its radius in one step may tunnel.
   double max_step_fraction = 1.0;
-};
-
-/// One contact as evaluated in the force loop: force on grain i from grain j and the branch
-/// vector x_i - x_j (minimum image), for stress tensors and contact snapshots.
-struct ContactForce {
-  std::uint32_t i = 0, j = 0;  ///< particle indices at the time of the evaluation
-  Vec3 branch;                 ///< [m]
-  Vec3 force;                  ///< [N] total (normal + tangential) force on i
 };
 
 struct StepStats {
