@@ -118,16 +118,7 @@ class ContactDynamicsShearEngine final : public ShearEngine {
     const double gap = cell_.gap(state.top_plane);
     const double rate = imposed_shear_rate(scene_, gap);
     state.top_velocity = rate * gap;
-    if (restart_ && restart_->top_velocity > 0.0) {
-      // The earlier run's flow with its affine part set to this rate, the fluctuations kept (as
-      // the soft engine does, rheometer/soft_shear_engine.cpp).
-      const double added = (state.top_velocity - restart_->top_velocity) / gap;  // [1/s]
-      for (std::size_t i = 0; i < p_.size(); ++i)
-        if (!p_.frozen[i]) p_.velocity[i].x += added * (p_.position[i].z - cell_.bottom_plane);
-    } else {
-      for (std::size_t i = 0; i < p_.size(); ++i)
-        if (!p_.frozen[i]) p_.velocity[i].x = state.top_velocity * (p_.position[i].z - cell_.bottom_plane) / gap;
-    }
+    set_initial_shear_profile(p_, cell_, state.top_velocity, gap, restart_);
     if (cell_.lees_edwards) {
       for (Vec3& v : p_.velocity) v.x -= 0.5 * state.top_velocity;  // centred on zero momentum
       engine_.set_lees_edwards(state.top_velocity, 0.0);

@@ -42,4 +42,16 @@ RestartState restore_final_state(core::Particles& p, ShearCell& cell, const std:
   return {v == r.numeric_attributes.end() ? 0.0 : v->second, s.strain};
 }
 
+void set_initial_shear_profile(core::Particles& p, const ShearCell& cell, double top_velocity, double gap,
+                               const std::optional<RestartState>& restart) {
+  const bool restarted = restart && restart->top_velocity > 0.0;
+  const double added = restarted ? (top_velocity - restart->top_velocity) / gap : 0.0;  // [1/s]
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.frozen[i]) continue;
+    const double height = p.position[i].z - cell.bottom_plane;  // [m]
+    if (restarted) p.velocity[i].x += added * height;
+    else p.velocity[i].x = top_velocity * height / gap;
+  }
+}
+
 }  // namespace granrheo::rheometer

@@ -75,20 +75,7 @@ class SoftShearEngine final : public ShearEngine, public DriveHost {
   void start_shear(ShearState& state) override {
     const double gap = cell_.gap(state.top_plane);
     state.top_velocity = imposed_shear_rate(scene_, gap) * gap;
-    if (restart_ && restart_->top_velocity > 0.0) {
-      // The earlier run's flow with the affine part of the velocity set to this rate; the
-      // fluctuations are kept and relax to the new rate within a strain of ~1. (Scaling every
-      // velocity with the rate, Bagnold-like, overshoots in the elastic regime, where the
-      // fluctuations grow more slowly than the rate: a 3x step then overlapped soft grains by
-      // 10% within 50 steps.)
-      const double added = (state.top_velocity - restart_->top_velocity) / gap;  // [1/s]
-      for (std::size_t i = 0; i < p_.size(); ++i)
-        if (!p_.frozen[i]) p_.velocity[i].x += added * (p_.position[i].z - cell_.bottom_plane);
-    } else {
-      // Linear initial profile: a layer started from rest needs ~15 strain units to settle.
-      for (std::size_t i = 0; i < p_.size(); ++i)
-        if (!p_.frozen[i]) p_.velocity[i].x = state.top_velocity * (p_.position[i].z - cell_.bottom_plane) / gap;
-    }
+    set_initial_shear_profile(p_, cell_, state.top_velocity, gap, restart_);
     plates_.set_velocity(p_, Body::top_plate, {state.top_velocity, 0.0, 0.0});
     engine_.set_affine_flow(state.top_velocity / gap, cell_.bottom_plane);
     // Wall-free shear: the images above move at V = gamma_dot h, as the plate would.
