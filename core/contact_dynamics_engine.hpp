@@ -443,20 +443,22 @@ class ContactDynamicsEngine {
       for (int round = 0;; ++round) {
         std::size_t off = 0;
         double defect = 0.0, friction = 0.0;
+        const bool another_round = round < friction_rounds;
         for (std::size_t k = 0; k < c_.size(); ++k) {
           const double distance = law_.graph_distance(c_.rn[k], c_.state[k]);
           if (c_.sliding[k]) defect += distance * c_.rn[k], friction += c_.state[k].mu * c_.rn[k];
-          if (distance > 0.0) ++off;
+          if (distance > 0.0) {
+            ++off;
+            if (another_round) Law::reset(c_.state[k]);  // swept again below
+          }
         }
-        if (off == 0 || round == friction_rounds) {
+        if (off == 0 || !another_round) {
           stats_.off_graph_contacts += off;
           stats_.friction_defect = friction > 0.0 ? defect / friction : 0.0;
           stats_.largest_friction_defect = std::max(stats_.largest_friction_defect, stats_.friction_defect);
           stats_.friction_defect_sum += stats_.friction_defect;
           return true;
         }
-        for (std::size_t k = 0; k < c_.size(); ++k)
-          if (law_.graph_distance(c_.rn[k], c_.state[k]) > 0.0) Law::reset(c_.state[k]);
         stats_.friction_resets += off;
         if (!solve(last)) return false;
       }
