@@ -144,7 +144,7 @@ class NonSmoothContact {
     }
   }
   static void reset(SweepState& s) { s = {}; }
-  /// [-] the force resolution of a jump: a contact within F* (1 +- 1e-3) counts as at F*.
+  /// [-] the force resolution of a jump: a contact within F* (1 +- 1e-2) counts as at F*.
   static constexpr double jump_resolution = 1e-2;
 
  private:
