@@ -148,6 +148,7 @@ ConstantFrictionFit fit_constant_friction(double mu_p, std::span<const RheologyP
   fit.mu_c = mu_fit.parameters[0];
   fit.mu_inf = mu_fit.parameters[1];
   fit.inertial_scale = free ? mu_fit.parameters[2] : Estimate{i0_fixed, 0.0};
+  fit.friction_covariance = mu_fit.covariance;
   if (free && !(fit.inertial_scale.value > 0.0))
     throw InputError("fit of " + friction.name + ": I0 = " + detail::number_text(fit.inertial_scale.value) +
                      " is not positive; the data cannot constrain I0 (hold it fixed)");
@@ -192,6 +193,7 @@ ConstantFrictionFit fit_constant_friction(double mu_p, std::span<const RheologyP
   const LeastSquaresFit phi_fit = solve_least_squares(dilatancy, linear_fit(b, z).first);
   fit.phi_c = phi_fit.parameters[0];
   fit.phi_m = phi_fit.parameters[1];
+  fit.volume_fraction_covariance = phi_fit.covariance;
   {
     Eigen::VectorXd r;
     Eigen::VectorXd p(2);
@@ -279,6 +281,7 @@ ParameterLawFit fit_parameter_law(const std::string& name, std::span<const doubl
     fit.amplitude = result.parameters[1];
     fit.rate = result.parameters[2];
   }
+  fit.covariance = result.covariance;
   fit.chi_square = result.chi_square;
   fit.degrees_of_freedom = result.degrees_of_freedom;
   return fit;
@@ -313,6 +316,25 @@ CoulombianRheologyFit fit_coulombian_rheology(std::span<const ConstantFrictionFi
     fit.inertial_scale = fit_parameter_law("I0", mu_p, i0, LawForm::constant).asymptote;
   }
   return fit;
+}
+
+CoulombianRheologyFit fit_coulombian_rheology_relaxed(std::span<const ConstantFrictionFit> runs,
+                                                      std::vector<std::string>* notes) {
+  RheologyFitOptions forms;
+  for (;;) {
+    try {
+      return fit_coulombian_rheology(runs, forms);
+    } catch (const InputError& e) {
+      const std::string why = e.what();
+      LawForm* form = why.find("mu_inf") != std::string::npos  ? &forms.mu_inf
+                      : why.find("mu_c") != std::string::npos  ? &forms.mu_c
+                      : why.find("phi_c") != std::string::npos ? &forms.phi_c
+                                                               : nullptr;
+      if (!form || *form == LawForm::constant) throw;
+      *form = LawForm::constant;
+      if (notes) notes->push_back("held constant in mu_p (" + why + ")");
+    }
+  }
 }
 
 }  // namespace granrheo::meanfield

@@ -32,6 +32,8 @@ struct ConstantFrictionFitOptions {
 struct ConstantFrictionFit {
   double mu_p = 0.0;
   Estimate mu_c, mu_inf, inertial_scale, phi_c, phi_m;
+  Eigen::MatrixXd friction_covariance;         ///< of (mu_c, mu_inf[, I_0 when free])
+  Eigen::MatrixXd volume_fraction_covariance;  ///< of (phi_c, phi_m)
   double friction_rms = 0.0;         ///< [-] rms of mu - Eq. (4)
   double volume_fraction_rms = 0.0;  ///< [-] rms of phi - Eq. (5)
   std::size_t points = 0;
@@ -58,6 +60,8 @@ struct ParameterLawFit {
   std::string name;
   LawForm form = LawForm::exponential;
   Estimate asymptote, amplitude, rate;  ///< asymptote + amplitude exp(-rate mu_p); constant: asymptote only
+  /// Of (asymptote, amplitude, rate), 3 x 3; of the asymptote alone (1 x 1) for a constant.
+  Eigen::MatrixXd covariance;
   double chi_square = 0.0;
   int degrees_of_freedom = 0;
 
@@ -87,5 +91,11 @@ struct CoulombianRheologyFit {
 
 CoulombianRheologyFit fit_coulombian_rheology(std::span<const ConstantFrictionFit> runs,
                                               const RheologyFitOptions& options = {});
+
+/// The same with the paper's forms first; a law the data cannot constrain as an exponential
+/// of mu_p (typically mu_inf, which I <= 0.4 barely reaches) is fitted as a constant instead,
+/// and `notes` (when given) says which and why. Throws when even the constant forms fail.
+CoulombianRheologyFit fit_coulombian_rheology_relaxed(std::span<const ConstantFrictionFit> runs,
+                                                      std::vector<std::string>* notes = nullptr);
 
 }  // namespace granrheo::meanfield

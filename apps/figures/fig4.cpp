@@ -9,6 +9,7 @@
 #include "apps/figures/figures.hpp"
 #include "core/errors.hpp"
 #include "meanfield/coulombian_fit.hpp"
+#include "meanfield/rheology_set.hpp"
 
 namespace granrheo::apps {
 namespace {
@@ -112,25 +113,10 @@ FigureData fig4_build(const SweepSpec& spec, FigurePreset preset) {
   };
   std::optional<CoulombianRheologyFit> law_fit;
   if (fits.size() >= 4) {
-    // The paper's forms first; a parameter the data cannot constrain as an exponential of
-    // mu_p (typically mu_inf, which I <= 0.4 barely reaches) is fitted as a constant instead.
-    RheologyFitOptions forms;
-    for (int attempt = 0; attempt < 4 && !law_fit; ++attempt) {
-      try {
-        law_fit = fit_coulombian_rheology(fits, forms);
-      } catch (const InputError& e) {
-        const std::string why = e.what();
-        LawForm* form = why.find("mu_inf") != std::string::npos  ? &forms.mu_inf
-                        : why.find("mu_c") != std::string::npos  ? &forms.mu_c
-                        : why.find("phi_c") != std::string::npos ? &forms.phi_c
-                                                                 : nullptr;
-        if (!form || *form == LawForm::constant) {
-          f.findings.push_back("no fit against mu_p: " + why);
-          break;
-        }
-        *form = LawForm::constant;
-        f.findings.push_back("held constant in mu_p (" + why + ")");
-      }
+    try {
+      law_fit = fit_coulombian_rheology_relaxed(fits, &f.findings);
+    } catch (const InputError& e) {
+      f.findings.push_back(std::string("no fit against mu_p: ") + e.what());
     }
   } else {
     f.findings.push_back("fewer than 4 values of mu_p were fitted: no exponential fit against mu_p");
@@ -167,6 +153,19 @@ FigureData fig4_build(const SweepSpec& spec, FigurePreset preset) {
         line << " + " << paper_laws[k].amplitude << " exp(-" << paper_laws[k].rate << " mu_p)";
       f.findings.push_back(line.str());
     }
+  }
+  // The cell's own rheology, for the mean field of the other figures (--rheology, or found
+  // beside their data: docs/meanfield.md "Rheology files").
+  if (law_fit && !points.empty()) {
+    const rheometer::Scene& sc = points.front().scene;
+    std::ostringstream origin;
+    origin << "granrheo figure fig4 --preset " << preset_name(preset) << ": cell " << sc.cell.lx_d << " x " << sc.cell.ly_d
+           << " x " << sc.cell.height_d << " d, polydispersity " << sc.grains.polydispersity << ", E = "
+           << sc.material.youngs_modulus << " Pa, e = " << sc.material.restitution << ", pressure imposed, "
+           << runs.size() << " mu_p x " << ranges.inertial.size() << " I";
+    RheologySet own{.name = "fig4 " + preset_name(preset), .origin = origin.str(), .laws = *law_fit, .fits = fits};
+    f.files.push_back({"rheology.toml", rheology_toml(own)});
+    f.findings.push_back("fitted laws written to rheology.toml (granrheo meanfield onset --rheology DIR/rheology.toml)");
   }
   // Point by point against the paper at the fitted mu_p.
   for (const auto& fit : fits) {

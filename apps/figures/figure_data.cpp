@@ -98,6 +98,14 @@ void write_figure_data(const FigureData& f, const std::string& dir) {
           << "," << csv_entry(s.yerr, i) << "," << csv_entry(s.c, i) << "\n";
     }
   });
+
+  write_atomically((fs::path(dir) / (f.name + ".md")).string(), [&](std::ostream& o) {
+    o << "# " << f.title << "\n\n**Question.** " << f.question << "\n\n**Findings** (" << f.name
+      << ".png; data in " << f.name << ".csv and " << f.name << ".h5):\n\n";
+    for (const auto& line : f.findings) o << "- " << line << "\n";
+  });
+  for (const auto& file : f.files)
+    write_atomically((fs::path(dir) / file.name).string(), [&](std::ostream& o) { o << file.text; });
 }
 
 }  // namespace granrheo::apps

@@ -34,6 +34,12 @@ struct Series {
   std::vector<double> x, y, xerr, yerr, c, size;  ///< size: sphere diameters (kind spheres)
 };
 
+/// A file a figure writes beside its data (e.g. fig4's fitted rheology.toml).
+struct CompanionFile {
+  std::string name;  ///< file name within the figure's folder
+  std::string text;
+};
+
 struct FigureData {
   std::string name;      ///< fig2
   std::string title;     ///< one line: what is plotted
@@ -43,6 +49,7 @@ struct FigureData {
   std::vector<Panel> panels;
   std::vector<Series> series;
   std::vector<std::string> findings;  ///< closing numbers: what it shows, distance from the paper
+  std::vector<CompanionFile> files;   ///< written beside the data
 
   int add_panel(Panel p) {
     panels.push_back(std::move(p));
@@ -54,7 +61,8 @@ struct FigureData {
   }
 };
 
-/// Writes DIR/NAME.h5 and DIR/NAME.csv atomically.
+/// Writes DIR/NAME.h5, DIR/NAME.csv, the caption DIR/NAME.md (title, question, findings) and
+/// the companion files, each atomically.
 void write_figure_data(const FigureData& figure, const std::string& dir);
 
 }  // namespace granrheo::apps

@@ -13,6 +13,8 @@
 #include "core/errors.hpp"
 #include "meanfield/coulombian_fit.hpp"
 #include "meanfield/dst_onset.hpp"
+#include "meanfield/fit_uncertainty.hpp"
+#include "meanfield/rheology_set.hpp"
 #include "meanfield/rigid_volume_imposed.hpp"
 #include "meanfield/soft_particles.hpp"
 #include "meanfield/synthetic_runs.hpp"
@@ -30,7 +32,8 @@ std::string text(double v) {
 }
 
 // ---------------------------------------------------------------------------------------
-// The model: paper's Coulombian laws, friction law Eq. (1) (step for S* = 0) or a table.
+// The model: Coulombian laws (the paper's or a rheology file), friction law Eq. (1) (step for
+// S* = 0) or a table.
 
 struct ModelOptions {
   double mu1 = 0.2;               // [-]
@@ -40,6 +43,7 @@ struct ModelOptions {
   std::string friction_table;     // file of Fn [N], mu_p rows
   double mean_force_constant = 1.2;  // Eq. (8)
   double mean_force_inertial = 23.0;
+  std::string rheology = "paper";  // "paper" or a rheology file (fig4's rheology.toml)
 };
 
 void add_model_options(CLI::App* cmd, ModelOptions& o) {
@@ -53,11 +57,14 @@ void add_model_options(CLI::App* cmd, ModelOptions& o) {
                   "file of rows 'Fn [N], mu_p' (monotone-cubic table law) instead of Eq. (1)");
   cmd->add_option("--mean-force-constant", o.mean_force_constant, "[-] F0/(P d^2) at I = 0 (Eq. 8)")->capture_default_str();
   cmd->add_option("--mean-force-inertial", o.mean_force_inertial, "[-] coefficient of I^2 in F0/(P d^2) (Eq. 8)")->capture_default_str();
+  cmd->add_option("--rheology", o.rheology,
+                  "Coulombian laws (Eqs. 4-5): 'paper' (Fig. 4 caption) or a rheology file, e.g. fig4's DIR/rheology.toml")
+      ->capture_default_str();
 }
 
-mf::MeanFieldModel make_model(const ModelOptions& o) {
+/// The model with the given Coulombian laws.
+mf::MeanFieldModel make_model(const ModelOptions& o, const mf::CoulombianRheology& laws) {
   const mf::MeanForceLaw mean_force{o.mean_force_constant, o.mean_force_inertial};
-  const auto laws = mf::CoulombianRheology::paper();
   const auto shape = mf::ForceShape::exponential();
   require(std::isfinite(o.critical_force) && o.critical_force > 0.0, "critical_force", o.critical_force,
           "> 0 N (F* of Eq. 1; normal forces are not negative)");
@@ -74,6 +81,10 @@ mf::MeanFieldModel make_model(const ModelOptions& o) {
                     contact::TanhFriction(o.mu1, o.mu2, o.critical_force, o.transition_width), shape, mean_force)};
 }
 
+mf::MeanFieldModel make_model(const ModelOptions& o) {
+  return make_model(o, mf::rheology_set(o.rheology).rheology());
+}
+
 std::string describe(const ModelOptions& o) {
   std::ostringstream s;
   if (!o.friction_table.empty())
@@ -83,8 +94,9 @@ std::string describe(const ModelOptions& o) {
   else
     s << "tanh law (Eq. 1) mu1 = " << o.mu1 << ", mu2 = " << o.mu2 << ", F* = " << o.critical_force
       << " N, S* = " << o.transition_width << " N";
-  s << "; F0/(P d^2) = " << o.mean_force_constant << " + " << o.mean_force_inertial
-    << " I^2; Coulombian laws of the paper (Fig. 4)";
+  s << "; F0/(P d^2) = " << o.mean_force_constant << " + " << o.mean_force_inertial << " I^2; Coulombian laws: ";
+  if (o.rheology.empty() || o.rheology == "paper") s << "the paper's (Fig. 4 caption)";
+  else s << o.rheology;
   return s.str();
 }
 
@@ -237,28 +249,48 @@ struct OnsetOptions {
 };
 
 int run_onset(const OnsetOptions& o) {
-  const auto model = make_model(o.model);
+  const mf::RheologySet laws = mf::rheology_set(o.model.rheology);
   mf::OnsetSearch search;
   if (o.phi_min != 0.0) search.phi_low = o.phi_min;
   if (o.phi_max != 0.0) search.phi_high = o.phi_max;
   require(o.soft.force_over_modulus >= 0.0, "soft F*/(E d^2)", o.soft.force_over_modulus, "> 0, or 0 for rigid grains");
-  const mf::DstOnset onset =
-      o.soft.force_over_modulus > 0.0
-          ? mf::soft_dst_onset(model, o.soft.force_over_modulus, {o.soft.a, o.soft.b}, search)
-          : mf::dst_onset(model, search);
+  const auto onset_of = [&](const mf::CoulombianRheology& coulombian) {
+    const auto model = make_model(o.model, coulombian);
+    return o.soft.force_over_modulus > 0.0
+               ? mf::soft_dst_onset(model, o.soft.force_over_modulus, {o.soft.a, o.soft.b}, search)
+               : mf::dst_onset(model, search);
+  };
+  const mf::DstOnset onset = onset_of(laws.rheology());
+  // Errors from the laws' covariance (none for the paper's set). A search range given by
+  // hand is held; the automatic one follows each varied rheology.
+  const mf::PropagatedValues errors = mf::propagate_rheology_errors(laws, [&](const mf::CoulombianRheology& c) {
+    const mf::DstOnset v = onset_of(c);
+    return std::vector<double>{v.volume_fraction, v.state.shear_rate};
+  });
   const auto& s = onset.state;
   std::cout << "granrheo meanfield onset: " << describe(o.model)
             << (o.soft.force_over_modulus > 0.0 ? "; soft grains, F*/(E d^2) = " + text(o.soft.force_over_modulus)
                                                 : std::string("; rigid grains"))
-            << "\nphi_DST = " << std::setprecision(8) << onset.volume_fraction << "\nGamma_c = "
-            << std::setprecision(6) << s.shear_rate << "  (gammadot_c d^2 / sqrt(F*/rho_p))\n"
-            << "P/(rho_p d^2 gammadot^2) = " << s.pressure << ", I = " << s.inertial_number
+            << "\nphi_DST = " << std::setprecision(8) << onset.volume_fraction;
+  if (laws.has_covariance()) std::cout << " +- " << std::setprecision(2) << errors.errors[0];
+  std::cout << "\nGamma_c = " << std::setprecision(6) << s.shear_rate;
+  if (laws.has_covariance()) std::cout << " +- " << std::setprecision(2) << errors.errors[1];
+  std::cout << "  (gammadot_c d^2 / sqrt(F*/rho_p))\n"
+            << std::setprecision(6) << "P/(rho_p d^2 gammadot^2) = " << s.pressure << ", I = " << s.inertial_number
             << ", F*/(P d^2) = " << s.force_ratio << ", mu_eff = " << s.effective_friction << "\n";
+  if (laws.has_covariance())
+    std::cout << "errors: from the covariance of " << laws.name << "'s laws, " << errors.evaluations
+              << " onsets (linear propagation along the principal axes, docs/meanfield.md)\n";
+  // One machine-readable line (errors 0: the laws carry no covariance).
+  std::cout << std::setprecision(10) << "onset: phi_dst=" << onset.volume_fraction << " phi_dst_error=" << errors.errors[0]
+            << " gamma_c=" << s.shear_rate << " gamma_c_error=" << errors.errors[1]
+            << " rheology=\"" << (laws.name.empty() ? o.model.rheology : laws.name) << "\"\n";
   if (!o.csv.empty())
     write_atomically(o.csv, [&](std::ostream& out) {
-      out << "phi_dst,shear_rate,pressure,inertial_number,force_ratio,effective_friction\n"
-          << std::setprecision(12) << onset.volume_fraction << ',' << s.shear_rate << ',' << s.pressure << ','
-          << s.inertial_number << ',' << s.force_ratio << ',' << s.effective_friction << '\n';
+      out << "phi_dst,phi_dst_error,shear_rate,shear_rate_error,pressure,inertial_number,force_ratio,effective_friction\n"
+          << std::setprecision(12) << onset.volume_fraction << ',' << errors.errors[0] << ',' << s.shear_rate << ','
+          << errors.errors[1] << ',' << s.pressure << ',' << s.inertial_number << ',' << s.force_ratio << ','
+          << s.effective_friction << '\n';
     });
   return 0;
 }
@@ -273,6 +305,8 @@ struct FitOptions {
   bool free_i0 = false;
   double i0 = 0.5;
   std::string write_data;
+  std::string write_rheology;  // the fitted laws as a rheology file
+  std::string name;            // its name
   std::string csv;
 };
 
@@ -308,7 +342,21 @@ int run_fit(const FitOptions& o) {
     std::cout << "(the exponential forms need runs at 4 or more mu_p: 3 parameters and a spare point; got " << fits.size()
               << ")\n";
   }
-  const mf::CoulombianRheologyFit laws = fits.size() >= 4 ? mf::fit_coulombian_rheology(fits) : mf::CoulombianRheologyFit{};
+  require(o.write_rheology.empty() || fits.size() >= 4, "write_rheology", o.write_rheology,
+          "only with runs at 4 or more mu_p (the laws across mu_p need them)");
+  std::vector<std::string> notes;
+  const mf::CoulombianRheologyFit laws =
+      fits.size() >= 4 ? mf::fit_coulombian_rheology_relaxed(fits, &notes) : mf::CoulombianRheologyFit{};
+  for (const auto& n : notes) std::cout << n << "\n";
+  if (!o.write_rheology.empty()) {
+    const std::string origin = o.synthetic ? "granrheo meanfield fit --synthetic (the paper's laws with noise, seed " +
+                                                 std::to_string(o.campaign.seed) + ")"
+                                           : "granrheo meanfield fit --data " + o.data;
+    mf::write_rheology_file(o.write_rheology,
+                            {.name = o.name.empty() ? (o.synthetic ? "synthetic" : o.data) : o.name,
+                             .origin = origin, .laws = laws, .fits = fits});
+    std::cout << "wrote " << o.write_rheology << "\n";
+  }
   const mf::CoulombianRheology paper = mf::CoulombianRheology::paper();
   struct Row {
     std::string name;
@@ -404,6 +452,8 @@ void add_meanfield_command(CLI::App& app) {
   fit->add_flag("--free-i0", f->free_i0, "fit I0 of Eq. (4) too (otherwise held at --i0)");
   fit->add_option("--i0", f->i0, "[-] I0 when held fixed")->capture_default_str();
   fit->add_option("--csv", f->csv, "write the fitted parameters as CSV");
+  fit->add_option("--write-rheology", f->write_rheology, "write the fitted laws as a rheology file (for --rheology)");
+  fit->add_option("--name", f->name, "name of that rheology (default: the data file)");
   fit->callback([f]() { throw CLI::RuntimeError(run_fit(*f)); });
 }
 

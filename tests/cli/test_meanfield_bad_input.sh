@@ -59,5 +59,17 @@ if [[ -s "$tmp/v.csv" && -s "$tmp/o.csv" && -s "$tmp/f.csv" && -z "$(find "$tmp"
   passed=$((passed + 1))
 else failed=$((failed + 1)); echo "FAILED: CSV outputs missing or temporary file left"; fi
 expect "volume --csv /nonexistent-dir/x.csv --points 5" "cannot be written"
+# Rheology files: the paper's set by name, a fitted set with errors, bad files refused.
+expect_ok "onset" "onset: phi_dst=0.58270"
+expect_ok "onset --rheology paper" "phi_dst_error=0 gamma_c=0.0812"
+expect_ok "fit --synthetic --write-rheology $tmp/r.toml --name syn" "wrote $tmp/r.toml"
+expect_ok "onset --rheology $tmp/r.toml" "phi_DST = 0.5826"
+expect_ok "volume --rheology $tmp/r.toml --phi 0.585 --points 20" "3 branches"
+expect "onset --rheology $tmp/missing.toml" "$tmp/missing.toml: cannot read the file"
+sed 's/^version = 1/version = 2/' "$tmp/r.toml" > "$tmp/v2.toml"
+expect "pressure --rheology $tmp/v2.toml" "version 2 is not read by this granrheo: allowed 1"
+sed 's/^\[laws.mu_inf\]/[laws.mu_infinity]/' "$tmp/r.toml" > "$tmp/bad_law.toml"
+expect "onset --rheology $tmp/bad_law.toml" "laws.mu_infinity is not a key of a rheology file: allowed mu_c, mu_inf, phi_c, phi_m"
+expect "fit --synthetic --synthetic-mu-p 0.1,0.5,0.9 --write-rheology $tmp/x.toml" "only with runs at 4 or more mu_p"
 echo "$passed passed, $failed failed"
 [[ $failed -eq 0 ]]
