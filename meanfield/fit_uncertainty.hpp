@@ -1,33 +1,49 @@
 #pragma once
-// Errors of anything computed from a fitted Coulombian rheology (seed paper Eqs. 4-5), from
-// the covariance of its laws' parameters: phi_DST and Gamma_c of the mean field (Eqs. 2-8),
-// a curve, a single value. Linear propagation along the covariance's principal axes: for each
-// law and each eigenvector v with eigenvalue lambda, the quantity is evaluated at the
+// Errors of anything computed from fitted laws (the Coulombian rheology of Eqs. 4-5, the mean
+// force of Eq. 8): phi_DST and Gamma_c of the mean field, a curve, a single value. Linear
+// propagation along the covariance's principal axes: for each block of parameters and each
+// eigenvector v with eigenvalue lambda of its covariance, the quantities are evaluated at the
 // parameters p +- sqrt(lambda) v, and the half-differences add in quadrature. Exact for a
 // quantity linear in the parameters; for a nonlinear one it is the one-sigma secant, which
-// does not need derivatives. The four laws are fitted independently (each against mu_p), so
-// their covariances are independent blocks; I_0, when fitted, is a fifth block.
+// needs no derivatives. Blocks are independent fits: the four Coulombian laws (each against
+// mu_p), I_0 when fitted, the mean-force law.
 #include <functional>
+#include <string>
 #include <vector>
+
+#include <Eigen/Dense>
 
 #include "meanfield/rheology_set.hpp"
 
 namespace granrheo::meanfield {
 
-/// Quantities of a rheology (any number of them, the same number for every rheology).
-using RheologyQuantities = std::function<std::vector<double>(const CoulombianRheology&)>;
+/// Quantities as functions of one block's parameters moved by `delta` from their fitted values.
+struct ParameterBlock {
+  std::string name;            ///< for messages: "mu_c", "mean force"
+  Eigen::MatrixXd covariance;  ///< of the block's parameters
+  std::function<std::vector<double>(const Eigen::VectorXd& delta)> quantities;
+};
 
 struct PropagatedValues {
   std::vector<double> values;  ///< at the fitted parameters
-  std::vector<double> errors;  ///< standard errors (0 for a set without covariance)
+  std::vector<double> errors;  ///< standard errors (0 where no block has a covariance)
   int evaluations = 0;         ///< calls of the quantities, the central one included
   int shortened_steps = 0;     ///< directions where +- sigma failed and +- sigma/4 was used
 };
 
-/// The quantities and their standard errors. Where a quantity cannot be evaluated one sigma
-/// away (an InputError or SimulationError: e.g. no DST left), the step is shortened to a
-/// quarter sigma and the difference scaled back; if that fails too, the error is rethrown
-/// with the law and direction named.
+/// The errors of `central` (the quantities at the fitted values) from independent blocks.
+/// Where the quantities cannot be evaluated one sigma away (a runtime_error: e.g. no DST
+/// left), the step is shortened to a quarter sigma and the difference scaled back; if that
+/// fails too, a SimulationError names the block and the axis.
+PropagatedValues propagate_errors(std::vector<double> central, const std::vector<ParameterBlock>& blocks);
+
+/// Quantities of a Coulombian rheology (any number, the same for every rheology).
+using RheologyQuantities = std::function<std::vector<double>(const CoulombianRheology&)>;
+
+/// The blocks of a fitted rheology: its four laws and I_0 (those without covariance left out).
+std::vector<ParameterBlock> rheology_blocks(const RheologySet& set, const RheologyQuantities& quantities);
+
+/// The quantities of a rheology and their errors from its laws' covariance.
 PropagatedValues propagate_rheology_errors(const RheologySet& set, const RheologyQuantities& quantities);
 
 }  // namespace granrheo::meanfield

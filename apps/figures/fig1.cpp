@@ -20,7 +20,7 @@ FigurePlan fig1_plan(FigurePreset p, FigureStages&) {
   return {base_scene_toml(p), sweep};
 }
 
-FigureData fig1_build(const SweepSpec& spec, FigurePreset preset) {
+FigureData fig1_build(const SweepSpec& spec, FigurePreset preset, const FigureInputs&) {
   FigureData f;
   f.name = "fig1";
   f.title = "Fig. 1 (" + preset_name(preset) + "): the friction law and the shear cell";

@@ -60,7 +60,7 @@ FigurePlan fig2_plan(FigurePreset p, FigureStages&) {
   return {base_scene_toml(p), s.str()};
 }
 
-FigureData fig2_build(const SweepSpec& spec, FigurePreset preset) {
+FigureData fig2_build(const SweepSpec& spec, FigurePreset preset, const FigureInputs& inputs) {
   const auto points = finished_points(spec);
   FigureData f;
   f.name = "fig2";
@@ -156,6 +156,38 @@ FigureData fig2_build(const SweepSpec& spec, FigurePreset preset) {
     f.add(m);
     f.add(ph);
   }
+  // The cell's own mean field (fig4's laws, fig5's forces when present), dotted.
+  const auto own = inputs.own_tanh_mean_field();
+  if (own) {
+    for (double mu_p : {0.2, 0.7}) {
+      Series m{.panel = pa, .kind = "line", .linestyle = "-.", .color = mu_p < 0.45 ? "tab:blue" : "tab:red"};
+      Series ph = m;
+      ph.panel = pb;
+      for (double i : grid) {
+        m.x.push_back(i), m.y.push_back(own->coulombian().friction(i, mu_p));
+        ph.x.push_back(i), ph.y.push_back(own->coulombian().volume_fraction(i, mu_p));
+      }
+      m.label = mu_p < 0.45 ? "Eqs. (4)-(5), " + inputs.rheology->name + " fits" : "";
+      f.add(m);
+      f.add(ph);
+    }
+    for (double x : ranges.ratios) {
+      const double t = xmax > xmin ? std::log(x / xmin) / std::log(xmax / xmin) : 0.0;
+      std::ostringstream color;
+      color << "plasma:" << t;
+      Series m{.panel = pa, .kind = "line", .linestyle = ":", .color = color.str()};
+      Series ph = m;
+      ph.panel = pb;
+      for (double i : grid) {
+        const auto st = own->state(i, x);
+        m.x.push_back(i), m.y.push_back(st.friction);
+        ph.x.push_back(i), ph.y.push_back(st.volume_fraction);
+      }
+      if (x == xmin) m.label = inputs.own_label();
+      f.add(m);
+      f.add(ph);
+    }
+  }
 
   // Findings. Where each ratio sits between the constant-mu_p branches at the same target I:
   // f = (mu - mu(0.2)) / (mu(0.7) - mu(0.2)), 1 on the high-friction branch, 0 on the low.
@@ -166,7 +198,7 @@ FigureData fig2_build(const SweepSpec& spec, FigurePreset preset) {
   std::map<double, std::pair<double, int>> position;  // log x -> (sum f, count)
   double worst_sigma = 0.0, worst_phi = 0.0;
   int pairs = 0, within = 0, within_phi = 0;
-  double rms_mf = 0.0;
+  double rms_mf = 0.0, rms_own = 0.0, rms_own_phi = 0.0, rms_paper_phi = 0.0;
   int n_mf = 0;
   for (const auto& [key, runs] : same_ratio) {
     const auto low = branch_mu[0.2].find(key.second), high = branch_mu[0.7].find(key.second);
@@ -178,6 +210,12 @@ FigureData fig2_build(const SweepSpec& spec, FigurePreset preset) {
       }
       const double d = r->value("mu") - model.friction(r->value("inertial_number"), force_ratio(r->scene));
       rms_mf += d * d, ++n_mf;
+      if (own) {
+        const double i = r->value("inertial_number"), x = force_ratio(r->scene);
+        const double dm = r->value("mu") - own->friction(i, x), dp = r->value("volume_fraction") - own->volume_fraction(i, x);
+        const double dq = r->value("volume_fraction") - model.volume_fraction(i, x);
+        rms_own += dm * dm, rms_own_phi += dp * dp, rms_paper_phi += dq * dq;
+      }
     }
     for (std::size_t a = 0; a < runs.size(); ++a)
       for (std::size_t b = a + 1; b < runs.size(); ++b) {
@@ -212,6 +250,13 @@ FigureData fig2_build(const SweepSpec& spec, FigurePreset preset) {
     line << "distance from the mean field (paper's Coulombian fits, exponential P(F), Eq. 8): rms(mu - mu_MF) = "
          << std::setprecision(2) << std::sqrt(rms_mf / n_mf) << " over " << n_mf << " tanh points";
   f.findings.push_back(line.str());
+  if (own && n_mf) {
+    line.str("");
+    line << std::setprecision(2) << "distance from the " << inputs.own_label() << ": rms(mu - mu_MF) = "
+         << std::sqrt(rms_own / n_mf) << ", rms(phi - phi_MF) = " << std::setprecision(2) << std::sqrt(rms_own_phi / n_mf)
+         << " (paper's mean field: " << std::sqrt(rms_paper_phi / n_mf) << ")";
+    f.findings.push_back(line.str());
+  }
   return f;
 }
 

@@ -138,7 +138,7 @@ FigurePlan fig3_plan(FigurePreset p, FigureStages& stages) {
   return {volume_base(p), s.str()};
 }
 
-FigureData fig3_build(const SweepSpec& spec, FigurePreset preset) {
+FigureData fig3_build(const SweepSpec& spec, FigurePreset preset, const FigureInputs& inputs) {
   using namespace meanfield;
   const Fig3Ranges ranges = fig3_ranges(preset);
   const auto points = finished_points(spec);
@@ -235,6 +235,7 @@ FigureData fig3_build(const SweepSpec& spec, FigurePreset preset) {
   // Mean-field curves: (b) rigid at the family's phi, soft for each F*/(E d^2); (c) rigid and
   // soft at each curve's measured bulk phi, F*/(E d^2) = 1e-5.
   const MeanFieldModel model = paper_tanh_mean_field();
+  const auto own = inputs.own_tanh_mean_field();  // the cell's own (fig4, fig5), when present
   FlowCurveOptions opt;
   opt.shear_rate_min = 1e-3;
   opt.shear_rate_max = 10.0;
@@ -262,6 +263,13 @@ FigureData fig3_build(const SweepSpec& spec, FigurePreset preset) {
     try {
       add_curve(RigidVolumeImposed(model, phi), pc, ":", col.str(), "");
       const FlowCurve soft = add_curve(SoftVolumeImposed(model, phi, 1e-5), pc, "-", col.str(), "");
+      if (own) {
+        const FlowCurve mine = add_curve(SoftVolumeImposed(*own, phi, 1e-5), pc, "-.", col.str(), "");
+        std::ostringstream o;
+        o << std::setprecision(4) << "  " << inputs.own_label() << " (soft, F*/(Ed2)=1e-5) at phi=" << phi << ": "
+          << mine.branches << " branch(es)" << (mine.folds.empty() ? " (monotone)" : " (S-shaped: DST)");
+        findings.push_back(o.str());
+      }
       // Largest jump between neighbouring rates of each sweep direction.
       for (const char* dir : {"up", "down"}) {
         std::vector<CurvePoint> q;
@@ -336,6 +344,7 @@ FigureData fig3_build(const SweepSpec& spec, FigurePreset preset) {
   } catch (const std::exception& ex) {
     f.findings.push_back(std::string("mean-field DST onset: ") + ex.what());
   }
+  if (own) f.findings.push_back(own_onset_finding(inputs, 1e-5));
   try {
     const Calibration c = calibrate(load_sweep((std::filesystem::path(spec.output) / "calibration" / "sweep.toml").string(),
                                              (std::filesystem::path(spec.output) / "calibration").string()));

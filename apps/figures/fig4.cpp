@@ -20,7 +20,7 @@ struct Fig4Ranges {
 
 Fig4Ranges fig4_ranges(FigurePreset p) {
   switch (p) {
-    case FigurePreset::smoke: return {{0.1, 0.4, 0.9}, {0.1, 0.2, 0.4}};
+    case FigurePreset::smoke: return {{0.1, 0.4, 0.6, 0.9}, {0.1, 0.2, 0.4}};  // 4 mu_p: the laws against mu_p
     case FigurePreset::quick: return {{0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 0.9}, {0.02, 0.05, 0.1, 0.2, 0.4}};
     case FigurePreset::paper:
       return {{0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9}, {0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.4}};
@@ -44,7 +44,7 @@ FigurePlan fig4_plan(FigurePreset p, FigureStages&) {
   return {base_scene_toml(p), s.str()};
 }
 
-FigureData fig4_build(const SweepSpec& spec, FigurePreset preset) {
+FigureData fig4_build(const SweepSpec& spec, FigurePreset preset, const FigureInputs&) {
   using namespace meanfield;
   const auto points = finished_points(spec);
   FigureData f;

@@ -10,6 +10,7 @@
 
 #include "apps/figures/figures.hpp"
 #include "meanfield/coulombian_rheology.hpp"
+#include "meanfield/force_statistics_set.hpp"
 #include "meanfield/soft_particles.hpp"
 #include "network/network_summary.hpp"
 
@@ -65,7 +66,7 @@ FigurePlan fig5_plan(FigurePreset p, FigureStages&) {
   return {base_scene_toml(p), s.str()};
 }
 
-FigureData fig5_build(const SweepSpec& spec, FigurePreset preset) {
+FigureData fig5_build(const SweepSpec& spec, FigurePreset preset, const FigureInputs&) {
   const Fig5Ranges ranges = fig5_ranges(preset);
   const auto points = finished_points(spec);
   FigureData f;
@@ -90,6 +91,8 @@ FigureData fig5_build(const SweepSpec& spec, FigurePreset preset) {
   double tail_rms = 0.0;
   int n_tail = 0;
   const double imax = ranges.inertial.back();
+  std::vector<meanfield::MeasuredMeanForce> mean_forces;  // for forces.toml
+  std::vector<double> normalised;                        // Fn/<Fn> of every run, pooled
   for (const auto& r : points) {
     const std::string group = sub_sweep_of(*r.point);
     if (group != "forces" && group != "pressures") continue;
@@ -138,8 +141,37 @@ FigureData fig5_build(const SweepSpec& spec, FigurePreset preset) {
     b.xerr.push_back(r.error("inertial_number"));
     b.y.push_back(sum.mean_normal_force_ratio.mean);
     b.yerr.push_back(sum.mean_normal_force_ratio.error);
+    mean_forces.push_back({inertial, sum.mean_normal_force_ratio.mean, sum.mean_normal_force_ratio.error,
+                           r.scene.friction.mu, r.scene.drive.pressure});
+    for (double fn : sum.pooled_normal_forces) normalised.push_back(fn / f0);
     const double eq8 = 1.2 + 23.0 * inertial * inertial;
     rms_eq8 += std::pow(sum.mean_normal_force_ratio.mean / eq8 - 1.0, 2), ++n_eq8;
+  }
+  // The measured statistics, for the mean field of the other figures (--forces, or found
+  // beside their data: docs/meanfield.md "Force statistics files").
+  std::optional<meanfield::ForceStatisticsSet> measured;
+  try {
+    measured = meanfield::measure_force_statistics(mean_forces, normalised);
+  } catch (const InputError& e) {
+    f.findings.push_back(std::string("no force statistics file: ") + e.what());
+  }
+  if (measured) {
+    measured->name = "fig5 " + preset_name(preset);
+    std::ostringstream origin;
+    const rheometer::Scene& sc = points.front().scene;
+    origin << "granrheo figure fig5 --preset " << preset_name(preset) << ": cell " << sc.cell.lx_d << " x " << sc.cell.ly_d
+           << " x " << sc.cell.height_d << " d, E = " << sc.material.youngs_modulus << " Pa, e = " << sc.material.restitution
+           << ", pressure imposed, " << mean_forces.size() << " runs (constant mu_p " << toml_list(ranges.mu_p) << ")";
+    measured->origin = origin.str();
+    f.files.push_back({"forces.toml", meanfield::force_statistics_toml(*measured)});
+    const auto& c = measured->mean_force_covariance;
+    std::ostringstream line;
+    line << std::setprecision(3) << "measured F0/(P d^2) = " << measured->mean_force.constant << "(" << std::setprecision(1)
+         << std::sqrt(c(0, 0)) << ") + " << std::setprecision(3) << measured->mean_force.inertial << "("
+         << std::setprecision(1) << std::sqrt(c(1, 1)) << ") I^2" << (measured->inertial_held ? " (the fit's I^2 term was negative: held at 0)" : "")
+         << " (paper, Eq. 8: 1.2 + 23 I^2), shape pooled over "
+         << measured->shape_contacts << " contacts: written to forces.toml (granrheo meanfield ... --forces DIR/forces.toml)";
+    f.findings.push_back(line.str());
   }
   Series exp_line{.panel = pa, .label = "$e^{-F_n/F_0}$ (Eq. 7)", .kind = "line", .color = "k"};
   for (int k = 0; k <= 60; ++k) exp_line.x.push_back(0.1 * k), exp_line.y.push_back(std::exp(-0.1 * k));

@@ -20,14 +20,14 @@ namespace granrheo::apps {
 const std::vector<FigureApp>& figure_apps() {
   static const std::vector<FigureApp> apps = {
       {"fig1", "the friction law of Eq. (1) and a section of the shear cell", fig1_plan, fig1_build},
-      {"fig2", "pressure-imposed mu(I), phi(I): constant mu_p and the tanh law at several F*/(P d^2)", fig2_plan, fig2_build},
+      {"fig2", "pressure-imposed mu(I), phi(I): constant mu_p and the tanh law at several F*/(P d^2)", fig2_plan, fig2_build, true},
       {"fig3", "volume-imposed P/(rho d^2 gdot^2): F*/(E d^2) family, collapse, S-curves and DST with up/down sweeps",
-       fig3_plan, fig3_build},
+       fig3_plan, fig3_build, true},
       {"fig4", "constant mu_p from 0.05 to 0.9: mu(I), phi(I), fitted mu_c, mu_inf, phi_c, phi_m", fig4_plan, fig4_build},
       {"fig5", "P(Fn) and <Fn>/(P d^2) against I with Eq. (8); P/E against the reduced rate with Eq. (9)", fig5_plan,
        fig5_build},
       {"s-curve", "beyond the paper: imposed shear stress on the unstable middle branch of the S-curve, beside "
-                  "rate-imposed up/down sweeps and the mean field", s_curve_plan, s_curve_build},
+                  "rate-imposed up/down sweeps and the mean field", s_curve_plan, s_curve_build, true},
   };
   return apps;
 }
@@ -41,6 +41,7 @@ struct FigureOptions {
   std::string preset = "quick";
   std::string out;
   bool no_plot = false;
+  std::string rheology, forces;  // the cell's own fits (default: found in DIR)
   SweepOptions sweep;
 };
 
@@ -112,7 +113,10 @@ int figure(const FigureOptions& o) {
   if (o.sweep.estimate_only || !root) return o.sweep.estimate_only ? 0 : status;
   if (status != 0 && status != 4) return status;  // interrupted
 
-  const FigureData data = app.build(spec, preset);
+  require(app.own_mean_field || (o.rheology.empty() && o.forces.empty()), "--rheology/--forces",
+          o.rheology.empty() ? o.forces : o.rheology, "only for fig2, fig3 and s-curve (the figures with a mean field)");
+  const FigureInputs inputs = app.own_mean_field ? FigureInputs::find(dir, o.preset, o.rheology, o.forces) : FigureInputs{};
+  const FigureData data = app.build(spec, preset, inputs);
   write_figure_data(data, dir);
   const std::string stem = (fs::path(dir) / app.name).string();
   std::cout << "wrote " << stem << ".h5 and " << stem << ".csv" << std::endl;
@@ -151,6 +155,10 @@ void add_figure_command(CLI::App& app) {
   cmd->add_flag("--estimate", opt->sweep.estimate_only, "print the points and the estimated cost, run nothing");
   cmd->add_flag("--retry-failed", opt->sweep.retry_failed, "rerun the points that failed before");
   cmd->add_flag("--no-plot", opt->no_plot, "write the data only");
+  cmd->add_option("--rheology", opt->rheology,
+                  "the cell's own Coulombian laws for the second mean field (default: DIR/rheology.toml of fig4, if present)");
+  cmd->add_option("--forces", opt->forces,
+                  "the cell's own force statistics for it (default: DIR/forces.toml of fig5, if present)");
   cmd->callback([opt]() { throw CLI::RuntimeError(figure(*opt)); });
 }
 

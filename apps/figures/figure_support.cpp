@@ -1,6 +1,7 @@
 #include "apps/figures/figure_support.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <iomanip>
 #include <limits>
 #include <sstream>
@@ -8,6 +9,7 @@
 #include "apps/sweep/point_files.hpp"
 #include "contact/friction_laws.hpp"
 #include "core/errors.hpp"
+#include "meanfield/dst_onset.hpp"
 
 namespace granrheo::apps {
 
@@ -54,6 +56,82 @@ std::string base_scene_toml(FigurePreset p) {
 meanfield::MeanFieldModel paper_tanh_mean_field() {
   const contact::TanhFriction law(0.2, 0.7, 1.0, 0.1);
   return {meanfield::CoulombianRheology::paper(), meanfield::EffectiveFriction(law)};
+}
+
+namespace {
+
+/// The given path, else DIR/NAME, else DIR/../SOURCE_PRESET/NAME (the default folder of the
+/// figure that writes it); "" when none exists.
+std::string own_file(const std::string& given, const std::string& dir, const std::string& name, const std::string& source,
+                     const std::string& preset) {
+  namespace fs = std::filesystem;
+  if (!given.empty()) return given;
+  std::error_code ec;
+  for (const fs::path& p : {fs::path(dir) / name, fs::absolute(dir, ec).parent_path() / (source + "_" + preset) / name})
+    if (fs::exists(p, ec)) return p.string();
+  return "";
+}
+
+}  // namespace
+
+FigureInputs FigureInputs::find(const std::string& dir, const std::string& preset, const std::string& rheology_path,
+                                const std::string& forces_path) {
+  FigureInputs in;
+  in.rheology_path = own_file(rheology_path, dir, "rheology.toml", "fig4", preset);
+  if (!in.rheology_path.empty()) in.rheology = meanfield::read_rheology_file(in.rheology_path);
+  in.forces_path = own_file(forces_path, dir, "forces.toml", "fig5", preset);
+  if (!in.forces_path.empty()) in.forces = meanfield::read_force_statistics_file(in.forces_path);
+  return in;
+}
+
+std::optional<meanfield::MeanFieldModel> FigureInputs::own_tanh_mean_field() const {
+  if (!rheology) return std::nullopt;
+  const contact::TanhFriction law(0.2, 0.7, 1.0, 0.1);
+  if (!forces) return meanfield::MeanFieldModel(rheology->rheology(), meanfield::EffectiveFriction(law));
+  return meanfield::MeanFieldModel(rheology->rheology(), meanfield::EffectiveFriction(law, forces->shape(), forces->mean_force));
+}
+
+std::string FigureInputs::own_label() const {
+  std::string s = "own mean field (" + (rheology ? rheology->name + " laws" : std::string("paper's laws"));
+  s += forces ? ", " + forces->name + " forces)" : ", Eqs. 7-8)";
+  return s;
+}
+
+meanfield::PropagatedValues own_tanh_onsets(const FigureInputs& in, double force_over_modulus) {
+  using namespace meanfield;
+  require(in.rheology.has_value(), "own rheology", "(none)", "fig4's rheology.toml or --rheology FILE");
+  const contact::TanhFriction law(0.2, 0.7, 1.0, 0.1);
+  const ForceShape shape = in.forces ? in.forces->shape() : ForceShape::exponential();
+  const MeanForceLaw mean_force = in.forces ? in.forces->mean_force : MeanForceLaw{};
+  const auto onsets = [&](const CoulombianRheology& c, const MeanForceLaw& f) {
+    const MeanFieldModel model(c, EffectiveFriction(law, shape, f));
+    const DstOnset rigid = dst_onset(model), soft = soft_dst_onset(model, force_over_modulus);
+    return std::vector<double>{rigid.volume_fraction, rigid.state.shear_rate, soft.volume_fraction, soft.state.shear_rate};
+  };
+  auto blocks = rheology_blocks(*in.rheology, [&](const CoulombianRheology& c) { return onsets(c, mean_force); });
+  if (in.forces)
+    blocks.push_back({"the mean force F0(I)", in.forces->mean_force_covariance, [&](const Eigen::VectorXd& d) {
+                        return onsets(in.rheology->rheology(), {mean_force.constant + d[0], mean_force.inertial + d[1]});
+                      }});
+  return propagate_errors(onsets(in.rheology->rheology(), mean_force), blocks);
+}
+
+std::string own_onset_finding(const FigureInputs& in, double force_over_modulus) {
+  using namespace meanfield;
+  std::ostringstream o;
+  try {
+    const PropagatedValues v = own_tanh_onsets(in, force_over_modulus);
+    const MeanFieldModel paper = paper_tanh_mean_field();
+    const double paper_rigid = dst_onset(paper).volume_fraction;
+    const double paper_soft = soft_dst_onset(paper, force_over_modulus).volume_fraction;
+    o << in.own_label() << ": phi_DST rigid " << with_error(v.values[0], v.errors[0], 4) << " (Gamma_c "
+      << with_error(v.values[1], v.errors[1], 3) << "), soft at F*/(E d^2) = " << force_over_modulus << " "
+      << with_error(v.values[2], v.errors[2], 4) << "; the paper's mean field: " << std::setprecision(4) << paper_rigid
+      << " and " << paper_soft;
+  } catch (const std::exception& e) {
+    o << in.own_label() << ": no onset (" << e.what() << ")";
+  }
+  return o.str();
 }
 
 double PointResult::value(const std::string& name) const {

@@ -8,7 +8,10 @@
 
 #include "apps/figures/figure_data.hpp"
 #include "apps/sweep/sweep_spec.hpp"
+#include "meanfield/fit_uncertainty.hpp"
+#include "meanfield/force_statistics_set.hpp"
 #include "meanfield/mean_field_model.hpp"
+#include "meanfield/rheology_set.hpp"
 #include "rheometer/run_file.hpp"
 #include "rheometer/scene.hpp"
 
@@ -50,6 +53,34 @@ std::string sub_sweep_of(const SweepPoint& point);
 /// The mean field of the figures' tanh law (mu_1 = 0.2, mu_2 = 0.7, S*/F* = 0.1) with the
 /// paper's Coulombian fits, in units of F* (F* = 1 N: the force ratio is x itself).
 meanfield::MeanFieldModel paper_tanh_mean_field();
+
+/// The cell's own measurements a figure draws its second mean field from: fig4's fitted
+/// Coulombian laws (rheology.toml) and fig5's force statistics (forces.toml), found in the
+/// figure's own folder or given by --rheology / --forces.
+struct FigureInputs {
+  std::optional<meanfield::RheologySet> rheology;
+  std::optional<meanfield::ForceStatisticsSet> forces;
+  std::string rheology_path, forces_path;
+
+  /// Reads --rheology/--forces when given, else DIR/rheology.toml and DIR/forces.toml, else
+  /// those of the default folders beside DIR (../fig4_PRESET/, ../fig5_PRESET/), when present.
+  static FigureInputs find(const std::string& dir, const std::string& preset, const std::string& rheology_path,
+                           const std::string& forces_path);
+  /// The figures' tanh law with the own laws (and the measured forces when present); none
+  /// without own laws.
+  std::optional<meanfield::MeanFieldModel> own_tanh_mean_field() const;
+  /// "own mean field (fig4 quick laws, fig5 quick forces)" for legends and findings.
+  std::string own_label() const;
+};
+
+/// phi_DST and Gamma_c of the figures' tanh law for rigid grains and for soft grains at
+/// F*/(E d^2) = force_over_modulus, with errors from the own laws' and forces' covariance:
+/// values and errors in the order rigid phi_DST, rigid Gamma_c, soft phi_DST, soft Gamma_c.
+/// Needs own laws (InputError otherwise).
+meanfield::PropagatedValues own_tanh_onsets(const FigureInputs& inputs, double force_over_modulus);
+
+/// One line of findings: the own mean field's onsets beside the paper's mean field's.
+std::string own_onset_finding(const FigureInputs& inputs, double force_over_modulus);
 
 /// Numbers as the inside of a TOML array: "0.1, 0.2, 0.5".
 std::string toml_list(const std::vector<double>& values);

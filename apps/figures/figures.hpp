@@ -25,32 +25,35 @@ struct FigureApp {
   std::string name;
   std::string summary;  ///< one line for --help
   FigurePlan (*plan)(FigurePreset, FigureStages&);
-  FigureData (*build)(const SweepSpec&, FigurePreset);
+  /// The figure from its finished points, and the cell's own fits where a figure draws them.
+  FigureData (*build)(const SweepSpec&, FigurePreset, const FigureInputs&);
+  /// Draws the cell's own mean field (fig4's and fig5's files) beside the paper's.
+  bool own_mean_field = false;
 };
 
 /// fig1: mu_p(Fn) of Eq. (1) and a snapshot of the shear cell.
 FigurePlan fig1_plan(FigurePreset p, FigureStages&);
-FigureData fig1_build(const SweepSpec& spec, FigurePreset p);
+FigureData fig1_build(const SweepSpec& spec, FigurePreset p, const FigureInputs& inputs);
 /// fig2: pressure-imposed mu(I) and phi(I), constant mu_p and the tanh law at several F*/(P d^2).
 FigurePlan fig2_plan(FigurePreset p, FigureStages&);
-FigureData fig2_build(const SweepSpec& spec, FigurePreset p);
+FigureData fig2_build(const SweepSpec& spec, FigurePreset p, const FigureInputs& inputs);
 /// fig4: constant mu_p from 0.05 to 0.9: mu(I), phi(I) and the fitted parameters against mu_p.
 FigurePlan fig4_plan(FigurePreset p, FigureStages&);
-FigureData fig4_build(const SweepSpec& spec, FigurePreset p);
+FigureData fig4_build(const SweepSpec& spec, FigurePreset p, const FigureInputs& inputs);
 
 /// fig3: volume-imposed P/(rho d^2 gammadot^2): the F*/(E d^2) family, its collapse against
 /// gammadot d^2/sqrt(F*/rho_p), and S-shaped curves with up- and down-sweeps across DST.
 FigurePlan fig3_plan(FigurePreset p, FigureStages& stages);
-FigureData fig3_build(const SweepSpec& spec, FigurePreset p);
+FigureData fig3_build(const SweepSpec& spec, FigurePreset p, const FigureInputs& inputs);
 
 /// fig5: P(Fn), <Fn>/(P d^2) against I with Eq. (8), and P/E against the reduced rate with Eq. (9).
 FigurePlan fig5_plan(FigurePreset p, FigureStages&);
-FigureData fig5_build(const SweepSpec& spec, FigurePreset p);
+FigureData fig5_build(const SweepSpec& spec, FigurePreset p, const FigureInputs& inputs);
 
 /// s-curve (beyond the paper): rate-imposed up/down sweeps across DST at imposed volume, then
 /// imposed shear stresses across their folds, on the middle branch, beside the mean field.
 FigurePlan s_curve_plan(FigurePreset p, FigureStages& stages);
-FigureData s_curve_build(const SweepSpec& spec, FigurePreset p);
+FigureData s_curve_build(const SweepSpec& spec, FigurePreset p, const FigureInputs& inputs);
 
 const std::vector<FigureApp>& figure_apps();
 

@@ -217,7 +217,7 @@ FigurePlan s_curve_plan(FigurePreset p, FigureStages& stages) {
   return {base_of(p), s.str()};
 }
 
-FigureData s_curve_build(const SweepSpec& spec, FigurePreset preset) {
+FigureData s_curve_build(const SweepSpec& spec, FigurePreset preset, const FigureInputs& inputs) {
   using namespace meanfield;
   const SCurveRanges ranges = ranges_of(preset);
   const std::vector<RatePoint> stress = read_points(spec);
@@ -382,10 +382,10 @@ FigureData s_curve_build(const SweepSpec& spec, FigurePreset preset) {
 
   // The soft mean field at volume fraction phi_mf: stable branches solid, the unstable dashed;
   // the curve, its folds and the measured rate against its rate at each measured stress.
-  const auto mean_field = [&](double phi_mf, const std::string& color, const std::string& label,
-                              const std::string& which) {
+  const auto mean_field = [&](const MeanFieldModel& rigid_model, double phi_mf, const std::string& color,
+                              const std::string& label, const std::string& which) {
   try {
-    const SoftVolumeImposed model(paper_tanh_mean_field(), phi_mf, force_over_modulus);
+    const SoftVolumeImposed model(rigid_model, phi_mf, force_over_modulus);
     FlowCurveOptions opt;
     opt.shear_rate_min = 1e-3;
     opt.shear_rate_max = 10.0;
@@ -465,9 +465,13 @@ FigureData s_curve_build(const SweepSpec& spec, FigurePreset preset) {
     out.push_back(std::string("mean field at phi = ") + text(phi_mf, 4) + ": " + ex.what());
   }
   };
-  mean_field(phi, "k", "mean field at the bulk phi (paper's fits); dashed: unstable", "the measured bulk phi");
-  if (ranges.mean_field_phi_shift > 0.0)
-    mean_field(phi + ranges.mean_field_phi_shift, "tab:gray",
+  const MeanFieldModel paper = paper_tanh_mean_field();
+  mean_field(paper, phi, "k", "mean field at the bulk phi (paper's fits); dashed: unstable", "the measured bulk phi");
+  const auto own = inputs.own_tanh_mean_field();  // the cell's own (fig4, fig5): replaces the phi shift
+  if (own)
+    mean_field(*own, phi, "tab:purple", inputs.own_label() + " at the bulk phi", "the measured bulk phi, " + inputs.own_label());
+  else if (ranges.mean_field_phi_shift > 0.0)
+    mean_field(paper, phi + ranges.mean_field_phi_shift, "tab:gray",
                "mean field at phi + " + text(ranges.mean_field_phi_shift, 2) + " (the cell's phi_c offset)",
                "the bulk phi + " + text(ranges.mean_field_phi_shift, 2) +
                    ", this cell's phi_c(mu_p = 0.7) below the paper's fit (fig4: 0.5791 against 0.5877)");
@@ -478,6 +482,7 @@ FigureData s_curve_build(const SweepSpec& spec, FigurePreset preset) {
   } catch (const std::exception& ex) {
     out.push_back(std::string("mean-field phi_DST: ") + ex.what());
   }
+  if (own) out.push_back(own_onset_finding(inputs, force_over_modulus));
   fig.panels[static_cast<std::size_t>(pa)].note = "bulk phi = " + text(phi, 4);
   return fig;
 }

@@ -14,6 +14,7 @@
 #include "meanfield/coulombian_fit.hpp"
 #include "meanfield/dst_onset.hpp"
 #include "meanfield/fit_uncertainty.hpp"
+#include "meanfield/force_statistics_set.hpp"
 #include "meanfield/rheology_set.hpp"
 #include "meanfield/rigid_volume_imposed.hpp"
 #include "meanfield/soft_particles.hpp"
@@ -44,6 +45,9 @@ struct ModelOptions {
   double mean_force_constant = 1.2;  // Eq. (8)
   double mean_force_inertial = 23.0;
   std::string rheology = "paper";  // "paper" or a rheology file (fig4's rheology.toml)
+  std::string forces;              // a force statistics file (fig5's forces.toml), or none
+  std::string forces_use = "both";  // what of it: mean_force | shape | both
+  CLI::Option* mean_force_given[2] = {nullptr, nullptr};
 };
 
 void add_model_options(CLI::App* cmd, ModelOptions& o) {
@@ -55,17 +59,60 @@ void add_model_options(CLI::App* cmd, ModelOptions& o) {
                   "[N] S* of Eq. (1); 0 is the sharp limit (closed form)")->capture_default_str();
   cmd->add_option("--friction-table", o.friction_table,
                   "file of rows 'Fn [N], mu_p' (monotone-cubic table law) instead of Eq. (1)");
-  cmd->add_option("--mean-force-constant", o.mean_force_constant, "[-] F0/(P d^2) at I = 0 (Eq. 8)")->capture_default_str();
-  cmd->add_option("--mean-force-inertial", o.mean_force_inertial, "[-] coefficient of I^2 in F0/(P d^2) (Eq. 8)")->capture_default_str();
+  o.mean_force_given[0] =
+      cmd->add_option("--mean-force-constant", o.mean_force_constant, "[-] F0/(P d^2) at I = 0 (Eq. 8)")->capture_default_str();
+  o.mean_force_given[1] =
+      cmd->add_option("--mean-force-inertial", o.mean_force_inertial, "[-] coefficient of I^2 in F0/(P d^2) (Eq. 8)")
+          ->capture_default_str();
   cmd->add_option("--rheology", o.rheology,
                   "Coulombian laws (Eqs. 4-5): 'paper' (Fig. 4 caption) or a rheology file, e.g. fig4's DIR/rheology.toml")
       ->capture_default_str();
+  cmd->add_option("--forces", o.forces,
+                  "measured force statistics (fig5's DIR/forces.toml): F0(I) and the shape of P(Fn) instead of Eqs. (7)-(8)");
+  cmd->add_option("--forces-use", o.forces_use, "what of --forces to use: mean_force (F0(I)), shape (P(Fn/F0)) or both")
+      ->capture_default_str();
 }
 
-/// The model with the given Coulombian laws.
-mf::MeanFieldModel make_model(const ModelOptions& o, const mf::CoulombianRheology& laws) {
-  const mf::MeanForceLaw mean_force{o.mean_force_constant, o.mean_force_inertial};
-  const auto shape = mf::ForceShape::exponential();
+/// The measured inputs of the model, read once: the Coulombian laws and the force statistics.
+struct ModelInputs {
+  mf::RheologySet rheology;
+  mf::MeanForceLaw mean_force;
+  Eigen::MatrixXd mean_force_covariance;  // empty: exact (Eq. 8 as given)
+  mf::ForceShape shape = mf::ForceShape::exponential();
+  std::string forces_text;                // for describe()
+};
+
+ModelInputs load_inputs(const ModelOptions& o) {
+  ModelInputs in{mf::rheology_set(o.rheology), {o.mean_force_constant, o.mean_force_inertial}, {}, mf::ForceShape::exponential(), ""};
+  std::ostringstream t;
+  if (o.forces.empty()) {
+    require(o.forces_use == "both", "forces_use", o.forces_use, "only with --forces");
+    t << "exponential P(Fn) (Eq. 7), F0/(P d^2) = " << o.mean_force_constant << " + " << o.mean_force_inertial << " I^2";
+    in.forces_text = t.str();
+    return in;
+  }
+  require(o.forces_use == "both" || o.forces_use == "mean_force" || o.forces_use == "shape", "forces_use", o.forces_use,
+          "mean_force, shape or both");
+  const bool use_mean = o.forces_use != "shape", use_shape = o.forces_use != "mean_force";
+  for (const CLI::Option* given : o.mean_force_given)
+    require(!(use_mean && given && given->count() > 0), given ? given->get_name() : "mean_force", "(given)",
+            "not with --forces (its F0(I) replaces Eq. 8; --forces-use shape keeps Eq. 8)");
+  const mf::ForceStatisticsSet f = mf::read_force_statistics_file(o.forces);
+  if (use_mean) {
+    in.mean_force = f.mean_force;
+    in.mean_force_covariance = f.mean_force_covariance;
+  }
+  if (use_shape) in.shape = f.shape();
+  t << (use_shape && !f.shape_edges.empty() ? "measured P(Fn/F0)" : "exponential P(Fn) (Eq. 7)") << ", F0/(P d^2) = "
+    << text(in.mean_force.constant) << " + " << text(in.mean_force.inertial) << " I^2"
+    << (use_mean ? " (measured)" : " (Eq. 8)") << " from " << o.forces;
+  in.forces_text = t.str();
+  return in;
+}
+
+/// The model with the given Coulombian laws and force statistics.
+mf::MeanFieldModel make_model(const ModelOptions& o, const mf::CoulombianRheology& laws, const mf::MeanForceLaw& mean_force,
+                              const mf::ForceShape& shape) {
   require(std::isfinite(o.critical_force) && o.critical_force > 0.0, "critical_force", o.critical_force,
           "> 0 N (F* of Eq. 1; normal forces are not negative)");
   if (!o.friction_table.empty())
@@ -81,11 +128,11 @@ mf::MeanFieldModel make_model(const ModelOptions& o, const mf::CoulombianRheolog
                     contact::TanhFriction(o.mu1, o.mu2, o.critical_force, o.transition_width), shape, mean_force)};
 }
 
-mf::MeanFieldModel make_model(const ModelOptions& o) {
-  return make_model(o, mf::rheology_set(o.rheology).rheology());
+mf::MeanFieldModel make_model(const ModelOptions& o, const ModelInputs& in) {
+  return make_model(o, in.rheology.rheology(), in.mean_force, in.shape);
 }
 
-std::string describe(const ModelOptions& o) {
+std::string describe(const ModelOptions& o, const ModelInputs& in) {
   std::ostringstream s;
   if (!o.friction_table.empty())
     s << "table law " << o.friction_table << ", F* = " << o.critical_force << " N";
@@ -94,9 +141,9 @@ std::string describe(const ModelOptions& o) {
   else
     s << "tanh law (Eq. 1) mu1 = " << o.mu1 << ", mu2 = " << o.mu2 << ", F* = " << o.critical_force
       << " N, S* = " << o.transition_width << " N";
-  s << "; F0/(P d^2) = " << o.mean_force_constant << " + " << o.mean_force_inertial << " I^2; Coulombian laws: ";
+  s << "; " << in.forces_text << "; Coulombian laws: ";
   if (o.rheology.empty() || o.rheology == "paper") s << "the paper's (Fig. 4 caption)";
-  else s << o.rheology;
+  else s << o.rheology << " (" << in.rheology.name << ")";
   return s.str();
 }
 
@@ -123,11 +170,12 @@ int run_pressure(const PressureOptions& o) {
   require(o.points >= 1, "points", o.points, ">= 1");
   require(!o.force_ratios.empty(), "force_ratio", "(none)", "at least one F*/(P d^2)");
   for (double x : o.force_ratios) require(x > 0.0, "force_ratio F*/(P d^2)", x, "> 0");
-  const auto model = make_model(o.model);
+  const ModelInputs inputs = load_inputs(o.model);
+  const auto model = make_model(o.model, inputs);
   std::vector<mf::PressureImposedState> rows;
   for (double x : o.force_ratios)
     for (double i : log_spaced(o.i_min, o.i_max, o.points)) rows.push_back(model.state(i, x));
-  std::cout << "granrheo meanfield pressure: " << describe(o.model) << "\n"
+  std::cout << "granrheo meanfield pressure: " << describe(o.model, inputs) << "\n"
             << std::setw(12) << "F*/(Pd^2)" << std::setw(12) << "I" << std::setw(12) << "mu_eff"
             << std::setw(12) << "mu" << std::setw(12) << "phi" << "\n";
   for (const auto& r : rows)
@@ -179,8 +227,9 @@ struct VolumeOptions {
 
 int run_volume(const VolumeOptions& o) {
   require(!o.phi.empty(), "phi", "(none)", "at least one volume fraction");
-  const auto model = make_model(o.model);
-  std::cout << "granrheo meanfield volume: " << describe(o.model)
+  const ModelInputs inputs = load_inputs(o.model);
+  const auto model = make_model(o.model, inputs);
+  std::cout << "granrheo meanfield volume: " << describe(o.model, inputs)
             << (o.soft.force_over_modulus > 0.0 ? "; soft grains, Eq. (9), F*/(E d^2) = " + text(o.soft.force_over_modulus)
                                                 : std::string("; rigid grains"))
             << "\nGamma = gammadot d^2/sqrt(F*/rho_p); P and tau in units of rho_p d^2 gammadot^2\n";
@@ -249,38 +298,47 @@ struct OnsetOptions {
 };
 
 int run_onset(const OnsetOptions& o) {
-  const mf::RheologySet laws = mf::rheology_set(o.model.rheology);
+  const ModelInputs inputs = load_inputs(o.model);
+  const mf::RheologySet& laws = inputs.rheology;
   mf::OnsetSearch search;
   if (o.phi_min != 0.0) search.phi_low = o.phi_min;
   if (o.phi_max != 0.0) search.phi_high = o.phi_max;
   require(o.soft.force_over_modulus >= 0.0, "soft F*/(E d^2)", o.soft.force_over_modulus, "> 0, or 0 for rigid grains");
-  const auto onset_of = [&](const mf::CoulombianRheology& coulombian) {
-    const auto model = make_model(o.model, coulombian);
+  const auto onset_of = [&](const mf::CoulombianRheology& coulombian, const mf::MeanForceLaw& mean_force) {
+    const auto model = make_model(o.model, coulombian, mean_force, inputs.shape);
     return o.soft.force_over_modulus > 0.0
                ? mf::soft_dst_onset(model, o.soft.force_over_modulus, {o.soft.a, o.soft.b}, search)
                : mf::dst_onset(model, search);
   };
-  const mf::DstOnset onset = onset_of(laws.rheology());
-  // Errors from the laws' covariance (none for the paper's set). A search range given by
-  // hand is held; the automatic one follows each varied rheology.
-  const mf::PropagatedValues errors = mf::propagate_rheology_errors(laws, [&](const mf::CoulombianRheology& c) {
-    const mf::DstOnset v = onset_of(c);
-    return std::vector<double>{v.volume_fraction, v.state.shear_rate};
-  });
+  const mf::DstOnset onset = onset_of(laws.rheology(), inputs.mean_force);
+  // Errors from the laws' covariance (none for the paper's set) and from the measured F0(I)'s.
+  // A search range given by hand is held; the automatic one follows each varied model.
+  const auto values = [](const mf::DstOnset& v) { return std::vector<double>{v.volume_fraction, v.state.shear_rate}; };
+  auto blocks = mf::rheology_blocks(laws, [&](const mf::CoulombianRheology& c) { return values(onset_of(c, inputs.mean_force)); });
+  if (inputs.mean_force_covariance.size())
+    blocks.push_back({"the mean force F0(I)", inputs.mean_force_covariance, [&](const Eigen::VectorXd& d) {
+                        const mf::MeanForceLaw moved{inputs.mean_force.constant + d[0], inputs.mean_force.inertial + d[1]};
+                        return values(onset_of(laws.rheology(), moved));
+                      }});
+  const bool with_errors = !blocks.empty();
+  const mf::PropagatedValues errors = mf::propagate_errors(values(onset), blocks);
   const auto& s = onset.state;
-  std::cout << "granrheo meanfield onset: " << describe(o.model)
+  std::cout << "granrheo meanfield onset: " << describe(o.model, inputs)
             << (o.soft.force_over_modulus > 0.0 ? "; soft grains, F*/(E d^2) = " + text(o.soft.force_over_modulus)
                                                 : std::string("; rigid grains"))
             << "\nphi_DST = " << std::setprecision(8) << onset.volume_fraction;
-  if (laws.has_covariance()) std::cout << " +- " << std::setprecision(2) << errors.errors[0];
+  if (with_errors) std::cout << " +- " << std::setprecision(2) << errors.errors[0];
   std::cout << "\nGamma_c = " << std::setprecision(6) << s.shear_rate;
-  if (laws.has_covariance()) std::cout << " +- " << std::setprecision(2) << errors.errors[1];
+  if (with_errors) std::cout << " +- " << std::setprecision(2) << errors.errors[1];
   std::cout << "  (gammadot_c d^2 / sqrt(F*/rho_p))\n"
             << std::setprecision(6) << "P/(rho_p d^2 gammadot^2) = " << s.pressure << ", I = " << s.inertial_number
             << ", F*/(P d^2) = " << s.force_ratio << ", mu_eff = " << s.effective_friction << "\n";
-  if (laws.has_covariance())
-    std::cout << "errors: from the covariance of " << laws.name << "'s laws, " << errors.evaluations
-              << " onsets (linear propagation along the principal axes, docs/meanfield.md)\n";
+  if (with_errors)
+    std::cout << "errors: from the covariance of " << blocks.size() << " fitted blocks (" << [&] {
+      std::string names;
+      for (const auto& b : blocks) names += (names.empty() ? "" : ", ") + b.name;
+      return names;
+    }() << "), " << errors.evaluations << " onsets (linear propagation along the principal axes, docs/meanfield.md)\n";
   // One machine-readable line (errors 0: the laws carry no covariance).
   std::cout << std::setprecision(10) << "onset: phi_dst=" << onset.volume_fraction << " phi_dst_error=" << errors.errors[0]
             << " gamma_c=" << s.shear_rate << " gamma_c_error=" << errors.errors[1]

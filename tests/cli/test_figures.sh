@@ -31,7 +31,7 @@ figure() {  # figure NAME FINDING SHAPE...
 figure fig1 'mu_p(F\*) = 0.45' 'lines=300'
 figure fig2 'branch position f' '(a)=16' '(b)=16' 'lines=400'
 figure fig3 'mean-field DST onset' '(a)=6' '(b)=2' '(c)=4' 'lines=100'
-figure fig4 'mu_p=0.4: mu_c' '(a)=9' '(b)=9' '(c)=3' '(d)=3' '(e)=3' '(f)=3' 'lines=100'
+figure fig4 'mu_p=0.4: mu_c' '(a)=12' '(b)=12' '(c)=4' '(d)=4' '(e)=4' '(f)=4' 'lines=100'
 figure fig5 'Eq. (8): rms relative difference' '(a)=10' '(b)=3' '(c)=2' 'lines=100'
 figure s-curve 'force balance: the plate' '(a)=7' '(b)=7' 'lines=100'
 if [[ $plots == 1 ]]; then
@@ -41,6 +41,19 @@ f = h5py.File("fig1/fig1.h5")
 n = [len(s["x"]) for s in f["series"].values() if s.attrs["kind"] in (b"spheres", "spheres")]
 sys.exit(0 if len(n) == 2 and min(n) > 10 else 1)'
 fi
+# The cell's own fits: fig4 and fig5 write them, fig2 finds them in its folder, fig3 takes them by option.
+check "fig4 wrote its fitted laws and its caption" test -s fig4/rheology.toml -a -s fig4/fig4.md
+check "fig5 wrote its force statistics" grep -q 'format = "granrheo-forces"' fig5/forces.toml
+cp fig4/rheology.toml fig5/forces.toml fig2/
+out=$("$bin" figure fig2 --preset smoke --out fig2 --no-plot 2>&1)
+check "fig2 draws the own mean field found in its folder" grep -q 'distance from the own mean field (fig4 smoke laws, fig5 smoke forces)' <<< "$out"
+check "fig2's caption file holds its findings" grep -q 'own mean field' fig2/fig2.md
+out=$("$bin" figure fig3 --preset smoke --out fig3 --no-plot --rheology fig4/rheology.toml 2>&1)
+check "fig3 takes own laws by option ($(tail -3 <<< "$out"))" grep -q 'own mean field (fig4 smoke laws, Eqs. 7-8)' <<< "$out"
+err=$("$bin" figure fig1 --preset smoke --out fig1 --no-plot --rheology fig4/rheology.toml 2>&1); rc=$?
+check "fig1 refuses --rheology (rc $rc)" grep -q 'only for fig2, fig3 and s-curve' <<< "$err"
+err=$("$bin" figure fig2 --preset smoke --out fig2 --no-plot --forces missing.toml 2>&1); rc=$?
+check "a missing --forces file is named (rc $rc)" grep -q 'missing.toml: cannot read the file' <<< "$err"
 check "fig3 calibrated bulk against global phi first" grep -q 'calibration (4 runs' <<< "$("$bin" figure fig3 --preset smoke --out fig3 --no-plot 2>&1)"
 
 out=$("$bin" figure fig1 --preset smoke --out fig1 --no-plot 2>&1)

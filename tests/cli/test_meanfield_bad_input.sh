@@ -71,5 +71,15 @@ expect "pressure --rheology $tmp/v2.toml" "version 2 is not read by this granrhe
 sed 's/^\[laws.mu_inf\]/[laws.mu_infinity]/' "$tmp/r.toml" > "$tmp/bad_law.toml"
 expect "onset --rheology $tmp/bad_law.toml" "laws.mu_infinity is not a key of a rheology file: allowed mu_c, mu_inf, phi_c, phi_m"
 expect "fit --synthetic --synthetic-mu-p 0.1,0.5,0.9 --write-rheology $tmp/x.toml" "only with runs at 4 or more mu_p"
+# Force statistics files: Eq. (8) as a file with errors gives the same onset, with an error.
+printf 'format = "granrheo-forces"\nversion = 1\nname = "hand"\n[mean_force]\nconstant = 1.2\ninertial = 23.0\ncovariance = [[0.01, 0.0], [0.0, 4.0]]\n' > "$tmp/f.toml"
+expect_ok "onset --forces $tmp/f.toml" "phi_DST = 0.5827037"
+expect_ok "onset --forces $tmp/f.toml" "fitted blocks (the mean force F0(I))"
+expect_ok "onset --forces $tmp/f.toml --forces-use shape --mean-force-constant 1.3" "F0/(P d^2) = 1.3 + 23 I^2 (Eq. 8)"
+expect "onset --forces $tmp/f.toml --mean-force-constant 1.3" "not with --forces"
+expect "onset --forces-use shape" "forces_use = shape is invalid: allowed only with --forces"
+expect "onset --forces $tmp/f.toml --forces-use all" "allowed mean_force, shape or both"
+sed 's/^constant = 1.2/constant = -1.2/' "$tmp/f.toml" > "$tmp/f_bad.toml"
+expect "pressure --forces $tmp/f_bad.toml" "mean_force.constant = -1.2 is out of range: allowed > 0"
 echo "$passed passed, $failed failed"
 [[ $failed -eq 0 ]]
