@@ -16,7 +16,7 @@ add_executable(granrheo granrheo/main.cpp accuracy/accuracy_command.cpp bench/be
                sweep/sweep_command.cpp sweep/work_queue.cpp common/python.cpp
                figures/figure_data.cpp figures/figure_support.cpp figures/figure_command.cpp
                figures/fig1.cpp figures/fig2.cpp figures/fig3.cpp figures/fig4.cpp figures/fig5.cpp
-               figures/s_curve.cpp)
+               figures/s_curve.cpp figures/phi_calibration.cpp figures/dst_onset.cpp)
 target_include_directories(granrheo PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(granrheo PRIVATE granrheo::accuracy tomlplusplus::tomlplusplus granrheo::contact granrheo::meanfield granrheo::rheometer granrheo::network CLI11::CLI11
                       hdf5::hdf5_cpp hdf5::hdf5)

@@ -23,7 +23,7 @@ granrheo_test_binary(test_contact main.cpp contact/test_laws.cpp contact/test_co
 granrheo_test_binary(test_meanfield main.cpp meanfield/test_coulombian_laws.cpp
                      meanfield/test_effective_friction.cpp meanfield/test_volume_imposed.cpp
                      meanfield/test_soft_particles.cpp meanfield/test_fit.cpp meanfield/test_rheology_set.cpp
-                     meanfield/test_force_statistics_set.cpp)
+                     meanfield/test_force_statistics_set.cpp meanfield/test_measured_onset.cpp)
 target_link_libraries(test_meanfield PRIVATE granrheo::meanfield)
 
 add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bad_input.sh $<TARGET_FILE:granrheo>)

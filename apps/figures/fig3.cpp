@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "apps/figures/figures.hpp"
+#include "apps/figures/phi_calibration.hpp"
 #include "contact/friction_laws.hpp"
 #include "meanfield/dst_onset.hpp"
 #include "meanfield/rigid_volume_imposed.hpp"
@@ -49,45 +50,6 @@ Fig3Ranges fig3_ranges(FigurePreset p) {
   return {};
 }
 
-std::string volume_base(FigurePreset p) {
-  // The figures' base scene turned volume-imposed (the packing is made at the imposed phi).
-  return base_scene_toml(p) + "# volume-imposed: the drive below replaces the pressure-imposed one\n";
-}
-
-/// bulk phi = a + b imposed global phi, from the calibration runs, with the rms scatter about it.
-struct Calibration {
-  double a = 0.0195, b = 1.0;  ///< default: the quick cell's offset (global 0.562 -> bulk 0.5815)
-  double scatter = 0.0;
-  int points = 0;
-  double global_for(double bulk) const { return (bulk - a) / b; }
-};
-
-Calibration calibrate(const SweepSpec& spec) {
-  Calibration c;
-  const auto runs = finished_points(spec);
-  std::vector<std::pair<double, double>> xy;
-  // Against the imposed global phi (what the plan controls): the measured one differs from it
-  // by up to 0.004 from seed to seed, as the cut between plates and layer falls.
-  for (const auto& r : runs) xy.emplace_back(r.scene.drive.volume_fraction, r.value("volume_fraction"));
-  c.points = static_cast<int>(xy.size());
-  if (xy.size() < 2) return c;
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (auto [x, y] : xy) sx += x, sy += y, sxx += x * x, sxy += x * y;
-  const double n = static_cast<double>(xy.size());
-  const double den = n * sxx - sx * sx;
-  if (std::abs(den) < 1e-14) {
-    c.a = sy / n - sx / n;
-  } else {
-    c.b = (n * sxy - sx * sy) / den;
-    c.a = (sy - c.b * sx) / n;
-  }
-  double ss = 0;
-  for (auto [x, y] : xy) ss += std::pow(y - c.a - c.b * x, 2);
-  c.scatter = std::sqrt(ss / std::max(1.0, n - 2.0));
-  return c;
-}
-
-
 struct CurvePoint {
   double rate, rescaled, rescaled_error, bulk_phi, gamma;
   std::string direction;
@@ -97,12 +59,8 @@ struct CurvePoint {
 
 FigurePlan fig3_plan(FigurePreset p, FigureStages& stages) {
   const Fig3Ranges r = fig3_ranges(p);
-  std::ostringstream cal;
-  cal << "# Bulk (central) phi against the imposed global phi of this cell, constant mu_p, gammadot = 10/s.\n"
-      << "set = [\"drive={mode=\\\"volume\\\", volume_fraction=0.56, shear_rate=10.0}\", \"~cell.packing_fraction\"]\n"
-      << "[grid]\n\"drive.volume_fraction\" = [" << toml_list(r.calibration_global) << "]\n"
-      << "\"friction.mu\" = [0.2, 0.7]\n\"seed\" = [" << toml_list(r.calibration_seeds) << "]\n";
-  const Calibration c = calibrate(stages.run("calibration", {volume_base(p), cal.str()}));
+  const Calibration c =
+      calibrate(stages.run("calibration", {volume_base_toml(p), calibration_sweep(r.calibration_global, r.calibration_seeds)}));
 
   std::ostringstream s;
   s << std::setprecision(6);
@@ -135,7 +93,7 @@ FigurePlan fig3_plan(FigurePreset p, FigureStages& stages) {
     name << "dst" << std::setprecision(4) << phi;
     family(name.str(), phi, {1e-5}, r.dst_rates, "both", false);
   }
-  return {volume_base(p), s.str()};
+  return {volume_base_toml(p), s.str()};
 }
 
 FigureData fig3_build(const SweepSpec& spec, FigurePreset preset, const FigureInputs& inputs) {

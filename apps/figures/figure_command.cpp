@@ -28,6 +28,8 @@ const std::vector<FigureApp>& figure_apps() {
        fig5_build},
       {"s-curve", "beyond the paper: imposed shear stress on the unstable middle branch of the S-curve, beside "
                   "rate-imposed up/down sweeps and the mean field", s_curve_plan, s_curve_build, true},
+      {"dst-onset", "beyond the paper: phi_DST of this cell at imposed stress, 0.002 apart in bulk phi, beside the "
+                    "paper's and the cell's own mean field", dst_onset_plan, dst_onset_build, true},
   };
   return apps;
 }
@@ -114,7 +116,7 @@ int figure(const FigureOptions& o) {
   if (status != 0 && status != 4) return status;  // interrupted
 
   require(app.own_mean_field || (o.rheology.empty() && o.forces.empty()), "--rheology/--forces",
-          o.rheology.empty() ? o.forces : o.rheology, "only for fig2, fig3 and s-curve (the figures with a mean field)");
+          o.rheology.empty() ? o.forces : o.rheology, "only for fig2, fig3, s-curve and dst-onset (the figures with a mean field)");
   const FigureInputs inputs = app.own_mean_field ? FigureInputs::find(dir, o.preset, o.rheology, o.forces) : FigureInputs{};
   const FigureData data = app.build(spec, preset, inputs);
   write_figure_data(data, dir);

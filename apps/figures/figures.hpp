@@ -55,6 +55,12 @@ FigureData fig5_build(const SweepSpec& spec, FigurePreset p, const FigureInputs&
 FigurePlan s_curve_plan(FigurePreset p, FigureStages& stages);
 FigureData s_curve_build(const SweepSpec& spec, FigurePreset p, const FigureInputs& inputs);
 
+/// dst-onset (beyond the paper): imposed shear stress at fixed volume over bulk phi 0.002
+/// apart, the onset by a criterion that does not depend on the stress step, beside the paper's
+/// mean field and the cell's own.
+FigurePlan dst_onset_plan(FigurePreset p, FigureStages& stages);
+FigureData dst_onset_build(const SweepSpec& spec, FigurePreset p, const FigureInputs& inputs);
+
 const std::vector<FigureApp>& figure_apps();
 
 }  // namespace granrheo::apps

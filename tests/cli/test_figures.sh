@@ -34,6 +34,7 @@ figure fig3 'mean-field DST onset' '(a)=6' '(b)=2' '(c)=4' 'lines=100'
 figure fig4 'mu_p=0.4: mu_c' '(a)=12' '(b)=12' '(c)=4' '(d)=4' '(e)=4' '(f)=4' 'lines=100'
 figure fig5 'Eq. (8): rms relative difference' '(a)=10' '(b)=3' '(c)=2' 'lines=100'
 figure s-curve 'force balance: the plate' '(a)=7' '(b)=7' 'lines=100'
+figure dst-onset 'DEM onset: phi_DST' '(a)=12' '(b)=4' 'lines=4'
 if [[ $plots == 1 ]]; then
   check "fig1's section of the cell holds plate and flowing grains" bash "$root/apps/scripts/granrheo-python" -c '
 import h5py, sys
@@ -51,7 +52,7 @@ check "fig2's caption file holds its findings" grep -q 'own mean field' fig2/fig
 out=$("$bin" figure fig3 --preset smoke --out fig3 --no-plot --rheology fig4/rheology.toml 2>&1)
 check "fig3 takes own laws by option ($(tail -3 <<< "$out"))" grep -q 'own mean field (fig4 smoke laws, Eqs. 7-8)' <<< "$out"
 err=$("$bin" figure fig1 --preset smoke --out fig1 --no-plot --rheology fig4/rheology.toml 2>&1); rc=$?
-check "fig1 refuses --rheology (rc $rc)" grep -q 'only for fig2, fig3 and s-curve' <<< "$err"
+check "fig1 refuses --rheology (rc $rc)" grep -q 'only for fig2, fig3, s-curve and dst-onset' <<< "$err"
 err=$("$bin" figure fig2 --preset smoke --out fig2 --no-plot --forces missing.toml 2>&1); rc=$?
 check "a missing --forces file is named (rc $rc)" grep -q 'missing.toml: cannot read the file' <<< "$err"
 check "fig3 calibrated bulk against global phi first" grep -q 'calibration (4 runs' <<< "$("$bin" figure fig3 --preset smoke --out fig3 --no-plot 2>&1)"

@@ -1,0 +1,198 @@
+// Beyond the paper: where DST sets in, in this cell, measured at the resolution the comparison
+// with the mean field needs. At bulk phi 0.002 apart, the shear stress is imposed at fixed
+// volume (tanh law, F*/(E d^2) = 1e-5 as Fig. 3c) over a grid of stresses 1.2 apart, chained
+// up in tau for seed 1 and down for seed 2. The criterion does not depend on the step
+// (meanfield/measured_onset.hpp): the smallest d ln gammadot / d ln tau between neighbouring
+// stresses, > 0 for a monotone curve at any step, < 0 on the middle branch of an S-curve, and
+// linear in phi through the onset; phi_DST is the root of that line, with its error. Beside
+// it, the mean field's phi_DST: the paper's, and the cell's own (fig4's laws, fig5's forces)
+// with errors from their fits.
+#include <cmath>
+#include <iomanip>
+#include <map>
+#include <sstream>
+
+#include "apps/figures/figures.hpp"
+#include "apps/figures/phi_calibration.hpp"
+#include "meanfield/dst_onset.hpp"
+#include "meanfield/measured_onset.hpp"
+
+namespace granrheo::apps {
+namespace {
+
+constexpr double force_over_modulus = 1e-5;  // F*/(E d^2), as Fig. 3c
+
+struct OnsetRanges {
+  std::vector<double> calibration_global, calibration_seeds;
+  std::vector<double> bulk_phi;  ///< [-] targets
+  std::vector<double> stresses;  ///< [-] tau d^2 / F*
+  double fresh_strain, chained_strain;
+};
+
+std::vector<double> geometric(double lo, double hi, double factor) {
+  std::vector<double> v;
+  for (double x = lo; x <= hi * (1.0 + 1e-9); x *= factor) v.push_back(std::round(x * 1e4) / 1e4);
+  return v;
+}
+
+OnsetRanges ranges_of(FigurePreset p) {
+  switch (p) {
+    case FigurePreset::smoke: return {{0.55, 0.565}, {1}, {0.56, 0.57}, {0.2, 0.3, 0.45}, 1.5, 1.0};
+    // Around the quick cell's own mean-field onset (0.5678 +- 0.0008 with fig5's forces;
+    // 0.5726 with Eq. 8), where fig3's rate sweeps cross over (0.564 - 0.567).
+    case FigurePreset::quick:
+      return {{0.550, 0.560, 0.570}, {1, 2}, {0.562, 0.564, 0.566, 0.568, 0.570, 0.572}, geometric(0.12, 0.62, 1.2), 12.0, 6.0};
+    // The paper's cell at the quick cell's onset and 0.004 on either side.
+    case FigurePreset::paper:
+      return {{0.555, 0.565, 0.575}, {1, 2}, {0.564, 0.568, 0.572}, geometric(0.12, 0.62, 1.2), 20.0, 8.0};
+  }
+  return {};
+}
+
+std::string base_of(FigurePreset p) {
+  return base_scene_toml(p) + "# volume-imposed at imposed shear stress, tanh law: the points replace drive and friction\n";
+}
+
+/// Sub-sweep names: "phi0.566-up" (seed 1, up in tau) and "phi0.566-down" (seed 2).
+std::string curve_name(double bulk, bool up) {
+  std::ostringstream s;
+  s << "phi" << std::setprecision(4) << bulk << (up ? "-up" : "-down");
+  return s.str();
+}
+
+}  // namespace
+
+FigurePlan dst_onset_plan(FigurePreset p, FigureStages& stages) {
+  const OnsetRanges r = ranges_of(p);
+  const Calibration c =
+      calibrate(stages.run("calibration", {volume_base_toml(p), calibration_sweep(r.calibration_global, r.calibration_seeds)}));
+  // F*/d^2 = 1e-5 E [Pa]: the unit of the stresses; a Bagnold guess of the starting rate,
+  // tau ~ 40 rho d^2 gdot^2 (the quick cell near the onset).
+  const double unit = force_over_modulus * 1e7, rho_d2 = 2500.0 * 1e-6;
+  std::ostringstream s;
+  s << std::setprecision(6) << "# DST onset at imposed shear stress and volume. Bulk phi targets mapped to global phi by the\n"
+    << "# calibration: bulk = " << c.a << " + " << c.b << " global (" << c.points << " runs, scatter " << c.scatter << ")\n"
+    << "set = [\"friction={law=\\\"tanh\\\", mu1=0.2, mu2=0.7, critical_force_ed2=" << force_over_modulus << "}\", "
+    << "\"~cell.packing_fraction\", \"run.strain=" << r.fresh_strain << "\"]\n";
+  for (double bulk : r.bulk_phi)
+    for (bool up : {true, false}) {
+      const double first_tau = (up ? r.stresses.front() : r.stresses.back()) * unit;
+      s << "\n[[sweeps]]\nname = \"" << curve_name(bulk, up) << "\"\n"
+        << "set = [\"drive={mode=\\\"volume\\\", volume_fraction=" << std::setprecision(5) << c.global_for(bulk)
+        << std::setprecision(6) << ", shear_stress=1.0, initial_shear_rate=" << std::sqrt(first_tau / (40.0 * rho_d2))
+        << "}\", \"seed=" << (up ? 1 : 2) << "\"]\n"
+        << "grid = { \"drive.shear_stress\" = [";
+      for (std::size_t k = 0; k < r.stresses.size(); ++k) s << (k ? ", " : "") << r.stresses[k] * unit;
+      s << "] }\nchain = { key = \"drive.shear_stress\", direction = \"" << (up ? "up" : "down") << "\", set = [\"run.strain="
+        << r.chained_strain << "\"] }\n";
+    }
+  return {volume_base_toml(p), s.str()};
+}
+
+FigureData dst_onset_build(const SweepSpec& spec, FigurePreset preset, const FigureInputs& inputs) {
+  using namespace meanfield;
+  const OnsetRanges ranges = ranges_of(preset);
+  FigureData f;
+  f.name = "dst-onset";
+  f.title = "DST onset (" + preset_name(preset) + "): imposed shear stress at fixed volume, tanh law F*/(E d^2) = 1e-5";
+  f.question = "At which bulk phi does the flow curve gammadot(tau) first turn vertical in this cell, and does the "
+               "mean field built from the cell's own rheology and forces predict it?";
+  f.cols = 2;
+  f.width = 14.0;
+  f.height = 6.0;
+  const int pa = f.add_panel({.label = "(a)", .row = 0, .col = 0, .xlabel = "$\\tau d^2/F^*$",
+                              .ylabel = "$\\dot\\gamma d^2/\\sqrt{F^*/\\rho_p}$", .xscale = "log", .yscale = "log"});
+  const int pb = f.add_panel({.label = "(b)", .row = 0, .col = 1, .xlabel = "bulk $\\phi$",
+                              .ylabel = "smallest $d\\ln\\dot\\gamma/d\\ln\\tau$ between neighbours"});
+  // The curves: one per sub-sweep, the stresses measured on the layer and the rates.
+  std::map<std::string, MeasuredCurve> curves;
+  std::map<std::string, std::vector<double>> phis;
+  double stress_unit = 0.0, rate_unit = 0.0;
+  for (const auto& r : finished_points(spec)) {
+    const std::string name = sub_sweep_of(*r.point);
+    const double e = r.scene.material.youngs_modulus, d = r.scene.grains.diameter;
+    const double fstar = force_over_modulus * e * d * d;
+    stress_unit = fstar / (d * d);                             // [Pa]
+    rate_unit = std::sqrt(fstar / r.scene.grains.density) / (d * d);  // [1/s]
+    MeasuredCurve& c = curves[name];
+    c.label = name;
+    c.points.push_back({r.value("shear_rate"), r.error("shear_rate"), r.value("shear_stress"), r.error("shear_stress")});
+    phis[name].push_back(r.value("volume_fraction"));
+  }
+  std::vector<MeasuredCurve> all;
+  for (auto& [name, c] : curves) {
+    const auto& v = phis[name];
+    double m = 0.0, m2 = 0.0;
+    for (double x : v) m += x / v.size(), m2 += x * x / v.size();
+    c.volume_fraction = m;
+    c.volume_fraction_error = v.size() > 1 ? std::sqrt(std::max(0.0, m2 - m * m) / (v.size() - 1)) : 0.0;
+    if (c.points.size() >= 3) all.push_back(c);
+  }
+  const double phi_lo = ranges.bulk_phi.front() - 0.003, phi_hi = ranges.bulk_phi.back() + 0.003;
+  for (const auto& c : all) {
+    std::ostringstream colour;
+    colour << "viridis:" << std::clamp((c.volume_fraction - phi_lo) / (phi_hi - phi_lo), 0.0, 1.0);
+    const bool up = c.label.ends_with("-up");
+    Series s{.panel = pa, .label = c.label.substr(0, c.label.find('-')) + (up ? "" : " (down)"), .marker = up ? "o" : "s",
+             .color = colour.str(), .open = !up};
+    if (!up) s.label.clear();
+    std::vector<FlowCurveSample> q = c.points;
+    std::sort(q.begin(), q.end(), [](const auto& a, const auto& b) { return a.stress < b.stress; });
+    for (const auto& p : q)
+      s.x.push_back(p.stress / stress_unit), s.y.push_back(p.rate / rate_unit), s.yerr.push_back(p.rate_error / rate_unit);
+    f.add(s);
+  }
+  if (all.empty()) {
+    f.findings.push_back("no finished curve with 3 or more stresses");
+    return f;
+  }
+  std::ostringstream line;
+  try {
+    const MeasuredOnset o = measured_onset(all);
+    Series g{.panel = pb, .label = "DEM, smallest slope (up: seed 1, down: seed 2)", .marker = "o", .color = "k"};
+    for (std::size_t k = 0; k < all.size(); ++k) {
+      g.x.push_back(all[k].volume_fraction), g.xerr.push_back(all[k].volume_fraction_error);
+      g.y.push_back(o.curves[k].slope), g.yerr.push_back(o.curves[k].slope_error);
+    }
+    f.add(g);
+    Series fit{.panel = pb, .label = "line through the curves nearest the sign change", .kind = "line", .color = "k"};
+    for (double x : {phi_lo, phi_hi}) fit.x.push_back(x), fit.y.push_back(o.intercept + o.slope * x);
+    f.add(fit);
+    Series zero{.panel = pb, .kind = "line", .linestyle = ":", .color = "gray"};
+    zero.x = {phi_lo, phi_hi}, zero.y = {0.0, 0.0};
+    f.add(zero);
+    line << std::setprecision(4) << "DEM onset: phi_DST = " << o.volume_fraction << " +- " << std::setprecision(2) << o.error
+         << std::setprecision(4) << " (root of the line through " << o.line_curves << " curves); " << o.monotone
+         << " monotone curves (largest phi " << o.highest_monotone << "), " << o.dst << " with a middle branch (smallest phi "
+         << o.lowest_dst << "), " << o.undecided << " undecided";
+    f.findings.push_back(line.str());
+    // The mean field: the paper's, and the cell's own with errors.
+    double g_lo = 0.0, g_hi = 0.0;  // the data's range, for the vertical lines
+    for (const auto& c : o.curves) g_lo = std::min(g_lo, c.slope - c.slope_error), g_hi = std::max(g_hi, c.slope + c.slope_error);
+    const auto vertical = [&](double phi, const std::string& label, const std::string& colour, const std::string& style) {
+      Series v{.panel = pb, .label = label, .kind = "line", .linestyle = style, .color = colour};
+      v.x = {phi, phi}, v.y = {g_lo, g_hi};
+      f.add(v);
+    };
+    const double paper = soft_dst_onset(paper_tanh_mean_field(), force_over_modulus).volume_fraction;
+    vertical(paper, "mean field, paper's fits", "tab:red", "--");
+    if (inputs.rheology) {
+      const PropagatedValues own = own_tanh_onsets(inputs, force_over_modulus);
+      vertical(own.values[2], inputs.own_label(), "tab:purple", "-.");
+      std::ostringstream m;
+      const double sigma = std::hypot(own.errors[2], o.error);
+      m << std::setprecision(4) << inputs.own_label() << ": phi_DST = " << own.values[2] << " +- " << std::setprecision(2)
+        << own.errors[2] << std::setprecision(3) << "; DEM - own mean field = " << o.volume_fraction - own.values[2] << " ("
+        << std::abs(o.volume_fraction - own.values[2]) / sigma << " sigma); paper's mean field " << std::setprecision(4) << paper;
+      f.findings.push_back(m.str());
+    } else {
+      f.findings.push_back("mean field, paper's fits: phi_DST = " + std::to_string(paper) +
+                           " (no own rheology: run fig4 and fig5 of this preset first, or give --rheology/--forces)");
+    }
+  } catch (const std::exception& e) {
+    f.findings.push_back(std::string("no onset: ") + e.what());
+  }
+  return f;
+}
+
+}  // namespace granrheo::apps
