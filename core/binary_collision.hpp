@@ -24,7 +24,7 @@ struct CollisionResult {
 /// until separation.
 template <class Model>
 CollisionResult collide(const Model& model, double density, double d, Vec3 x0, Vec3 x1, Vec3 v0, Vec3 v1,
-                        double dt, bool wall = false, Vec3 w0 = {}, Vec3 w1 = {}) {
+                        double dt, bool wall = false, Vec3 w0 = {}, Vec3 w1 = {}, bool wall_own_mass = false) {
   Particles p;
   p.add(x0, 0.5 * d, density, v0, w0);
   p.add(x1, 0.5 * d, density, v1, w1);
@@ -32,7 +32,8 @@ CollisionResult collide(const Model& model, double density, double d, Vec3 x0, V
   const Box box({-50 * d, -50 * d, -50 * d}, {50 * d, 50 * d, 50 * d}, {false, false, false});
   SoftSphereEngine engine(p, box, model,
                           {.time_step = dt, .skin = 0.5 * d, .resort_every_builds = 0,
-                           .max_overlap_fraction = 0.5, .max_step_fraction = 1.0});
+                           .max_overlap_fraction = 0.5, .max_step_fraction = 1.0,
+                           .frozen_grain_own_mass = wall_own_mass});
   auto& q = engine.particles();
   auto overlap = [&]() { return d - norm(q.position[0] - q.position[1]); };
   const Vec3 L0 = q.angular_momentum({0, 0, 0});

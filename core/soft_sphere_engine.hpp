@@ -39,6 +39,10 @@ struct EngineOptions {
   double max_overlap_fraction = 0.1; ///< limit on delta / min(d_i, d_j) before the run stops
   /// Limit on |v| dt / R: a grain moving farther than its radius in one step may tunnel.
   double max_step_fraction = 1.0;
+  /// m* of a contact with a frozen (plate) grain: false, m_free (SPEC §1, a wall of infinite
+  /// mass); true, m_i m_j/(m_i + m_j) with the frozen grain's own mass (LAMMPS without
+  /// fix rigid). Only the damping uses m*.
+  bool frozen_grain_own_mass = false;
 };
 
 struct StepStats {
@@ -58,6 +62,7 @@ class SoftSphereEngine {
     require(opt.max_overlap_fraction > 0.0, "max_overlap_fraction", opt.max_overlap_fraction, "> 0");
     for (double r : p_.radius) max_radius_ = std::max(max_radius_, r);
     list_.rebuild(p_, box_, opt_.resort_every_builds > 0);
+    refresh_contact_masses();
     builds_seen_ = list_.builds();
     compute_forces();
   }
@@ -69,6 +74,7 @@ class SoftSphereEngine {
       const bool resort = opt_.resort_every_builds > 0 &&
                           list_.builds() % static_cast<std::size_t>(opt_.resort_every_builds) == 0;
       list_.rebuild(p_, box_, resort);
+      refresh_contact_masses();
     }
     compute_forces(0.5 * opt_.time_step);  // with the closing half kick
     ++steps_;
@@ -162,6 +168,7 @@ class SoftSphereEngine {
   /// Forces a list rebuild (optionally with re-sort) and a fresh force evaluation.
   void rebuild(bool resort) {
     list_.rebuild(p_, box_, resort);
+    refresh_contact_masses();
     compute_forces();
   }
 
@@ -210,7 +217,8 @@ class SoftSphereEngine {
     in.radius_i = p_.radius[i];
     in.radius_j = p_.radius[j];
     in.overlap = in.radius_i + in.radius_j - r;
-    in.effective_mass = 1.0 / (p_.inv_mass[i] + p_.inv_mass[j]);
+    const double* inv_m = contact_inv_mass();
+    in.effective_mass = 1.0 / (inv_m[i] + inv_m[j]);
     in.relative_velocity = p_.velocity[i] - p_.velocity[j];
     in.relative_velocity.x -= z_image * box_.shear_velocity();
     if constexpr (rotation) {
@@ -225,6 +233,16 @@ class SoftSphereEngine {
   // pair had r_ij >= 2 R_max + skin at the build: rebuild when that eats the skin. Without
   // an affine field this is the usual test max displacement > skin/2. The reference positions
   // are floats: their rounding error is added to every displacement.
+  void refresh_contact_masses() {
+    if (!opt_.frozen_grain_own_mass) return;
+    frozen_own_inv_mass_.resize(p_.size());
+    for (std::size_t i = 0; i < p_.size(); ++i)
+      frozen_own_inv_mass_[i] = p_.frozen[i] ? 1.0 / p_.mass[i] : p_.inv_mass[i];
+  }
+  const double* contact_inv_mass() const {
+    return opt_.frozen_grain_own_mass ? frozen_own_inv_mass_.data() : p_.inv_mass.data();
+  }
+
   bool needs_rebuild() const {
     const double tau = static_cast<double>(steps_since_build_) * opt_.time_step;
     const double shear = std::abs(affine_rate_) * tau;
@@ -304,6 +322,7 @@ class SoftSphereEngine {
     const auto aligned = std::experimental::element_aligned;
     const double* v = &p_.velocity[0].x;
     const double* w = &p_.angular_velocity[0].x;
+    const double* inv_m = contact_inv_mass();
     int c = 0;
     for (; c + W <= nc; c += W) {
       const std::uint32_t* bi = b.i + c;
@@ -320,8 +339,7 @@ class SoftSphereEngine {
       in.radius_i = simd::gather(p_.radius.data(), bi, 1);
       in.radius_j = simd::gather(p_.radius.data(), bj, 1);
       in.overlap = in.radius_i + in.radius_j - r;
-      in.effective_mass = 1.0 / (simd::gather(p_.inv_mass.data(), bi, 1) +
-                                 simd::gather(p_.inv_mass.data(), bj, 1));
+      in.effective_mass = 1.0 / (simd::gather(inv_m, bi, 1) + simd::gather(inv_m, bj, 1));
       in.relative_velocity = {simd::gather(v, bi, 3) - simd::gather(v, bj, 3),
                               simd::gather(v + 1, bi, 3) - simd::gather(v + 1, bj, 3),
                               simd::gather(v + 2, bi, 3) - simd::gather(v + 2, bj, 3)};
@@ -583,6 +601,10 @@ class SoftSphereEngine {
   std::vector<std::vector<ContactForce>> recorded_;
   double max_displacement2_ = 0.0;  // [m^2] largest residual displacement since the build
   double affine_rate_ = 0.0, affine_origin_z_ = 0.0;  // affine shear field of the rebuild test
+  // [1/kg] with EngineOptions::frozen_grain_own_mass, the inverse masses that make m*: the
+  // frozen grains' own masses in place of 0; refreshed after every list build, which may
+  // re-sort the particles. Without it m* uses the particles' inverse masses.
+  std::vector<double> frozen_own_inv_mass_;
   double max_radius_ = 0.0;
   double virial_zz_ = 0.0;  // [N m] sum of F_z d_z over the contacts of the last evaluation
   std::size_t builds_seen_ = 0, steps_since_build_ = 0;

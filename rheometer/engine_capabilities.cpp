@@ -20,7 +20,8 @@ const std::array<EngineCapabilities, 3>& rows() {
      .speed_laws = true,
      .contact_snapshots = true,
      .restart_from_run = true,
-     .overlapping_packing = true},
+     .overlapping_packing = true,
+     .plate_grain_mass = true},
     // Collisions are instantaneous (no lasting contacts, no plate of finite mass between
     // events) and take mu_p of the normal impulse's force alone (SPEC §7).
     {.kind = EngineKind::rigid,
@@ -129,6 +130,10 @@ std::optional<Refusal> engine_refusal(const Scene& s, EngineKind kind) {
     return Refusal{{"engine.kind", "run.start_from"},
                    engine + " does not offer run.start_from = \"" + s.run.start_from + "\" (allowed \"\")" +
                        others([](const auto& r) { return r.restart_from_run; })};
+  if (s.cell.plate_grain_own_mass && !row.plate_grain_mass)
+    return Refusal{{"engine.kind", "cell.plate_contact_mass"},
+                   engine + " takes the plates as bodies of their whole mass: cell.plate_contact_mass = \"both_grains\" is "
+                            "not offered (allowed \"free_grain\")" + others([](const auto& r) { return r.plate_grain_mass; })};
   if (s.cell.packing_overlap_d > 1e-8 && !row.overlapping_packing)
     return Refusal{{"engine.kind", "cell.packing_overlap_d"},
                    "cell.packing_overlap_d = " + core::format_double(s.cell.packing_overlap_d) + " is out of range with " +

@@ -34,6 +34,7 @@ struct EngineCapabilities {
   bool contact_snapshots = false;          ///< output.snapshot_contacts (lasting contacts)
   bool restart_from_run = false;           ///< run.start_from
   bool overlapping_packing = false;        ///< cell.packing_overlap_d > 1e-8 (soft grains may overlap)
+  bool plate_grain_mass = false;           ///< cell.plate_contact_mass = "both_grains" (m* with the plate grain's mass)
   const char* drive_note = "";             ///< what to do instead of a drive it lacks
   bool supports(DriveKind d) const;
   bool supports_force_law(const std::string& law) const;

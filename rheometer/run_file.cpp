@@ -306,6 +306,25 @@ void write_snapshot(const H5::Group& snapshots, const std::string& name, const S
   write_column(c, "friction_coefficient", mu, "-");
   write_rows3(c, "branch", branch, "m");
   write_rows3(c, "force", force, "N");
+  // For the XDMF file: each contact as a segment from grain i's centre to i's centre minus
+  // the branch (j's image touching i), so that chains across the periodic sides stay short.
+  std::vector<std::pair<std::uint32_t, std::size_t>> index_of;  // (id, row), sorted by id
+  for (std::size_t k = 0; k < s.id.size(); ++k) index_of.emplace_back(s.id[k], k);
+  std::sort(index_of.begin(), index_of.end());
+  std::vector<std::array<double, 3>> ends(2 * m);
+  std::vector<std::uint32_t> nodes(2 * m);
+  for (std::size_t k = 0; k < m; ++k) {
+    const auto it = std::lower_bound(index_of.begin(), index_of.end(), std::pair{s.contacts[k].i, std::size_t{0}});
+    if (it == index_of.end() || it->first != s.contacts[k].i)
+      throw SimulationError("snapshot " + name + ": contact " + std::to_string(k) + " names grain " +
+                            std::to_string(s.contacts[k].i) + ", which the snapshot does not hold");
+    const auto& x = s.position[it->second];
+    ends[2 * k] = x;
+    ends[2 * k + 1] = {x[0] - branch[k][0], x[1] - branch[k][1], x[2] - branch[k][2]};
+    nodes[2 * k] = static_cast<std::uint32_t>(2 * k), nodes[2 * k + 1] = static_cast<std::uint32_t>(2 * k + 1);
+  }
+  write_rows3(c, "segment_ends", ends, "m");
+  write_dataset(c, "segment_nodes", nodes.empty() ? nullptr : nodes.data(), m, 2);
 }
 
 void write_hdf5(H5::H5File& file, const RunRecord& r) {
@@ -432,8 +451,48 @@ void write_xdmf(std::ostream& out, const std::string& h5_basename, const RunReco
     out << "        </Attribute>\n"
         << "      </Grid>\n";
   }
-  out << "    </Grid>\n"
-      << "  </Domain>\n"
+  out << "    </Grid>\n";
+  // The contact network: one line cell per contact, Fn and |Ft| as cell data (snapshots
+  // without contacts give an empty grid, so that both collections have the same times).
+  bool any_contacts = false;
+  for (const auto& s : r.snapshots) any_contacts = any_contacts || s.has_contacts;
+  if (any_contacts) {
+    out << "    <Grid Name=\"contacts\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+    for (std::size_t k = 0; k < r.snapshots.size(); ++k) {
+      const Snapshot& s = r.snapshots[k];
+      const std::size_t m = s.has_contacts ? s.contacts.size() : 0;
+      const std::string where = h5 + ":/snapshots/" + snapshot_name(k) + "/contacts/";
+      const auto item = [&](const std::string& dims, const char* type, int precision, const char* dataset) {
+        out << "          <DataItem Dimensions=\"" << dims << "\" NumberType=\"" << type << "\" Precision=\"" << precision
+            << "\" Format=\"HDF\">" << where << dataset << "</DataItem>\n";
+      };
+      out << "      <Grid Name=\"contacts_" << snapshot_name(k) << "\" GridType=\"Uniform\">\n"
+          << "        <Time Value=\"" << exact(s.time) << "\"/>\n";
+      if (m == 0) {
+        out << "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"0\" NodesPerElement=\"1\"/>\n"
+            << "        <Geometry GeometryType=\"XYZ\">\n"
+            << "          <DataItem Dimensions=\"0 3\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\"></DataItem>\n"
+            << "        </Geometry>\n      </Grid>\n";
+        continue;
+      }
+      const std::string ms = std::to_string(m), ends = std::to_string(2 * m);
+      out << "        <Topology TopologyType=\"Polyline\" NumberOfElements=\"" << ms << "\" NodesPerElement=\"2\">\n";
+      item(ms + " 2", "UInt", 4, "segment_nodes");
+      out << "        </Topology>\n        <Geometry GeometryType=\"XYZ\">\n";
+      item(ends + " 3", "Float", 8, "segment_ends");
+      out << "        </Geometry>\n";
+      for (const char* name : {"normal_force", "tangential_force", "friction_coefficient"}) {
+        out << "        <Attribute Name=\"" << name << "\" AttributeType=\"Scalar\" Center=\"Cell\">\n";
+        item(ms, "Float", 8, name);
+        out << "        </Attribute>\n";
+      }
+      out << "        <Attribute Name=\"sliding\" AttributeType=\"Scalar\" Center=\"Cell\">\n";
+      item(ms, "UChar", 1, "sliding");
+      out << "        </Attribute>\n      </Grid>\n";
+    }
+    out << "    </Grid>\n";
+  }
+  out << "  </Domain>\n"
       << "</Xdmf>\n";
 }
 

@@ -44,6 +44,10 @@ struct CellSpec {
   /// [d] largest overlap the initial packing keeps; < 0: by engine (1e-3 soft, 1e-8 rigid,
   /// which needs hard spheres apart). Equal values give both engines the same plates.
   double packing_overlap_d = -1.0;
+  /// m* of grain-plate contacts (their damping): false, "free_grain", m* = m_free (SPEC §1, a
+  /// plate of infinite mass); true, "both_grains", m_i m_j/(m_i + m_j) with the plate grain's
+  /// own mass, as LAMMPS without fix rigid (soft engine).
+  bool plate_grain_own_mass = false;
 };
 
 struct DriveSpec {

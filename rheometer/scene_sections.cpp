@@ -253,6 +253,9 @@ SceneSection cell_section() {
                choice_key("boundary", "cell boundary",
                           std::vector<std::pair<std::string, bool>>{{"plates", false}, {"lees_edwards", true}},
                           [](auto& s) -> auto& { return s.cell.lees_edwards; }),
+               choice_key("plate_contact_mass", "plate contact mass",
+                          std::vector<std::pair<std::string, bool>>{{"free_grain", false}, {"both_grains", true}},
+                          [](auto& s) -> auto& { return s.cell.plate_grain_own_mass; }),
                {"packing_overlap_d",
                 [](const Reader& r, Scene& s) {
                   if (r.has("packing_overlap_d"))

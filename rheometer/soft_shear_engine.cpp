@@ -179,6 +179,7 @@ class SoftShearEngine final : public ShearEngine, public DriveHost {
     core::EngineOptions o;
     o.time_step = dt_;
     o.skin = scene_.time.skin_d * scene_.grains.diameter;
+    o.frozen_grain_own_mass = scene_.cell.plate_grain_own_mass;
     return o;
   }
 

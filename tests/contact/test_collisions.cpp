@@ -64,6 +64,26 @@ TEST_CASE("Restitution equals e at any impact speed, grain-grain and grain-wall"
   }
 }
 
+TEST_CASE("With the plate grain's own mass in m*, a grain-wall collision rebounds with e(alpha(e)/sqrt 2)",
+          "[contact][collision][restitution]") {
+  // cell.plate_contact_mass = "both_grains" (LAMMPS without fix rigid): m* = m/2 against a
+  // wall grain of the same mass, so eta_n and alpha(e) fall by sqrt 2 relative to the free
+  // grain's mass; the head-on Tsuji collision then rebounds with the restitution of the
+  // dimensionless collision at alpha(e)/sqrt 2 (contact/restitution.hpp).
+  for (double e : {0.2, 0.5}) {
+    Material m = base;
+    m.restitution = e;
+    const auto model = std::get<FrictionlessModel>(make_contact_model(m, {.law = "none"}, fine_dt()));
+    const double expected = restitution_from_damping_factor(damping_factor_from_restitution(e) / std::sqrt(2.0));
+    for (double v : {1e-2, 1.0}) {
+      const auto r = collide(model, m, d, {0, 0, 0}, {d, 0, 0}, {v, 0, 0}, {}, fine_dt(), true, {}, {}, true);
+      const double v_after = r.final_state.velocity[1].x - r.final_state.velocity[0].x;
+      INFO("e = " << e << ", v = " << v << ": measured " << v_after / v << ", expected " << expected);
+      CHECK(std::abs(v_after / v / expected - 1.0) < 0.005);
+    }
+  }
+}
+
 TEST_CASE("Oblique sliding collision: tangential impulse is mu times the normal impulse",
           "[contact][collision][friction]") {
   for (double mu : {0.2, 0.5}) {

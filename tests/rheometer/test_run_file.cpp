@@ -71,8 +71,8 @@ Snapshot make_snapshot(std::size_t n, double time, bool with_contacts) {
   if (with_contacts) {
     for (std::uint32_t k = 0; k + 1 < n; ++k) {
       const double x = static_cast<double>(k);
-      s.contacts.push_back(ContactRow{.i = k,
-                                      .j = k + 1,
+      s.contacts.push_back(ContactRow{.i = s.id[k],
+                                      .j = s.id[k + 1],
                                       .normal_force = 1e-2 * (x + 1.0),
                                       .tangential_force = 3e-3 / (x + 1.0),
                                       .sliding = static_cast<std::uint8_t>(k % 2),
@@ -249,6 +249,12 @@ TEST_CASE("run file XDMF references the final HDF5 name and each snapshot", "[ru
     CHECK_THAT(text, Contains(">shear_run.h5:/snapshots/" + k + "/body</DataItem>"));
   }
   CHECK_THAT(text, Contains("AttributeType=\"Vector\""));
+  // The contact network beside the grains: line cells, forces as cell data.
+  CHECK_THAT(text, Contains("<Grid Name=\"contacts\" GridType=\"Collection\" CollectionType=\"Temporal\">"));
+  CHECK_THAT(text, Contains("TopologyType=\"Polyline\" NumberOfElements=\"3\" NodesPerElement=\"2\""));
+  CHECK_THAT(text, Contains(">shear_run.h5:/snapshots/000001/contacts/segment_ends</DataItem>"));
+  CHECK_THAT(text, Contains("<Attribute Name=\"normal_force\" AttributeType=\"Scalar\" Center=\"Cell\">"));
+  CHECK_THAT(text, Contains("<Attribute Name=\"tangential_force\" AttributeType=\"Scalar\" Center=\"Cell\">"));
   CHECK(text.find(".tmp") == std::string::npos);
   CHECK(text.find(tmp.dir.string()) == std::string::npos);  // relative reference
   CHECK(text.find("000002") == std::string::npos);
