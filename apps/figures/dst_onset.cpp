@@ -41,7 +41,12 @@ OnsetRanges ranges_of(FigurePreset p) {
     // Around the quick cell's own mean-field onset (0.5678 +- 0.0008 with fig5's forces;
     // 0.5726 with Eq. 8), where fig3's rate sweeps cross over (0.564 - 0.567).
     case FigurePreset::quick:
-      return {{0.550, 0.560, 0.570}, {1, 2}, {0.562, 0.564, 0.566, 0.568, 0.570, 0.572}, geometric(0.12, 0.62, 1.2), 12.0, 6.0};
+      return {{0.550, 0.560, 0.570},
+              {1, 2},
+              {0.558, 0.560, 0.562, 0.564, 0.566, 0.568, 0.570, 0.572, 0.574, 0.576},
+              geometric(0.12, 0.62, 1.2),
+              12.0,
+              6.0};
     // The paper's cell at the quick cell's onset and 0.004 on either side.
     case FigurePreset::paper:
       return {{0.555, 0.565, 0.575}, {1, 2}, {0.564, 0.568, 0.572}, geometric(0.12, 0.62, 1.2), 20.0, 8.0};
@@ -103,7 +108,7 @@ FigureData dst_onset_build(const SweepSpec& spec, FigurePreset preset, const Fig
   const int pa = f.add_panel({.label = "(a)", .row = 0, .col = 0, .xlabel = "$\\tau d^2/F^*$",
                               .ylabel = "$\\dot\\gamma d^2/\\sqrt{F^*/\\rho_p}$", .xscale = "log", .yscale = "log"});
   const int pb = f.add_panel({.label = "(b)", .row = 0, .col = 1, .xlabel = "bulk $\\phi$",
-                              .ylabel = "smallest $d\\ln\\dot\\gamma/d\\ln\\tau$ between neighbours"});
+                              .ylabel = "smallest $d\\ln\\dot\\gamma/d\\ln\\tau$ of each curve"});
   // The curves: one per sub-sweep, the stresses measured on the layer and the rates.
   std::map<std::string, MeasuredCurve> curves;
   std::map<std::string, std::vector<double>> phis;
@@ -148,27 +153,44 @@ FigureData dst_onset_build(const SweepSpec& spec, FigurePreset preset, const Fig
   }
   std::ostringstream line;
   try {
-    const MeasuredOnset o = measured_onset(all);
-    Series g{.panel = pb, .label = "DEM, smallest slope (up: seed 1, down: seed 2)", .marker = "o", .color = "k"};
+    // The cubic fit's slope where every curve has 6 stresses or more (noise-robust), else the
+    // smallest neighbour slope; the other is drawn too when it exists.
+    bool fit_all = true;
+    for (const auto& c : all) fit_all = fit_all && c.points.size() >= 6;
+    const SlopeEstimate estimate = fit_all ? SlopeEstimate::cubic_fit : SlopeEstimate::neighbours;
+    const MeasuredOnset o = measured_onset(all, 2.0, 0.006, estimate);
+    Series g{.panel = pb, .label = fit_all ? "DEM, smallest slope of a cubic fit of each curve (up: seed 1, down: seed 2)"
+                                           : "DEM, smallest slope between neighbours (up: seed 1, down: seed 2)",
+             .marker = "o", .color = "k"};
+    Series pairs{.panel = pb, .label = "DEM, smallest slope between neighbours", .marker = "x", .color = "tab:gray"};
     for (std::size_t k = 0; k < all.size(); ++k) {
       g.x.push_back(all[k].volume_fraction), g.xerr.push_back(all[k].volume_fraction_error);
-      g.y.push_back(o.curves[k].slope), g.yerr.push_back(o.curves[k].slope_error);
+      g.y.push_back(o.g[k]), g.yerr.push_back(o.g_error[k]);
+      pairs.x.push_back(all[k].volume_fraction), pairs.y.push_back(o.curves[k].slope);
     }
     f.add(g);
+    if (fit_all) f.add(pairs);
     Series fit{.panel = pb, .label = "line through the curves nearest the sign change", .kind = "line", .color = "k"};
     for (double x : {phi_lo, phi_hi}) fit.x.push_back(x), fit.y.push_back(o.intercept + o.slope * x);
     f.add(fit);
+    Series onset{.panel = pb, .label = o.parabola ? "onset: root of a parabola through them" : "onset", .marker = "*",
+                 .color = "tab:green"};
+    onset.x = {o.volume_fraction}, onset.xerr = {o.error}, onset.y = {0.0};
+    if (std::isfinite(o.volume_fraction)) f.add(onset);
     Series zero{.panel = pb, .kind = "line", .linestyle = ":", .color = "gray"};
     zero.x = {phi_lo, phi_hi}, zero.y = {0.0, 0.0};
     f.add(zero);
     line << std::setprecision(4) << "DEM onset: phi_DST = " << o.volume_fraction << " +- " << std::setprecision(2) << o.error
-         << std::setprecision(4) << " (root of the line through " << o.line_curves << " curves); " << o.monotone
+         << std::setprecision(4) << " (root of the " << (o.parabola ? "parabola" : "line") << " through the " << o.line_curves
+         << " curves nearest the sign change; slopes "
+         << (fit_all ? "of cubic fits" : "between neighbours") << "); " << o.monotone
          << " monotone curves (largest phi " << o.highest_monotone << "), " << o.dst << " with a middle branch (smallest phi "
          << o.lowest_dst << "), " << o.undecided << " undecided";
     f.findings.push_back(line.str());
     // The mean field: the paper's, and the cell's own with errors.
     double g_lo = 0.0, g_hi = 0.0;  // the data's range, for the vertical lines
-    for (const auto& c : o.curves) g_lo = std::min(g_lo, c.slope - c.slope_error), g_hi = std::max(g_hi, c.slope + c.slope_error);
+    for (std::size_t k = 0; k < o.g.size(); ++k)
+      g_lo = std::min(g_lo, o.g[k] - o.g_error[k]), g_hi = std::max(g_hi, o.g[k] + o.g_error[k]);
     const auto vertical = [&](double phi, const std::string& label, const std::string& colour, const std::string& style) {
       Series v{.panel = pb, .label = label, .kind = "line", .linestyle = style, .color = colour};
       v.x = {phi, phi}, v.y = {g_lo, g_hi};

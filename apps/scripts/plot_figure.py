@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Renders a figure written by `granrheo figure` (FIG.h5, apps/figures/figure_data.hpp) as
 PNG and PDF: panels with their axes and scales, points with error bars (coloured by a value
-where the series has one), lines, snapshots of spheres, the figure's question on top and its
-findings (closing numbers) below.
+where the series has one), lines, snapshots of spheres, and the figure's question on top.
+Legends go below their panels, off the data; the findings (closing numbers) are the caption
+file FIG.md beside the figure, not text on it.
 
 usage: plot_figure.py FIG.h5 OUT_STEM      (writes OUT_STEM.png and OUT_STEM.pdf)
 """
@@ -97,7 +98,7 @@ def main(argv):
             print("plot_figure.py: %s is not a granrheo figure file" % path, file=sys.stderr)
             return 1
         rows, cols = int(f.attrs["rows"]), int(f.attrs["cols"])
-        fig = plt.figure(figsize=(float(f.attrs["width"]), float(f.attrs["height"])))
+        fig = plt.figure(figsize=(float(f.attrs["width"]), float(f.attrs["height"])), layout="constrained")
         grid = fig.add_gridspec(rows, cols)
         panels = ordered(f["panels"])
         axes = []
@@ -125,22 +126,23 @@ def main(argv):
                 ax.set_aspect("equal")
             label = text(p.attrs, "label")
             if label:
-                ax.set_title(label, loc="left", fontsize=10)
+                ax.set_title(label, loc="left", fontsize=12)
             note = text(p.attrs, "note")
             if note:
                 ax.text(0.02, 0.02, note, transform=ax.transAxes, fontsize=7, va="bottom",
                         bbox=dict(boxstyle="round", fc="white", ec="0.7", alpha=0.85))
+            ax.xaxis.label.set_size(11)
+            ax.yaxis.label.set_size(11)
             handles, labels = ax.get_legend_handles_labels()
-            if labels:
+            if labels and float(p.attrs["inset"]) == 0:
+                # Below the panel, so that it covers no data.
+                ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2 if len(labels) > 3 else 1,
+                          frameon=False)
+            elif labels:
                 ax.legend(fontsize=6, loc="best", framealpha=0.8)
         question = text(f.attrs, "question")
         title = text(f.attrs, "title")
-        fig.suptitle(title + ("\n" + question if question else ""), fontsize=9)
-        findings = text(f.attrs, "findings").strip()
-        bottom = 0.04 + 0.022 * (findings.count("\n") + 1) if findings else 0.04
-        if findings:
-            fig.text(0.01, 0.005, findings, fontsize=6.5, va="bottom", family="monospace")
-        fig.tight_layout(rect=(0, bottom, 1, 0.93))
+        fig.suptitle(title + ("\n" + question if question else ""), fontsize=11)
         for ext in ("png", "pdf"):
             out = "%s.%s" % (stem, ext)
             tmp = out + ".tmp." + ext
