@@ -7,6 +7,7 @@
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
 #include "core/toml_reader.hpp"
+#include "meanfield/input_file.hpp"
 #include "meanfield/least_squares.hpp"
 
 namespace granrheo::meanfield {
@@ -19,25 +20,7 @@ using core::toml_double;
 
 constexpr const char* format_name = "granrheo-forces";
 constexpr std::int64_t format_version = 1;
-
-void require_known_keys(const toml::table& table, const std::string& path, const std::vector<std::string>& allowed,
-                        const core::Context& ctx) {
-  for (const auto& [key, node] : table) {
-    const std::string k(key.str());
-    if (std::find(allowed.begin(), allowed.end(), k) != allowed.end()) continue;
-    const auto near = core::closest(k, allowed);
-    ctx.fail({core::dotted(path, k)}, core::dotted(path, k) + " is not a key of a force statistics file" +
-                                          (near ? ": did you mean " + core::dotted(path, *near) + "?"
-                                                : ": allowed " + core::join(allowed)));
-  }
-}
-
-double required_number(const Reader& r, std::string_view name, const core::Range& range) {
-  const auto v = r.number(name);
-  if (!v) r.fail(name, r.key(name) + " is missing: a force statistics file gives it (" + range.text() + ")");
-  if (!range.contains(*v)) r.out_of_range(name, range.text());
-  return *v;
-}
+const std::string kind = "a force statistics file";
 
 std::vector<double> required_numbers(const Reader& r, std::string_view name, std::size_t size) {
   const auto v = r.numbers(name);
@@ -175,22 +158,17 @@ void write_force_statistics_file(const std::string& path, const ForceStatisticsS
 ForceStatisticsSet parse_force_statistics(const std::string& text, const std::string& source) {
   const toml::table root = core::parse_toml(text, source);
   const core::Context ctx(source);
-  require_known_keys(root, "", {"format", "version", "name", "origin", "mean_force", "points", "shape"}, ctx);
+  detail::require_known_keys(root, "", {"format", "version", "name", "origin", "mean_force", "points", "shape"}, ctx, kind);
   const Reader top(ctx, &root, "");
-  if (top.string("format").value_or("") != format_name)
-    ctx.fail({"format"}, "format = " + (top.has("format") ? core::show(*top.node("format")) : std::string("(missing)")) +
-                             ": a force statistics file has format = \"" + format_name + "\"");
-  if (top.integer("version").value_or(0) != format_version)
-    ctx.fail({"version"}, "version " + (top.has("version") ? core::show(*top.node("version")) : std::string("(missing)")) +
-                              " is not read by this granrheo: allowed " + std::to_string(format_version));
+  detail::require_format(top, ctx, format_name, format_version, kind);
   ForceStatisticsSet set;
   set.name = top.string("name").value_or("");
   set.origin = top.string("origin").value_or("");
   const Reader mf = top.table("mean_force");
   if (const auto* t = root.get_as<toml::table>("mean_force"))
-    require_known_keys(*t, "mean_force", {"constant", "inertial", "covariance", "chi_square", "degrees_of_freedom", "inertial_held"}, ctx);
-  set.mean_force.constant = required_number(mf, "constant", core::Range::gt(0.0));
-  set.mean_force.inertial = required_number(mf, "inertial", core::Range::ge(0.0));
+    detail::require_known_keys(*t, "mean_force", {"constant", "inertial", "covariance", "chi_square", "degrees_of_freedom", "inertial_held"}, ctx, kind);
+  set.mean_force.constant = detail::required_number(mf, "constant", core::Range::gt(0.0), kind);
+  set.mean_force.inertial = detail::required_number(mf, "inertial", core::Range::ge(0.0), kind);
   set.inertial_held = mf.boolean("inertial_held", false);
   set.mean_force_covariance = Eigen::MatrixXd::Zero(2, 2);
   if (const auto rows = mf.number_rows("covariance")) {
@@ -206,7 +184,7 @@ ForceStatisticsSet parse_force_statistics(const std::string& text, const std::st
   set.chi_square = mf.number("chi_square", 0.0, core::Range::ge(0.0));
   set.degrees_of_freedom = static_cast<int>(mf.number("degrees_of_freedom", 0.0, core::Range::ge(0.0)));
   if (const auto* t = root.get_as<toml::table>("points")) {
-    require_known_keys(*t, "points", {"inertial_number", "ratio", "ratio_error", "mu_p", "pressure"}, ctx);
+    detail::require_known_keys(*t, "points", {"inertial_number", "ratio", "ratio_error", "mu_p", "pressure"}, ctx, kind);
     const Reader p = top.table("points");
     const auto i = required_numbers(p, "inertial_number", 0);
     const auto ratio = required_numbers(p, "ratio", i.size()), error = required_numbers(p, "ratio_error", i.size());
@@ -214,7 +192,7 @@ ForceStatisticsSet parse_force_statistics(const std::string& text, const std::st
     for (std::size_t k = 0; k < i.size(); ++k) set.points.push_back({i[k], ratio[k], error[k], mu_p[k], pressure[k]});
   }
   if (const auto* t = root.get_as<toml::table>("shape")) {
-    require_known_keys(*t, "shape", {"edges", "weights", "contacts", "beyond"}, ctx);
+    detail::require_known_keys(*t, "shape", {"edges", "weights", "contacts", "beyond"}, ctx, kind);
     const Reader sh = top.table("shape");
     set.shape_edges = required_numbers(sh, "edges", 0);
     set.shape_weights = required_numbers(sh, "weights", set.shape_edges.empty() ? 0 : set.shape_edges.size() - 1);

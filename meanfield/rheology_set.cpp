@@ -5,6 +5,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/toml_reader.hpp"
+#include "meanfield/input_file.hpp"
 
 namespace granrheo::meanfield {
 
@@ -16,6 +17,7 @@ using core::toml_double;
 
 constexpr const char* format_name = "granrheo-rheology";
 constexpr std::int64_t format_version = 1;
+const std::string kind = "a rheology file";
 const char* const law_names[] = {"mu_c", "mu_inf", "phi_c", "phi_m"};
 
 ParameterLawFit& law_of(CoulombianRheologyFit& f, int k) {
@@ -33,26 +35,6 @@ std::string matrix_toml(const Eigen::MatrixXd& m) {
     s += "]";
   }
   return s + "]";
-}
-
-/// Refuses a key of `table` not in `allowed`, naming the closest allowed one.
-void require_known_keys(const toml::table& table, const std::string& path, const std::vector<std::string>& allowed,
-                        const core::Context& ctx) {
-  for (const auto& [key, node] : table) {
-    const std::string k(key.str());
-    if (std::find(allowed.begin(), allowed.end(), k) != allowed.end()) continue;
-    const auto near = core::closest(k, allowed);
-    ctx.fail({core::dotted(path, k)}, core::dotted(path, k) + " is not a key of a rheology file" +
-                                          (near ? ": did you mean " + core::dotted(path, *near) + "?"
-                                                : ": allowed " + core::join(allowed)));
-  }
-}
-
-double required_number(const Reader& r, std::string_view name, const core::Range& range) {
-  const auto v = r.number(name);
-  if (!v) r.fail(name, r.key(name) + " is missing: a rheology file gives it (" + range.text() + ")");
-  if (!range.contains(*v)) r.out_of_range(name, range.text());
-  return *v;
 }
 
 /// An n x n covariance: symmetric, finite, with a nonnegative diagonal and no negative
@@ -91,14 +73,15 @@ ParameterLawFit read_law(const Reader& laws, int k, const core::Context& ctx, co
   const Reader r = laws.table(name);
   const auto* t = root.at_path("laws." + name).as_table();
   if (!t) laws.fail(name, "laws." + name + " is missing: a rheology file gives all four laws (mu_c, mu_inf, phi_c, phi_m)");
-  require_known_keys(*t, "laws." + name,
-                     {"form", "asymptote", "amplitude", "rate", "covariance", "chi_square", "degrees_of_freedom"}, ctx);
+  detail::require_known_keys(*t, "laws." + name,
+                             {"form", "asymptote", "amplitude", "rate", "covariance", "chi_square", "degrees_of_freedom"}, ctx,
+                             kind);
   ParameterLawFit law;
   law.name = name;
   const std::string form = r.choice("form", "law form", {"exponential", "constant"}, "");
   if (form.empty()) r.fail("form", r.key("form") + " is missing: allowed exponential, constant");
   law.form = form == "constant" ? LawForm::constant : LawForm::exponential;
-  const double a = required_number(r, "asymptote", core::Range::finite());
+  const double a = detail::required_number(r, "asymptote", core::Range::finite(), kind);
   if (law.form == LawForm::constant) {
     if (r.has("amplitude") || r.has("rate"))
       r.fail({"amplitude", "rate"}, r.key("form") + " = \"constant\" takes no amplitude or rate");
@@ -107,8 +90,8 @@ ParameterLawFit read_law(const Reader& laws, int k, const core::Context& ctx, co
   } else {
     law.covariance = read_covariance(r, "covariance", 3);
     law.asymptote = estimate_of(a, law.covariance, 0);
-    law.amplitude = estimate_of(required_number(r, "amplitude", core::Range::finite()), law.covariance, 1);
-    law.rate = estimate_of(required_number(r, "rate", core::Range::finite()), law.covariance, 2);
+    law.amplitude = estimate_of(detail::required_number(r, "amplitude", core::Range::finite(), kind), law.covariance, 1);
+    law.rate = estimate_of(detail::required_number(r, "rate", core::Range::finite(), kind), law.covariance, 2);
   }
   law.chi_square = r.number("chi_square", 0.0, core::Range::ge(0.0));
   law.degrees_of_freedom = static_cast<int>(r.number("degrees_of_freedom", 0.0, core::Range::ge(0.0)));
@@ -120,23 +103,23 @@ ParameterLawFit read_law(const Reader& laws, int k, const core::Context& ctx, co
 
 ConstantFrictionFit read_fit(const toml::table& t, std::size_t index, const core::Context& ctx) {
   const std::string path = "fit[" + std::to_string(index) + "]";
-  require_known_keys(t, path,
-                     {"mu_p", "points", "mu_c", "mu_inf", "inertial_scale", "phi_c", "phi_m", "friction_covariance",
-                      "volume_fraction_covariance", "friction_rms", "volume_fraction_rms"},
-                     ctx);
+  detail::require_known_keys(t, path,
+                             {"mu_p", "points", "mu_c", "mu_inf", "inertial_scale", "phi_c", "phi_m", "friction_covariance",
+                              "volume_fraction_covariance", "friction_rms", "volume_fraction_rms"},
+                             ctx, kind);
   const Reader r(ctx, &t, path);
   ConstantFrictionFit f;
-  f.mu_p = required_number(r, "mu_p", core::Range::ge(0.0));
+  f.mu_p = detail::required_number(r, "mu_p", core::Range::ge(0.0), kind);
   f.points = static_cast<std::size_t>(r.number("points", 0.0, core::Range::ge(0.0)));
-  const double i0 = required_number(r, "inertial_scale", core::Range::gt(0.0));
+  const double i0 = detail::required_number(r, "inertial_scale", core::Range::gt(0.0), kind);
   const bool free_i0 = r.has("friction_covariance") && r.number_rows("friction_covariance")->size() == 3;
   f.friction_covariance = read_covariance(r, "friction_covariance", free_i0 ? 3 : 2);
   f.volume_fraction_covariance = read_covariance(r, "volume_fraction_covariance", 2);
-  f.mu_c = estimate_of(required_number(r, "mu_c", core::Range::finite()), f.friction_covariance, 0);
-  f.mu_inf = estimate_of(required_number(r, "mu_inf", core::Range::finite()), f.friction_covariance, 1);
+  f.mu_c = estimate_of(detail::required_number(r, "mu_c", core::Range::finite(), kind), f.friction_covariance, 0);
+  f.mu_inf = estimate_of(detail::required_number(r, "mu_inf", core::Range::finite(), kind), f.friction_covariance, 1);
   f.inertial_scale = free_i0 ? estimate_of(i0, f.friction_covariance, 2) : Estimate{i0, 0.0};
-  f.phi_c = estimate_of(required_number(r, "phi_c", core::Range::oo(0.0, 1.0)), f.volume_fraction_covariance, 0);
-  f.phi_m = estimate_of(required_number(r, "phi_m", core::Range::finite()), f.volume_fraction_covariance, 1);
+  f.phi_c = estimate_of(detail::required_number(r, "phi_c", core::Range::oo(0.0, 1.0), kind), f.volume_fraction_covariance, 0);
+  f.phi_m = estimate_of(detail::required_number(r, "phi_m", core::Range::finite(), kind), f.volume_fraction_covariance, 1);
   f.friction_rms = r.number("friction_rms", 0.0, core::Range::ge(0.0));
   f.volume_fraction_rms = r.number("volume_fraction_rms", 0.0, core::Range::ge(0.0));
   return f;
@@ -215,22 +198,17 @@ void write_rheology_file(const std::string& path, const RheologySet& set) {
 RheologySet parse_rheology(const std::string& text, const std::string& source) {
   const toml::table root = core::parse_toml(text, source);
   const core::Context ctx(source);
-  require_known_keys(root, "", {"format", "version", "name", "origin", "inertial_scale", "inertial_scale_error", "laws", "fit"},
-                     ctx);
+  detail::require_known_keys(root, "", {"format", "version", "name", "origin", "inertial_scale", "inertial_scale_error", "laws", "fit"},
+                             ctx, kind);
   const Reader top(ctx, &root, "");
-  if (top.string("format").value_or("") != format_name)
-    ctx.fail({"format"}, "format = " + (top.has("format") ? core::show(*top.node("format")) : std::string("(missing)")) +
-                             ": a rheology file has format = \"" + format_name + "\"");
-  if (top.integer("version").value_or(0) != format_version)
-    ctx.fail({"version"}, "version " + (top.has("version") ? core::show(*top.node("version")) : std::string("(missing)")) +
-                              " is not read by this granrheo: allowed " + std::to_string(format_version));
+  detail::require_format(top, ctx, format_name, format_version, kind);
   RheologySet set;
   set.name = top.string("name").value_or("");
   set.origin = top.string("origin").value_or("");
-  set.laws.inertial_scale = {required_number(top, "inertial_scale", core::Range::gt(0.0)),
+  set.laws.inertial_scale = {detail::required_number(top, "inertial_scale", core::Range::gt(0.0), kind),
                              top.number("inertial_scale_error", 0.0, core::Range::ge(0.0))};
   const Reader laws = top.table("laws");
-  if (const auto* t = root.get_as<toml::table>("laws")) require_known_keys(*t, "laws", {"mu_c", "mu_inf", "phi_c", "phi_m"}, ctx);
+  if (const auto* t = root.get_as<toml::table>("laws")) detail::require_known_keys(*t, "laws", {"mu_c", "mu_inf", "phi_c", "phi_m"}, ctx, kind);
   for (int k = 0; k < 4; ++k) law_of(set.laws, k) = read_law(laws, k, ctx, root);
   if (const toml::node* fits = root.get("fit")) {
     const auto* array = fits->as_array();

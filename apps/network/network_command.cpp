@@ -10,6 +10,7 @@
 #include "apps/network/network_file.hpp"
 #include "contact/friction_registry.hpp"
 #include "core/errors.hpp"
+#include "meanfield/force_statistics_set.hpp"
 
 namespace granrheo::apps {
 
@@ -25,6 +26,7 @@ struct NetworkCommandOptions {
   /// flowing frictional packing Z ~ 3-4, and the threshold 4 removes nearly every grain.
   int rattler_threshold = 2;
   bool no_plot = false;
+  std::string write_forces;  // force statistics file for the mean field (--forces)
 };
 
 void print_run(const NetworkRunResult& r) {
@@ -66,6 +68,31 @@ void plot(const std::string& h5, const std::string& png) {
                "apt-get install python3-h5py python3-matplotlib)\n";
 }
 
+// The runs' <Fn>/(P d^2) at their I and their forces divided by their own mean, as the mean
+// field's force statistics (meanfield/force_statistics_set.hpp): pressure-imposed runs only.
+void write_forces_file(const std::string& path, const std::vector<NetworkRunResult>& results) {
+  std::vector<meanfield::MeasuredMeanForce> points;
+  std::vector<double> normalised;
+  std::string runs;
+  for (const auto& r : results) {
+    const auto& s = r.summary;
+    if (!s.mean_normal_force_ratio.measured() || !(s.mean_normal_force.mean > 0.0))
+      throw InputError("--write-forces: run " + r.run.path +
+                       " has no <Fn>/(P d^2) (a run under imposed pressure is needed, with contacts)");
+    points.push_back({r.run.inertial_number, s.mean_normal_force_ratio.mean, s.mean_normal_force_ratio.error,
+                      r.run.scene.friction.mu, r.run.pressure});
+    for (double fn : s.pooled_normal_forces) normalised.push_back(fn / s.mean_normal_force.mean);
+    runs += (runs.empty() ? "" : " ") + r.run.path;
+  }
+  meanfield::ForceStatisticsSet set = meanfield::measure_force_statistics(points, normalised);
+  set.name = path;
+  set.origin = "granrheo network --write-forces: " + runs;
+  meanfield::write_force_statistics_file(path, set);
+  std::cout << "\nwrote " << path << ": F0/(P d^2) = " << set.mean_force.constant << " + " << set.mean_force.inertial
+            << " I^2" << (set.inertial_held ? " (the I^2 term came out negative: held at 0)" : "") << ", shape from "
+            << set.shape_contacts << " contacts (granrheo meanfield ... --forces " << path << ")\n";
+}
+
 int run_network(NetworkCommandOptions o) {
   std::optional<TrialLaw> trial;
   if (!o.law.empty()) {
@@ -100,6 +127,7 @@ int run_network(NetworkCommandOptions o) {
     results.push_back(std::move(r));
   }
   for (const auto& r : results) print_run(r);
+  if (!o.write_forces.empty()) write_forces_file(o.write_forces, results);
   write_network_h5(o.output + ".h5", results);
   write_network_csv(o.output + ".csv", results);
   std::cout << "\nwrote " << o.output << ".h5 and " << o.output << ".csv\n";
@@ -126,6 +154,8 @@ void add_network_command(CLI::App& app) {
   cmd->add_option("--rattler-threshold", opt->rattler_threshold, "a free grain with fewer contacts is a rattler")
       ->check(CLI::Range(1, 12));
   cmd->add_flag("--no-plot", opt->no_plot, "do not write the PNG");
+  cmd->add_option("--write-forces", opt->write_forces,
+                  "write the runs' F0(I) and P(Fn/F0) as a force statistics file for the mean field (3 runs or more)");
   cmd->callback([opt]() { throw CLI::RuntimeError(run_network(*opt)); });
 }
 

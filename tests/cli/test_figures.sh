@@ -45,6 +45,8 @@ fi
 # The cell's own fits: fig4 and fig5 write them, fig2 finds them in its folder, fig3 takes them by option.
 check "fig4 wrote its fitted laws and its caption" test -s fig4/rheology.toml -a -s fig4/fig4.md
 check "fig5 wrote its force statistics" grep -q 'format = "granrheo-forces"' fig5/forces.toml
+out=$("$bin" network fig5/points/sweep-forces_*.h5 fig5/points/sweep-pressures_*.h5 --no-plot --output net --write-forces net_forces.toml 2>&1)
+check "granrheo network writes force statistics too ($(tail -2 <<< "$out"))" grep -q 'format = "granrheo-forces"' net_forces.toml
 cp fig4/rheology.toml fig5/forces.toml fig2/
 out=$("$bin" figure fig2 --preset smoke --out fig2 --no-plot 2>&1)
 check "fig2 draws the own mean field found in its folder" grep -q 'distance from the own mean field (fig4 smoke laws, fig5 smoke forces)' <<< "$out"
