@@ -149,7 +149,10 @@ class SoftSphereEngine {
     ar("max_displacement2", max_displacement2_);
     ar("record_next", record_next_);
     ar("stats", stats_);
-    if constexpr (Archive::loading) blocks_for_build_ = static_cast<std::size_t>(-1);  // re-split the rows
+    if constexpr (Archive::loading) {
+      blocks_for_build_ = static_cast<std::size_t>(-1);  // re-split the rows
+      refresh_contact_masses();                          // the loaded order of the grains
+    }
   }
 
   /// The next force evaluation also records every contact (costs one store per contact,
@@ -227,12 +230,8 @@ class SoftSphereEngine {
     }
   }
 
-  // The list stays valid while no unlisted pair can touch. With the displacements since the
-  // build split into the affine shear field u = gdot tau (z_ref - z0) e_x and residuals rho,
-  // a pair's separation shrinks by at most 2 max|rho| + gdot tau |z_ij|, and an unlisted
-  // pair had r_ij >= 2 R_max + skin at the build: rebuild when that eats the skin. Without
-  // an affine field this is the usual test max displacement > skin/2. The reference positions
-  // are floats: their rounding error is added to every displacement.
+  // [1/kg] the inverse masses of m* (EngineOptions::frozen_grain_own_mass), for the
+  // particles' current order: after every list build (which may re-sort) and every load.
   void refresh_contact_masses() {
     if (!opt_.frozen_grain_own_mass) return;
     frozen_own_inv_mass_.resize(p_.size());
@@ -243,6 +242,12 @@ class SoftSphereEngine {
     return opt_.frozen_grain_own_mass ? frozen_own_inv_mass_.data() : p_.inv_mass.data();
   }
 
+  // The list stays valid while no unlisted pair can touch. With the displacements since the
+  // build split into the affine shear field u = gdot tau (z_ref - z0) e_x and residuals rho,
+  // a pair's separation shrinks by at most 2 max|rho| + gdot tau |z_ij|, and an unlisted
+  // pair had r_ij >= 2 R_max + skin at the build: rebuild when that eats the skin. Without
+  // an affine field this is the usual test max displacement > skin/2. The reference positions
+  // are floats: their rounding error is added to every displacement.
   bool needs_rebuild() const {
     const double tau = static_cast<double>(steps_since_build_) * opt_.time_step;
     const double shear = std::abs(affine_rate_) * tau;

@@ -37,6 +37,7 @@ PropagatedValues propagate_errors(std::vector<double> central, const std::vector
   std::vector<double> variance(out.values.size(), 0.0);
   for (const auto& block : blocks) {
     if (!carries(block.covariance)) continue;
+    out.blocks.push_back(block.name);
     const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (block.covariance + block.covariance.transpose()));
     for (int axis = 0; axis < block.covariance.rows(); ++axis) {
       const double lambda = eig.eigenvalues()[axis];
@@ -86,6 +87,17 @@ std::vector<ParameterBlock> rheology_blocks(const RheologySet& set, const Rheolo
 
 PropagatedValues propagate_rheology_errors(const RheologySet& set, const RheologyQuantities& quantities) {
   return propagate_errors(quantities(set.rheology()), rheology_blocks(set, quantities));
+}
+
+std::vector<ParameterBlock> mean_field_blocks(const RheologySet& set, const MeanForceLaw& mean_force,
+                                              const Eigen::MatrixXd& mean_force_covariance,
+                                              const MeanFieldQuantities& quantities) {
+  auto blocks = rheology_blocks(set, [=](const CoulombianRheology& c) { return quantities(c, mean_force); });
+  if (mean_force_covariance.size())
+    blocks.push_back({"the mean force F0(I)", mean_force_covariance, [=, laws = set.rheology()](const Eigen::VectorXd& d) {
+                        return quantities(laws, {mean_force.constant + d[0], mean_force.inertial + d[1]});
+                      }});
+  return blocks;
 }
 
 }  // namespace granrheo::meanfield

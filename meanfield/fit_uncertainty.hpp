@@ -13,6 +13,7 @@
 
 #include <Eigen/Dense>
 
+#include "meanfield/force_distribution.hpp"
 #include "meanfield/rheology_set.hpp"
 
 namespace granrheo::meanfield {
@@ -27,6 +28,7 @@ struct ParameterBlock {
 struct PropagatedValues {
   std::vector<double> values;  ///< at the fitted parameters
   std::vector<double> errors;  ///< standard errors (0 where no block has a covariance)
+  std::vector<std::string> blocks;  ///< names of the blocks that carried a covariance
   int evaluations = 0;         ///< calls of the quantities, the central one included
   int shortened_steps = 0;     ///< directions where +- sigma failed and +- sigma/4 was used
 };
@@ -45,5 +47,14 @@ std::vector<ParameterBlock> rheology_blocks(const RheologySet& set, const Rheolo
 
 /// The quantities of a rheology and their errors from its laws' covariance.
 PropagatedValues propagate_rheology_errors(const RheologySet& set, const RheologyQuantities& quantities);
+
+/// Quantities of the mean field's two fitted inputs: the Coulombian laws and F0(I) (Eq. 8's form).
+using MeanFieldQuantities = std::function<std::vector<double>(const CoulombianRheology&, const MeanForceLaw&)>;
+
+/// The blocks of the mean field's inputs: the rheology's and, where `mean_force_covariance` (of
+/// constant, inertial) is not empty, the measured F0(I)'s ("the mean force F0(I)").
+std::vector<ParameterBlock> mean_field_blocks(const RheologySet& set, const MeanForceLaw& mean_force,
+                                              const Eigen::MatrixXd& mean_force_covariance,
+                                              const MeanFieldQuantities& quantities);
 
 }  // namespace granrheo::meanfield

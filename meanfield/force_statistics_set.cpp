@@ -170,17 +170,7 @@ ForceStatisticsSet parse_force_statistics(const std::string& text, const std::st
   set.mean_force.constant = detail::required_number(mf, "constant", core::Range::gt(0.0), kind);
   set.mean_force.inertial = detail::required_number(mf, "inertial", core::Range::ge(0.0), kind);
   set.inertial_held = mf.boolean("inertial_held", false);
-  set.mean_force_covariance = Eigen::MatrixXd::Zero(2, 2);
-  if (const auto rows = mf.number_rows("covariance")) {
-    if (rows->size() != 2 || (*rows)[0].size() != 2 || (*rows)[1].size() != 2)
-      mf.fail("covariance", mf.assignment("covariance") + " is not 2 x 2");
-    for (int a = 0; a < 2; ++a)
-      for (int b = 0; b < 2; ++b) set.mean_force_covariance(a, b) = (*rows)[a][b];
-    const auto& m = set.mean_force_covariance;
-    if (!m.allFinite() || m(0, 0) < 0.0 || m(1, 1) < 0.0 || std::abs(m(0, 1) - m(1, 0)) > 1e-9 * m.cwiseAbs().maxCoeff() ||
-        m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0) < -1e-9 * m.cwiseAbs().maxCoeff() * m.cwiseAbs().maxCoeff())
-      mf.fail("covariance", mf.assignment("covariance") + " is not a covariance (symmetric positive semi-definite)");
-  }
+  set.mean_force_covariance = detail::read_covariance(mf, "covariance", 2);
   set.chi_square = mf.number("chi_square", 0.0, core::Range::ge(0.0));
   set.degrees_of_freedom = static_cast<int>(mf.number("degrees_of_freedom", 0.0, core::Range::ge(0.0)));
   if (const auto* t = root.get_as<toml::table>("points")) {

@@ -1,12 +1,15 @@
 #pragma once
 // What the mean field's TOML input files (rheology files, force statistics files) share: the
-// format line and version, unknown keys refused with the allowed ones, required numbers.
+// format line and version, unknown keys refused with the allowed ones, required numbers,
+// covariance matrices.
 // Every message names the file (the context) and the key.
 #include <algorithm>
 #include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include <Eigen/Dense>
 
 #include "core/toml_reader.hpp"
 
@@ -42,6 +45,33 @@ inline void require_format(const core::Reader& top, const core::Context& ctx, co
   if (top.integer("version").value_or(0) != version)
     ctx.fail({"version"}, "version " + (top.has("version") ? core::show(*top.node("version")) : std::string("(missing)")) +
                               " is not read by this granrheo: allowed " + std::to_string(version));
+}
+
+/// An n x n covariance: symmetric, finite, with a nonnegative diagonal and no negative
+/// eigenvalue beyond round-off.
+inline Eigen::MatrixXd read_covariance(const core::Reader& r, std::string_view name, int n) {
+  const auto rows = r.number_rows(name);
+  if (!rows) return Eigen::MatrixXd::Zero(n, n);  // no covariance given: exact values
+  const std::string shape = std::to_string(n) + " x " + std::to_string(n);
+  if (static_cast<int>(rows->size()) != n) r.fail(name, r.assignment(name) + " is not " + shape);
+  Eigen::MatrixXd m(n, n);
+  for (int i = 0; i < n; ++i) {
+    if (static_cast<int>((*rows)[i].size()) != n) r.fail(name, r.assignment(name) + " is not " + shape);
+    for (int j = 0; j < n; ++j) {
+      m(i, j) = (*rows)[i][j];
+      if (!std::isfinite(m(i, j))) r.fail(name, r.assignment(name) + " has a value that is not finite");
+    }
+  }
+  const double scale = m.cwiseAbs().maxCoeff();
+  if ((m - m.transpose()).cwiseAbs().maxCoeff() > 1e-9 * scale)
+    r.fail(name, r.assignment(name) + " is not symmetric: a covariance is");
+  if (scale > 0.0) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (m + m.transpose()));
+    if (eig.eigenvalues().minCoeff() < -1e-9 * scale)
+      r.fail(name, r.assignment(name) + " has a negative eigenvalue " + core::format_double(eig.eigenvalues().minCoeff()) +
+                       ": a covariance is positive semi-definite");
+  }
+  return m;
 }
 
 }  // namespace granrheo::meanfield::detail

@@ -41,7 +41,7 @@ void cubic_slope(const std::vector<FlowCurveSample>& p, CurveSlope& s) {
   double mean = 0.0;
   for (const auto& q : p) mean += std::log(q.stress) / n;
   Eigen::MatrixXd a(n, 4);
-  Eigen::VectorXd y(n), w(n);
+  Eigen::VectorXd y(n);
   double slope_guess = 0.5;
   for (int pass = 0; pass < 2; ++pass) {
     for (int k = 0; k < n; ++k) {
@@ -50,7 +50,6 @@ void cubic_slope(const std::vector<FlowCurveSample>& p, CurveSlope& s) {
       const double sigma = var > 0.0 ? std::sqrt(var) : 1.0;
       a.row(k) << 1.0 / sigma, u / sigma, u * u / sigma, u * u * u / sigma;
       y[k] = std::log(p[k].rate) / sigma;
-      w[k] = sigma;
     }
     const Eigen::Vector4d c = a.colPivHouseholderQr().solve(y);
     const Eigen::Matrix4d cov = (a.transpose() * a).inverse();

@@ -37,41 +37,15 @@ std::string matrix_toml(const Eigen::MatrixXd& m) {
   return s + "]";
 }
 
-/// An n x n covariance: symmetric, finite, with a nonnegative diagonal and no negative
-/// eigenvalue beyond round-off.
-Eigen::MatrixXd read_covariance(const Reader& r, std::string_view name, int n) {
-  const auto rows = r.number_rows(name);
-  if (!rows) return Eigen::MatrixXd::Zero(n, n);  // no covariance given: exact values
-  const std::string shape = std::to_string(n) + " x " + std::to_string(n);
-  if (static_cast<int>(rows->size()) != n) r.fail(name, r.assignment(name) + " is not " + shape);
-  Eigen::MatrixXd m(n, n);
-  for (int i = 0; i < n; ++i) {
-    if (static_cast<int>((*rows)[i].size()) != n) r.fail(name, r.assignment(name) + " is not " + shape);
-    for (int j = 0; j < n; ++j) {
-      m(i, j) = (*rows)[i][j];
-      if (!std::isfinite(m(i, j))) r.fail(name, r.assignment(name) + " has a value that is not finite");
-    }
-  }
-  const double scale = m.cwiseAbs().maxCoeff();
-  if ((m - m.transpose()).cwiseAbs().maxCoeff() > 1e-9 * scale)
-    r.fail(name, r.assignment(name) + " is not symmetric: a covariance is");
-  if (scale > 0.0) {
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (m + m.transpose()));
-    if (eig.eigenvalues().minCoeff() < -1e-9 * scale)
-      r.fail(name, r.assignment(name) + " has a negative eigenvalue " + format_double(eig.eigenvalues().minCoeff()) +
-                       ": a covariance is positive semi-definite");
-  }
-  return m;
-}
-
 Estimate estimate_of(double value, const Eigen::MatrixXd& c, int k) {
   return {value, std::sqrt(std::max(0.0, c(k, k)))};
 }
 
-ParameterLawFit read_law(const Reader& laws, int k, const core::Context& ctx, const toml::table& root) {
+ParameterLawFit read_law(const Reader& laws, int k, const core::Context& ctx) {
   const std::string name = law_names[k];
   const Reader r = laws.table(name);
-  const auto* t = root.at_path("laws." + name).as_table();
+  const toml::node* n = laws.node(name);
+  const auto* t = n ? n->as_table() : nullptr;
   if (!t) laws.fail(name, "laws." + name + " is missing: a rheology file gives all four laws (mu_c, mu_inf, phi_c, phi_m)");
   detail::require_known_keys(*t, "laws." + name,
                              {"form", "asymptote", "amplitude", "rate", "covariance", "chi_square", "degrees_of_freedom"}, ctx,
@@ -85,10 +59,10 @@ ParameterLawFit read_law(const Reader& laws, int k, const core::Context& ctx, co
   if (law.form == LawForm::constant) {
     if (r.has("amplitude") || r.has("rate"))
       r.fail({"amplitude", "rate"}, r.key("form") + " = \"constant\" takes no amplitude or rate");
-    law.covariance = read_covariance(r, "covariance", 1);
+    law.covariance = detail::read_covariance(r, "covariance", 1);
     law.asymptote = estimate_of(a, law.covariance, 0);
   } else {
-    law.covariance = read_covariance(r, "covariance", 3);
+    law.covariance = detail::read_covariance(r, "covariance", 3);
     law.asymptote = estimate_of(a, law.covariance, 0);
     law.amplitude = estimate_of(detail::required_number(r, "amplitude", core::Range::finite(), kind), law.covariance, 1);
     law.rate = estimate_of(detail::required_number(r, "rate", core::Range::finite(), kind), law.covariance, 2);
@@ -113,8 +87,8 @@ ConstantFrictionFit read_fit(const toml::table& t, std::size_t index, const core
   f.points = static_cast<std::size_t>(r.number("points", 0.0, core::Range::ge(0.0)));
   const double i0 = detail::required_number(r, "inertial_scale", core::Range::gt(0.0), kind);
   const bool free_i0 = r.has("friction_covariance") && r.number_rows("friction_covariance")->size() == 3;
-  f.friction_covariance = read_covariance(r, "friction_covariance", free_i0 ? 3 : 2);
-  f.volume_fraction_covariance = read_covariance(r, "volume_fraction_covariance", 2);
+  f.friction_covariance = detail::read_covariance(r, "friction_covariance", free_i0 ? 3 : 2);
+  f.volume_fraction_covariance = detail::read_covariance(r, "volume_fraction_covariance", 2);
   f.mu_c = estimate_of(detail::required_number(r, "mu_c", core::Range::finite(), kind), f.friction_covariance, 0);
   f.mu_inf = estimate_of(detail::required_number(r, "mu_inf", core::Range::finite(), kind), f.friction_covariance, 1);
   f.inertial_scale = free_i0 ? estimate_of(i0, f.friction_covariance, 2) : Estimate{i0, 0.0};
@@ -209,7 +183,7 @@ RheologySet parse_rheology(const std::string& text, const std::string& source) {
                              top.number("inertial_scale_error", 0.0, core::Range::ge(0.0))};
   const Reader laws = top.table("laws");
   if (const auto* t = root.get_as<toml::table>("laws")) detail::require_known_keys(*t, "laws", {"mu_c", "mu_inf", "phi_c", "phi_m"}, ctx, kind);
-  for (int k = 0; k < 4; ++k) law_of(set.laws, k) = read_law(laws, k, ctx, root);
+  for (int k = 0; k < 4; ++k) law_of(set.laws, k) = read_law(laws, k, ctx);
   if (const toml::node* fits = root.get("fit")) {
     const auto* array = fits->as_array();
     if (!array || !array->is_array_of_tables()) top.wrong_type("fit", "an array of tables ([[fit]])");

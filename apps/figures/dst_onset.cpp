@@ -54,10 +54,6 @@ OnsetRanges ranges_of(FigurePreset p) {
   return {};
 }
 
-std::string base_of(FigurePreset p) {
-  return base_scene_toml(p) + "# volume-imposed at imposed shear stress, tanh law: the points replace drive and friction\n";
-}
-
 /// Sub-sweep names: "phi0.566-up" (seed 1, up in tau) and "phi0.566-down" (seed 2).
 std::string curve_name(double bulk, bool up) {
   std::ostringstream s;

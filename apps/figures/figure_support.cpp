@@ -53,8 +53,13 @@ std::string base_scene_toml(FigurePreset p) {
   return s.str();
 }
 
+namespace {
+/// The figures' tanh law (Eq. 1): mu_1 = 0.2, mu_2 = 0.7, S*/F* = 0.1, in units of F* (1 N).
+contact::TanhFriction figures_tanh_law() { return {0.2, 0.7, 1.0, 0.1}; }
+}  // namespace
+
 meanfield::MeanFieldModel paper_tanh_mean_field() {
-  const contact::TanhFriction law(0.2, 0.7, 1.0, 0.1);
+  const contact::TanhFriction law = figures_tanh_law();
   return {meanfield::CoulombianRheology::paper(), meanfield::EffectiveFriction(law)};
 }
 
@@ -86,7 +91,7 @@ FigureInputs FigureInputs::find(const std::string& dir, const std::string& prese
 
 std::optional<meanfield::MeanFieldModel> FigureInputs::own_tanh_mean_field() const {
   if (!rheology) return std::nullopt;
-  const contact::TanhFriction law(0.2, 0.7, 1.0, 0.1);
+  const contact::TanhFriction law = figures_tanh_law();
   if (!forces) return meanfield::MeanFieldModel(rheology->rheology(), meanfield::EffectiveFriction(law));
   return meanfield::MeanFieldModel(rheology->rheology(), meanfield::EffectiveFriction(law, forces->shape(), forces->mean_force));
 }
@@ -100,7 +105,7 @@ std::string FigureInputs::own_label() const {
 meanfield::PropagatedValues own_tanh_onsets(const FigureInputs& in, double force_over_modulus) {
   using namespace meanfield;
   require(in.rheology.has_value(), "own rheology", "(none)", "fig4's rheology.toml or --rheology FILE");
-  const contact::TanhFriction law(0.2, 0.7, 1.0, 0.1);
+  const contact::TanhFriction law = figures_tanh_law();
   const ForceShape shape = in.forces ? in.forces->shape() : ForceShape::exponential();
   const MeanForceLaw mean_force = in.forces ? in.forces->mean_force : MeanForceLaw{};
   const auto onsets = [&](const CoulombianRheology& c, const MeanForceLaw& f) {
@@ -108,12 +113,9 @@ meanfield::PropagatedValues own_tanh_onsets(const FigureInputs& in, double force
     const DstOnset rigid = dst_onset(model), soft = soft_dst_onset(model, force_over_modulus);
     return std::vector<double>{rigid.volume_fraction, rigid.state.shear_rate, soft.volume_fraction, soft.state.shear_rate};
   };
-  auto blocks = rheology_blocks(*in.rheology, [&](const CoulombianRheology& c) { return onsets(c, mean_force); });
-  if (in.forces)
-    blocks.push_back({"the mean force F0(I)", in.forces->mean_force_covariance, [&](const Eigen::VectorXd& d) {
-                        return onsets(in.rheology->rheology(), {mean_force.constant + d[0], mean_force.inertial + d[1]});
-                      }});
-  return propagate_errors(onsets(in.rheology->rheology(), mean_force), blocks);
+  return propagate_errors(onsets(in.rheology->rheology(), mean_force),
+                          mean_field_blocks(*in.rheology, mean_force,
+                                            in.forces ? in.forces->mean_force_covariance : Eigen::MatrixXd{}, onsets));
 }
 
 std::string own_onset_finding(const FigureInputs& in, double force_over_modulus) {

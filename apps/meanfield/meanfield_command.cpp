@@ -314,14 +314,12 @@ int run_onset(const OnsetOptions& o) {
   // Errors from the laws' covariance (none for the paper's set) and from the measured F0(I)'s.
   // A search range given by hand is held; the automatic one follows each varied model.
   const auto values = [](const mf::DstOnset& v) { return std::vector<double>{v.volume_fraction, v.state.shear_rate}; };
-  auto blocks = mf::rheology_blocks(laws, [&](const mf::CoulombianRheology& c) { return values(onset_of(c, inputs.mean_force)); });
-  if (inputs.mean_force_covariance.size())
-    blocks.push_back({"the mean force F0(I)", inputs.mean_force_covariance, [&](const Eigen::VectorXd& d) {
-                        const mf::MeanForceLaw moved{inputs.mean_force.constant + d[0], inputs.mean_force.inertial + d[1]};
-                        return values(onset_of(laws.rheology(), moved));
-                      }});
-  const bool with_errors = !blocks.empty();
-  const mf::PropagatedValues errors = mf::propagate_errors(values(onset), blocks);
+  const mf::PropagatedValues errors = mf::propagate_errors(
+      values(onset), mf::mean_field_blocks(laws, inputs.mean_force, inputs.mean_force_covariance,
+                                           [&](const mf::CoulombianRheology& c, const mf::MeanForceLaw& f) {
+                                             return values(onset_of(c, f));
+                                           }));
+  const bool with_errors = !errors.blocks.empty();
   const auto& s = onset.state;
   std::cout << "granrheo meanfield onset: " << describe(o.model, inputs)
             << (o.soft.force_over_modulus > 0.0 ? "; soft grains, F*/(E d^2) = " + text(o.soft.force_over_modulus)
@@ -334,9 +332,9 @@ int run_onset(const OnsetOptions& o) {
             << std::setprecision(6) << "P/(rho_p d^2 gammadot^2) = " << s.pressure << ", I = " << s.inertial_number
             << ", F*/(P d^2) = " << s.force_ratio << ", mu_eff = " << s.effective_friction << "\n";
   if (with_errors)
-    std::cout << "errors: from the covariance of " << blocks.size() << " fitted blocks (" << [&] {
+    std::cout << "errors: from the covariance of " << errors.blocks.size() << " fitted blocks (" << [&] {
       std::string names;
-      for (const auto& b : blocks) names += (names.empty() ? "" : ", ") + b.name;
+      for (const auto& b : errors.blocks) names += (names.empty() ? "" : ", ") + b;
       return names;
     }() << "), " << errors.evaluations << " onsets (linear propagation along the principal axes, docs/meanfield.md)\n";
   // One machine-readable line (errors 0: the laws carry no covariance).
