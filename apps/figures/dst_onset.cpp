@@ -47,9 +47,10 @@ OnsetRanges ranges_of(FigurePreset p) {
               geometric(0.12, 0.62, 1.2),
               12.0,
               6.0};
-    // The paper's cell at the quick cell's onset and 0.004 on either side.
+    // The paper's cell at the quick cell's onset (0.567) and 0.004 on either side; one seed
+    // calibrates (6 runs, estimated CPU 50 min; the fit's scatter goes into the caption).
     case FigurePreset::paper:
-      return {{0.555, 0.565, 0.575}, {1, 2}, {0.564, 0.568, 0.572}, geometric(0.12, 0.62, 1.2), 20.0, 8.0};
+      return {{0.555, 0.565, 0.575}, {1}, {0.564, 0.568, 0.572}, geometric(0.12, 0.62, 1.2), 20.0, 8.0};
   }
   return {};
 }
