@@ -20,6 +20,10 @@ find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# The libraries also go into the Python module (python/), a shared object: position-independent
+# code, without semantic interposition so that calls within a library still inline.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+add_compile_options(-fno-semantic-interposition)
 option(GRANRHEO_NATIVE "Tune for this machine's CPU (-march=native)" ON)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   add_compile_options(-O3 -fno-math-errno)
@@ -53,6 +57,7 @@ add_subdirectory(meanfield)
 add_subdirectory(rheometer)
 add_subdirectory(network)
 add_subdirectory(apps)
+add_subdirectory(python)
 
 enable_testing()
 add_subdirectory(tests)

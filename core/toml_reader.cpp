@@ -18,6 +18,11 @@ std::string one_line(std::string s) {
   return s;
 }
 
+std::string allowed_in(std::string_view message) {
+  const auto at = message.rfind("allowed ");
+  return at == std::string_view::npos ? std::string() : std::string(message.substr(at + 8));
+}
+
 /// Shortest text that reads back as the same double.
 std::string format_double(double v) {
   char buf[64];
@@ -195,6 +200,7 @@ namespace {
 struct Unknown {
   std::uint32_t line, column;  ///< 0: set by --set
   std::string full, message;
+  std::string allowed;  ///< the suggestion, or the keys allowed there
 };
 
 using MovedKey = std::optional<std::string> (*)(std::string_view);
@@ -223,22 +229,25 @@ void find_unknown(const toml::table& table, const TableSchema& s, const std::vec
     const auto& other = looks_table ? s.keys : s.tables;
     auto suggestion = closest(name, same);
     if (!suggestion) suggestion = closest(name, other);
-    std::string message;
+    std::string message, allowed;
     const std::string kind = looks_table ? "table" : "key";
     if (auto moved = moved_key ? moved_key(full) : std::nullopt) {
+      allowed = *moved;
       message = full + " is not a known key (did you mean " + *moved + "?)";
     } else if (suggestion) {
-      message = full + " is not a known " + kind + " (did you mean " + dotted(s.path, *suggestion) + "?)";
+      allowed = dotted(s.path, *suggestion);
+      message = full + " is not a known " + kind + " (did you mean " + allowed + "?)";
     } else if (s.path.empty()) {
-      message = full + " is not a known " + kind + ": allowed top-level keys " + join(s.keys) +
-                " and tables " + join(s.tables);
+      allowed = "top-level keys " + join(s.keys) + " and tables " + join(s.tables);
+      message = full + " is not a known " + kind + ": allowed " + allowed;
     } else {
       std::vector<std::string> all = s.keys;
       all.insert(all.end(), s.tables.begin(), s.tables.end());
-      message = full + " is not a known " + kind + ": allowed in [" + s.path + "] " + join(all);
+      allowed = "in [" + s.path + "] " + join(all);
+      message = full + " is not a known " + kind + ": allowed " + allowed;
     }
     const auto& b = k.source().begin;
-    found.push_back({b.line, b.column, full, message});
+    found.push_back({b.line, b.column, full, message, allowed});
   }
 }
 
@@ -255,7 +264,7 @@ void check_unknown_keys(const toml::table& root, const std::vector<TableSchema>&
   };
   const auto first = std::min_element(found.begin(), found.end(),
                                       [&](const Unknown& a, const Unknown& b) { return order(a) < order(b); });
-  ctx.fail({first->full}, first->message);
+  ctx.fail({first->full}, first->message, "", first->allowed);
 }
 
 namespace {

@@ -22,6 +22,8 @@ namespace granrheo::core {
 
 /// The text with line breaks made spaces.
 std::string one_line(std::string s);
+/// What a message says is allowed: its text after the last "allowed " ("" when none).
+std::string allowed_in(std::string_view message);
 /// Shortest text that reads back as the same double (1e7, 5e-4).
 std::string format_double(double v);
 /// A double as a TOML float literal (always with '.', 'e', "inf" or "nan").
@@ -73,8 +75,12 @@ class Context {
     return source_;
   }
 
-  [[noreturn]] void fail(std::initializer_list<std::string_view> keys, const std::string& message) const {
-    throw InputError(one_line(where(keys) + ": " + message));
+  /// An InputError naming the first of `keys` apart, with the value as written and what is
+  /// allowed (by default the message's text after its last "allowed ").
+  [[noreturn]] void fail(std::initializer_list<std::string_view> keys, const std::string& message,
+                         std::string value = {}, std::string allowed = {}) const {
+    throw InputError(one_line(where(keys) + ": " + message), keys.size() ? std::string(*keys.begin()) : std::string(),
+                     one_line(std::move(value)), one_line(allowed.empty() ? allowed_in(message) : allowed));
   }
   [[noreturn]] void fail_here(const std::string& message) const {
     throw InputError(one_line(source_ + ": " + message));
@@ -133,9 +139,9 @@ class Reader {
   /// "key = value" as written.
   std::string assignment(std::string_view name) const { return key(name) + " = " + show(*node(name)); }
 
-  [[noreturn]] void fail(std::string_view name, const std::string& message) const {
+  [[noreturn]] void fail(std::string_view name, const std::string& message, const std::string& allowed = {}) const {
     const std::string k = key(name);
-    ctx_.fail({k}, message);
+    ctx_.fail({k}, message, has(name) ? show(*node(name)) : std::string(), allowed);
   }
   /// The same, naming every key involved so that a --set touching any of them is shown.
   [[noreturn]] void fail(std::initializer_list<std::string_view> names, const std::string& message) const {
@@ -148,13 +154,14 @@ class Reader {
     }
   }
   [[noreturn]] void wrong_type(std::string_view name, std::string_view expected) const {
-    fail(name, assignment(name) + " has the wrong type: expected " + std::string(expected));
+    fail(name, assignment(name) + " has the wrong type: expected " + std::string(expected), std::string(expected));
   }
   [[noreturn]] void out_of_range(std::string_view name, const std::string& allowed) const {
     const auto* f = node(name)->as_floating_point();
     const bool finite = !f || std::isfinite(f->get());
     fail(name, assignment(name) + (finite ? " is out of range: allowed " : " is not a finite number: allowed ") +
-                   allowed);
+                   allowed,
+         allowed);
   }
 
   /// A number (integers accepted), type-checked only.
@@ -213,7 +220,7 @@ class Reader {
     const auto v = string(name);
     if (!v) return fallback;
     if (std::find(allowed.begin(), allowed.end(), *v) == allowed.end())
-      fail(name, assignment(name) + " is not a known " + std::string(what) + ": allowed " + join(allowed));
+      fail(name, assignment(name) + " is not a known " + std::string(what) + ": allowed " + join(allowed), join(allowed));
     return *v;
   }
   /// A sub-table; absent gives a reader of nothing.

@@ -20,6 +20,7 @@ extern "C" void note_repeatable_signal(int signo) {
 }  // namespace
 
 void install_interrupt_handlers() {
+  g_signal = 0;  // a stop request of an earlier run (the Python API runs several in one process)
   std::signal(SIGINT, note_signal);
   std::signal(SIGTERM, note_signal);
 }
@@ -32,5 +33,9 @@ void catch_repeatable_stop(int signo) {
 }
 
 int interrupt_signal() { return g_signal; }
+
+void request_stop(int signo) {
+  if (g_signal == 0) g_signal = signo;
+}
 
 }  // namespace granrheo::rheometer

@@ -550,7 +550,22 @@ Snapshot read_snapshot(const H5::Group& snapshots, const std::string& name,
   return s;
 }
 
-RunRecord read_layout(const H5::H5File& file) {
+/// The snapshot groups' names in the order of their numbers.
+std::vector<std::string> snapshot_order(const H5::Group& snapshots) {
+  std::vector<std::pair<unsigned long long, std::string>> order;
+  for (const std::string& name : member_names(snapshots)) {
+    if (name.empty() || name.size() > 18 ||
+        !std::all_of(name.begin(), name.end(), [](char ch) { return ch >= '0' && ch <= '9'; }))
+      throw Malformed("/snapshots/" + name + " is not a snapshot number");
+    order.emplace_back(std::stoull(name), name);
+  }
+  std::sort(order.begin(), order.end());
+  std::vector<std::string> names;
+  for (auto& [k, name] : order) names.push_back(std::move(name));
+  return names;
+}
+
+RunRecord read_layout(const H5::H5File& file, bool with_snapshots) {
   RunRecord r;
   r.code_version = read_string_attribute(file, "code_version", "/");
   r.seed = read_number_attribute<std::uint64_t>(file, "seed", "/", H5::PredType::NATIVE_UINT64);
@@ -615,18 +630,9 @@ RunRecord read_layout(const H5::H5File& file) {
   }
   {
     const H5::Group snapshots = open_group(file, "snapshots", "/");
-    std::vector<std::pair<unsigned long long, std::string>> order;
-    for (const std::string& name : member_names(snapshots)) {
-      if (name.empty() || name.size() > 18 ||
-          !std::all_of(name.begin(), name.end(), [](char ch) { return ch >= '0' && ch <= '9'; }))
-        throw Malformed("/snapshots/" + name + " is not a snapshot number");
-      order.emplace_back(std::stoull(name), name);
-    }
-    std::sort(order.begin(), order.end());
-    for (const auto& [k, name] : order) {
-      (void)k;
-      r.snapshots.push_back(read_snapshot(snapshots, name));
-    }
+    const std::vector<std::string> names = snapshot_order(snapshots);
+    if (with_snapshots)
+      for (const std::string& name : names) r.snapshots.push_back(read_snapshot(snapshots, name));
   }
   if (file.nameExists("final_state")) {
     r.final_state = read_snapshot(file, "final_state", "/");
@@ -677,7 +683,12 @@ void write_run_file(const std::string& path, const RunRecord& record) {
   }
 }
 
-RunRecord read_run_file(const std::string& path) {
+namespace {
+
+/// Opens `path` as a run file and hands it to `read`, turning every failure into an
+/// InputError naming the path.
+template <class Read>
+auto read_checked(const std::string& path, const Read& read) {
   H5::Exception::dontPrint();
   const std::string prefix = "cannot read run file '" + path + "': ";
   std::error_code ec;
@@ -703,7 +714,7 @@ RunRecord read_run_file(const std::string& path) {
       throw InputError(prefix + "format_version " + std::to_string(version) +
                        " is not supported (this build reads versions " +
                        std::to_string(kOldestFormatVersion) + " to " + std::to_string(kFormatVersion) + ")");
-    return read_layout(file);
+    return read(file);
   } catch (const H5::Exception& e) {
     throw InputError(prefix + "the file is damaged or unreadable (HDF5: " + h5::message(e) + ")");
   } catch (const Malformed& e) {
@@ -713,6 +724,29 @@ RunRecord read_run_file(const std::string& path) {
   } catch (const std::length_error&) {
     throw InputError(prefix + "malformed granrheo run file: it claims more data than memory holds (damaged)");
   }
+}
+
+}  // namespace
+
+RunRecord read_run_file(const std::string& path, bool with_snapshots) {
+  return read_checked(path, [&](const H5::H5File& file) { return read_layout(file, with_snapshots); });
+}
+
+std::size_t run_file_snapshot_count(const std::string& path) {
+  return read_checked(path, [](const H5::H5File& file) {
+    return file.nameExists("snapshots") ? snapshot_order(open_group(file, "snapshots", "/")).size() : std::size_t{0};
+  });
+}
+
+Snapshot read_run_file_snapshot(const std::string& path, std::size_t k) {
+  return read_checked(path, [&](const H5::H5File& file) {
+    const H5::Group snapshots = open_group(file, "snapshots", "/");
+    const std::vector<std::string> names = snapshot_order(snapshots);
+    if (k >= names.size())
+      throw InputError("cannot read snapshot " + std::to_string(k) + " of run file '" + path + "': it has " +
+                       std::to_string(names.size()) + " snapshots");
+    return read_snapshot(snapshots, names[k]);
+  });
 }
 
 }  // namespace granrheo::rheometer

@@ -99,8 +99,14 @@ struct RunRecord {
 /// Throws InputError when the file cannot be written (naming the path).
 void write_run_file(const std::string& path, const RunRecord& record);
 
-/// Reads a file written by write_run_file back (for tests and the analysis tools).
+/// Reads a file written by write_run_file back (for tests and the analysis tools); without
+/// `with_snapshots` the snapshots are left out (read them one at a time below).
 /// Throws InputError naming the path when it is missing or not a run file.
-RunRecord read_run_file(const std::string& path);
+RunRecord read_run_file(const std::string& path, bool with_snapshots = true);
+/// The number of snapshots in a run file.
+std::size_t run_file_snapshot_count(const std::string& path);
+/// Snapshot k (0-based, in the order of the file's numbering) of a run file; InputError
+/// naming the path beyond the last.
+Snapshot read_run_file_snapshot(const std::string& path, std::size_t k);
 
 }  // namespace granrheo::rheometer

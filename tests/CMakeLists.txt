@@ -78,3 +78,12 @@ endif()
 granrheo_test_binary(test_siconos_oracle main.cpp core/test_contact_dynamics_siconos.cpp)
 target_include_directories(test_siconos_oracle PRIVATE ${SICONOS_NUMERICS_INCLUDE_DIR}/siconos)
 target_link_libraries(test_siconos_oracle PRIVATE ${SICONOS_NUMERICS_LIBRARY})
+
+# The Python API (python/, docs/python.md) with pytest from Debian, against the build's module
+# and executable.
+if(TARGET granrheo_python)
+  add_test(NAME python_api COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_api PROPERTIES
+                       ENVIRONMENT "PYTHONPATH=${GRANRHEO_PYTHON_DIR};GRANRHEO_EXECUTABLE=$<TARGET_FILE:granrheo>"
+                       LABELS python)
+endif()

@@ -10,7 +10,9 @@
 
 #include "apps/common/output_file.hpp"
 #include "apps/meanfield/data_files.hpp"
+#include "apps/meanfield/model_setup.hpp"
 #include "core/errors.hpp"
+#include "meanfield/number_text.hpp"
 #include "meanfield/coulombian_fit.hpp"
 #include "meanfield/dst_onset.hpp"
 #include "meanfield/fit_uncertainty.hpp"
@@ -24,31 +26,12 @@ namespace granrheo::apps {
 
 namespace {
 
-namespace mf = granrheo::meanfield;
-
-std::string text(double v) {
-  std::ostringstream s;
-  s << std::setprecision(6) << v;
-  return s.str();
-}
+/// Six significant digits, as the messages and tables print numbers.
+std::string text(double v) { return mf::detail::number_text(v); }
 
 // ---------------------------------------------------------------------------------------
 // The model: Coulombian laws (the paper's or a rheology file), friction law Eq. (1) (step for
 // S* = 0) or a table.
-
-struct ModelOptions {
-  double mu1 = 0.2;               // [-]
-  double mu2 = 0.7;               // [-]
-  double critical_force = 1.0;    // [N] F*
-  double transition_width = 0.0;  // [N] S*; 0: the sharp step
-  std::string friction_table;     // file of Fn [N], mu_p rows
-  double mean_force_constant = 1.2;  // Eq. (8)
-  double mean_force_inertial = 23.0;
-  std::string rheology = "paper";  // "paper" or a rheology file (fig4's rheology.toml)
-  std::string forces;              // a force statistics file (fig5's forces.toml), or none
-  std::string forces_use = "both";  // what of it: mean_force | shape | both
-  CLI::Option* mean_force_given[2] = {nullptr, nullptr};
-};
 
 void add_model_options(CLI::App* cmd, ModelOptions& o) {
   cmd->add_option("--mu1", o.mu1, "[-] friction coefficient at low normal force (Eq. 1)")->capture_default_str();
@@ -59,11 +42,12 @@ void add_model_options(CLI::App* cmd, ModelOptions& o) {
                   "[N] S* of Eq. (1); 0 is the sharp limit (closed form)")->capture_default_str();
   cmd->add_option("--friction-table", o.friction_table,
                   "file of rows 'Fn [N], mu_p' (monotone-cubic table law) instead of Eq. (1)");
-  o.mean_force_given[0] =
-      cmd->add_option("--mean-force-constant", o.mean_force_constant, "[-] F0/(P d^2) at I = 0 (Eq. 8)")->capture_default_str();
-  o.mean_force_given[1] =
-      cmd->add_option("--mean-force-inertial", o.mean_force_inertial, "[-] coefficient of I^2 in F0/(P d^2) (Eq. 8)")
-          ->capture_default_str();
+  cmd->add_option("--mean-force-constant", o.mean_force_constant, "[-] F0/(P d^2) at I = 0 (Eq. 8)")
+      ->capture_default_str()
+      ->each([&o](const std::string&) { o.mean_force_given = "--mean-force-constant"; });
+  cmd->add_option("--mean-force-inertial", o.mean_force_inertial, "[-] coefficient of I^2 in F0/(P d^2) (Eq. 8)")
+      ->capture_default_str()
+      ->each([&o](const std::string&) { o.mean_force_given = "--mean-force-inertial"; });
   cmd->add_option("--rheology", o.rheology,
                   "Coulombian laws (Eqs. 4-5): 'paper' (Fig. 4 caption) or a rheology file, e.g. fig4's DIR/rheology.toml")
       ->capture_default_str();
@@ -71,80 +55,6 @@ void add_model_options(CLI::App* cmd, ModelOptions& o) {
                   "measured force statistics (fig5's DIR/forces.toml): F0(I) and the shape of P(Fn) instead of Eqs. (7)-(8)");
   cmd->add_option("--forces-use", o.forces_use, "what of --forces to use: mean_force (F0(I)), shape (P(Fn/F0)) or both")
       ->capture_default_str();
-}
-
-/// The measured inputs of the model, read once: the Coulombian laws and the force statistics.
-struct ModelInputs {
-  mf::RheologySet rheology;
-  mf::MeanForceLaw mean_force;
-  Eigen::MatrixXd mean_force_covariance;  // empty: exact (Eq. 8 as given)
-  mf::ForceShape shape = mf::ForceShape::exponential();
-  std::string forces_text;                // for describe()
-};
-
-ModelInputs load_inputs(const ModelOptions& o) {
-  ModelInputs in{mf::rheology_set(o.rheology), {o.mean_force_constant, o.mean_force_inertial}, {}, mf::ForceShape::exponential(), ""};
-  std::ostringstream t;
-  if (o.forces.empty()) {
-    require(o.forces_use == "both", "forces_use", o.forces_use, "only with --forces");
-    t << "exponential P(Fn) (Eq. 7), F0/(P d^2) = " << o.mean_force_constant << " + " << o.mean_force_inertial << " I^2";
-    in.forces_text = t.str();
-    return in;
-  }
-  require(o.forces_use == "both" || o.forces_use == "mean_force" || o.forces_use == "shape", "forces_use", o.forces_use,
-          "mean_force, shape or both");
-  const bool use_mean = o.forces_use != "shape", use_shape = o.forces_use != "mean_force";
-  for (const CLI::Option* given : o.mean_force_given)
-    require(!(use_mean && given && given->count() > 0), given ? given->get_name() : "mean_force", "(given)",
-            "not with --forces (its F0(I) replaces Eq. 8; --forces-use shape keeps Eq. 8)");
-  const mf::ForceStatisticsSet f = mf::read_force_statistics_file(o.forces);
-  if (use_mean) {
-    in.mean_force = f.mean_force;
-    in.mean_force_covariance = f.mean_force_covariance;
-  }
-  if (use_shape) in.shape = f.shape();
-  t << (use_shape && !f.shape_edges.empty() ? "measured P(Fn/F0)" : "exponential P(Fn) (Eq. 7)") << ", F0/(P d^2) = "
-    << text(in.mean_force.constant) << " + " << text(in.mean_force.inertial) << " I^2"
-    << (use_mean ? " (measured)" : " (Eq. 8)") << " from " << o.forces;
-  in.forces_text = t.str();
-  return in;
-}
-
-/// The model with the given Coulombian laws and force statistics.
-mf::MeanFieldModel make_model(const ModelOptions& o, const mf::CoulombianRheology& laws, const mf::MeanForceLaw& mean_force,
-                              const mf::ForceShape& shape) {
-  require(std::isfinite(o.critical_force) && o.critical_force > 0.0, "critical_force", o.critical_force,
-          "> 0 N (F* of Eq. 1; normal forces are not negative)");
-  if (!o.friction_table.empty())
-    return {laws, mf::EffectiveFriction(read_friction_table(o.friction_table), o.critical_force, shape, mean_force)};
-  require(o.mu1 >= 0.0, "mu1", o.mu1, ">= 0");
-  require(o.mu2 >= o.mu1, "mu1", o.mu1,
-          "<= mu2 = " + text(o.mu2) + " (friction rises with the normal force, Eq. 1)");
-  require(o.transition_width >= 0.0, "transition_width", o.transition_width,
-          ">= 0 N (S* of Eq. 1; 0 is the sharp step)");
-  if (o.transition_width == 0.0)
-    return {laws, mf::EffectiveFriction(contact::StepFriction(o.mu1, o.mu2, o.critical_force), shape, mean_force)};
-  return {laws, mf::EffectiveFriction(
-                    contact::TanhFriction(o.mu1, o.mu2, o.critical_force, o.transition_width), shape, mean_force)};
-}
-
-mf::MeanFieldModel make_model(const ModelOptions& o, const ModelInputs& in) {
-  return make_model(o, in.rheology.rheology(), in.mean_force, in.shape);
-}
-
-std::string describe(const ModelOptions& o, const ModelInputs& in) {
-  std::ostringstream s;
-  if (!o.friction_table.empty())
-    s << "table law " << o.friction_table << ", F* = " << o.critical_force << " N";
-  else if (o.transition_width == 0.0)
-    s << "step law (sharp limit) mu1 = " << o.mu1 << ", mu2 = " << o.mu2 << ", F* = " << o.critical_force << " N";
-  else
-    s << "tanh law (Eq. 1) mu1 = " << o.mu1 << ", mu2 = " << o.mu2 << ", F* = " << o.critical_force
-      << " N, S* = " << o.transition_width << " N";
-  s << "; " << in.forces_text << "; Coulombian laws: ";
-  if (o.rheology.empty() || o.rheology == "paper") s << "the paper's (Fig. 4 caption)";
-  else s << o.rheology << " (" << in.rheology.name << ")";
-  return s.str();
 }
 
 std::vector<double> log_spaced(double lo, double hi, int n) {
@@ -195,25 +105,11 @@ int run_pressure(const PressureOptions& o) {
 // ---------------------------------------------------------------------------------------
 // volume: P/(rho_p d^2 gd^2) against Gamma at fixed phi, every branch (Fig. 3b,c).
 
-struct SoftOptions {
-  double force_over_modulus = 0.0;  // F*/(E d^2); 0: rigid grains
-  double a = 0.025, b = 0.029;
-};
-
 void add_soft_options(CLI::App* cmd, SoftOptions& o) {
   cmd->add_option("--soft", o.force_over_modulus,
                   "F*/(E d^2) > 0: soft grains, Eq. (9) with mu_eff (Fig. 3c: 1e-5); default rigid");
   cmd->add_option("--soft-a", o.a, "[-] a of Eq. (9)")->capture_default_str();
   cmd->add_option("--soft-b", o.b, "[-] b of Eq. (9)")->capture_default_str();
-}
-
-std::unique_ptr<mf::VolumeImposedModel> make_volume_model(const mf::MeanFieldModel& model, double phi,
-                                                          const SoftOptions& soft) {
-  require(soft.force_over_modulus >= 0.0, "soft F*/(E d^2)", soft.force_over_modulus, "> 0, or 0 for rigid grains");
-  if (soft.force_over_modulus > 0.0)
-    return std::make_unique<mf::SoftVolumeImposed>(model, phi, soft.force_over_modulus,
-                                                   mf::SoftParticleLaw{soft.a, soft.b});
-  return std::make_unique<mf::RigidVolumeImposed>(model, phi);
 }
 
 struct VolumeOptions {
@@ -303,22 +199,7 @@ int run_onset(const OnsetOptions& o) {
   mf::OnsetSearch search;
   if (o.phi_min != 0.0) search.phi_low = o.phi_min;
   if (o.phi_max != 0.0) search.phi_high = o.phi_max;
-  require(o.soft.force_over_modulus >= 0.0, "soft F*/(E d^2)", o.soft.force_over_modulus, "> 0, or 0 for rigid grains");
-  const auto onset_of = [&](const mf::CoulombianRheology& coulombian, const mf::MeanForceLaw& mean_force) {
-    const auto model = make_model(o.model, coulombian, mean_force, inputs.shape);
-    return o.soft.force_over_modulus > 0.0
-               ? mf::soft_dst_onset(model, o.soft.force_over_modulus, {o.soft.a, o.soft.b}, search)
-               : mf::dst_onset(model, search);
-  };
-  const mf::DstOnset onset = onset_of(laws.rheology(), inputs.mean_force);
-  // Errors from the laws' covariance (none for the paper's set) and from the measured F0(I)'s.
-  // A search range given by hand is held; the automatic one follows each varied model.
-  const auto values = [](const mf::DstOnset& v) { return std::vector<double>{v.volume_fraction, v.state.shear_rate}; };
-  const mf::PropagatedValues errors = mf::propagate_errors(
-      values(onset), mf::mean_field_blocks(laws, inputs.mean_force, inputs.mean_force_covariance,
-                                           [&](const mf::CoulombianRheology& c, const mf::MeanForceLaw& f) {
-                                             return values(onset_of(c, f));
-                                           }));
+  const auto [onset, errors] = onset_with_errors(o.model, inputs, o.soft, search);
   const bool with_errors = !errors.blocks.empty();
   const auto& s = onset.state;
   std::cout << "granrheo meanfield onset: " << describe(o.model, inputs)

@@ -8,7 +8,7 @@
 
 #include "apps/common/python.hpp"
 #include "apps/network/network_file.hpp"
-#include "contact/friction_registry.hpp"
+#include "apps/network/run_analysis.hpp"
 #include "core/errors.hpp"
 #include "meanfield/force_statistics_set.hpp"
 
@@ -22,9 +22,7 @@ struct NetworkCommandOptions {
   std::string output = "network";
   std::string law;  // trial law: tanh | step
   TrialLaw trial;
-  /// Rattler: a free grain with fewer contacts, removed iteratively. 2, not d + 1 = 4: in a
-  /// flowing frictional packing Z ~ 3-4, and the threshold 4 removes nearly every grain.
-  int rattler_threshold = 2;
+  int rattler_threshold = kDefaultRattlerThreshold;
   bool no_plot = false;
   std::string write_forces;  // force statistics file for the mean field (--forces)
 };
@@ -93,39 +91,10 @@ void write_forces_file(const std::string& path, const std::vector<NetworkRunResu
             << set.shape_contacts << " contacts (granrheo meanfield ... --forces " << path << ")\n";
 }
 
-int run_network(NetworkCommandOptions o) {
-  std::optional<TrialLaw> trial;
-  if (!o.law.empty()) {
-    if (o.law != "tanh" && o.law != "step")
-      throw InputError("--law = " + o.law + " is invalid: allowed tanh, step");
-    o.trial.law = o.law;
-    trial = o.trial;
-  }
+int run_network(const NetworkCommandOptions& o) {
+  const std::optional<TrialLaw> trial = trial_law(o.law, o.trial);
   std::vector<NetworkRunResult> results;
-  for (const auto& path : o.runs) {
-    NetworkRunResult r{load_run_snapshots(path, o.snapshot), {}, {}};
-    network::NetworkOptions opt;
-    opt.pressure = r.run.pressure;
-    opt.diameter = r.run.diameter;
-    opt.rattler_threshold = o.rattler_threshold;
-    const auto& f = r.run.scene.friction;
-    if (trial) {  // the stored mu_p is the run's: only the force threshold applies
-      opt.critical_force = trial->critical_force_pd2 * r.run.pressure * r.run.diameter * r.run.diameter;
-    } else {  // a law with a critical force F* (the registry's tanh, step): its strong network
-      std::visit(
-          [&](const auto& law) {
-            if constexpr (requires { law.critical_force; }) {
-              opt.critical_force = law.critical_force;
-              opt.mu_low = f.mu1, opt.mu_high = f.mu2;
-            }
-          },
-          contact::make_friction(f).force);
-    }
-    r.summary = network::analyse_snapshots(r.run.chosen, opt, r.run.indices);
-    r.friction = compare_effective_friction(r.run, r.summary.pooled_normal_forces,
-                                            r.summary.effective_friction.mean, trial);
-    results.push_back(std::move(r));
-  }
+  for (const auto& path : o.runs) results.push_back(analyse_run(path, o.snapshot, o.rattler_threshold, trial));
   for (const auto& r : results) print_run(r);
   if (!o.write_forces.empty()) write_forces_file(o.write_forces, results);
   write_network_h5(o.output + ".h5", results);

@@ -14,6 +14,7 @@
 
 #include "apps/accuracy/targets.hpp"
 #include "apps/common/scene_options.hpp"
+#include "apps/run/run_and_write.hpp"
 #include "core/errors.hpp"
 #include "meanfield/coulombian_rheology.hpp"
 #include "rheometer/checkpoint_archive.hpp"
@@ -27,9 +28,6 @@
 namespace granrheo::apps {
 
 namespace {
-
-/// Exit status of a run whose result could not go to output.file (EX_IOERR).
-constexpr int kResultElsewhere = 74;
 
 struct RunOptions {
   std::string scene;
@@ -126,30 +124,6 @@ void catch_interrupts() {
   sigprocmask(SIG_UNBLOCK, &stop, nullptr);
 }
 
-/// Writes the record to `path`; when that fails (disk full, directory gone) to the temporary
-/// directory instead, saying where, and returns that path. If both fail the message says that
-/// the checkpoint is kept.
-std::string write_result_safely(const std::string& path, const rheometer::RunRecord& record,
-                                const std::string& checkpoint) {
-  try {
-    rheometer::write_run_file(path, record);
-    return path;
-  } catch (const InputError& e) {
-    const std::string fallback =
-        (std::filesystem::temp_directory_path() /
-         ("granrheo-" + std::to_string(getpid()) + "-" + std::filesystem::path(path).filename().string()))
-            .string();
-    try {
-      rheometer::write_run_file(fallback, record);
-    } catch (const InputError&) {
-      throw InputError(std::string(e.what()) + "; writing it to " + fallback + " failed too; the checkpoint " +
-                       checkpoint + " is kept if its directory is (resume once there is room)");
-    }
-    std::cerr << "granrheo: " << e.what() << "; the result was written to " << fallback << " instead\n";
-    return fallback;
-  }
-}
-
 /// The cost the run is expected to take, from this machine's calibration (docs/accuracy.md),
 /// ending with the machine-readable line.
 void print_estimate(const rheometer::Scene& scene) {
@@ -166,44 +140,27 @@ void print_estimate(const rheometer::Scene& scene) {
 /// result keeps as the uninterrupted run's file has it (where it was read from, the preset).
 int run_scene(const rheometer::Scene& scene, bool resume, bool quiet, std::string checkpoint = {},
               const std::string& stored_scene = {}) {
-  // Fail before the run, not after it, if the result cannot be written.
-  const auto parent = std::filesystem::absolute(scene.output.file).parent_path();
-  if (!std::filesystem::is_directory(parent))
-    throw InputError(scene.source + ": output.file = \"" + scene.output.file +
-                     "\" is invalid: allowed a path in an existing directory");
+  require_output_folder(scene);  // fail before the run, not after it, if the result cannot be written
   std::cout << "# scene as understood (" << scene.source << ")\n" << rheometer::scene_to_toml(scene) << "\n";
   if (scene.engine.kind != rheometer::EngineKind::soft)
     std::cout << rheometer::choose_engine(scene).reason << "\n";
   print_estimate(scene);
   if (checkpoint.empty()) checkpoint = rheometer::checkpoint_path_for(scene.output.file);
-  const rheometer::CheckpointControl control{checkpoint, 60.0 * scene.output.checkpoint_minutes};
   if (resume) {
-    std::error_code ec;
-    if (!std::filesystem::exists(control.path, ec))
-      throw InputError(scene.source + ": --resume: no checkpoint '" + control.path +
-                       "' (one is written every output.checkpoint_minutes and when a run is "
-                       "interrupted); run without --resume to start afresh");
-    std::cout << "resuming from " << control.path << "\n";
+    require_checkpoint(scene, checkpoint);
+    std::cout << "resuming from " << checkpoint << "\n";
   }
   rheometer::RunHooks hooks{.progress = {}, .jamming_fraction = meanfield::paper_jamming_fraction};
   if (!quiet) hooks.progress = print_progress;
-  rheometer::RunOutcome out = rheometer::run_shear_cell(scene, control, resume, hooks);
-  if (!stored_scene.empty()) out.record.scene_toml = stored_scene;
-  print_summary(out);
-  if (out.interrupted_by != 0) {
-    const std::string partial =
-        write_result_safely(rheometer::interrupted_path_for(scene.output.file), out.record, control.path);
-    std::cout << "wrote " << partial << " (status interrupted) and the checkpoint " << control.path
-              << "; continue with: granrheo resume " << control.path << "\n";
-    return 128 + out.interrupted_by;
+  const WrittenRun w = run_and_write(scene, resume, hooks, checkpoint, stored_scene);
+  print_summary(w.outcome);
+  if (w.outcome.interrupted_by != 0) {
+    std::cout << "wrote " << w.written << " (status interrupted) and the checkpoint " << w.checkpoint
+              << "; continue with: granrheo resume " << w.checkpoint << "\n";
+    return w.status;
   }
-  const std::string written = write_result_safely(scene.output.file, out.record, control.path);
-  std::cout << "wrote " << written << "\n";
-  if (written != scene.output.file) return kResultElsewhere;
-  std::error_code ignored;
-  std::filesystem::remove(rheometer::interrupted_path_for(scene.output.file), ignored);
-  std::filesystem::remove(control.path, ignored);
-  return 0;
+  std::cout << "wrote " << w.written << "\n";
+  return w.status;
 }
 
 int run(const RunOptions& o) {

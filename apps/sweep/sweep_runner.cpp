@@ -107,7 +107,7 @@ class SweepRun {
     if (queue_.rank() == 0) print_plan();
     if (opt_.estimate_only) return 0;
 
-    exe_ = self_executable();
+    exe_ = opt_.executable.empty() ? self_executable() : opt_.executable;
     install_signal_handlers();
     start_ = std::chrono::steady_clock::now();
     loop();
@@ -193,6 +193,7 @@ class SweepRun {
   }
 
   void install_signal_handlers() {
+    g_interrupt = 0;  // an earlier sweep's (the Python API runs several in one process)
     struct sigaction sa {};
     sa.sa_handler = on_signal;
     sigemptyset(&sa.sa_mask);

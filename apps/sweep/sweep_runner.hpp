@@ -16,6 +16,9 @@ struct SweepOptions {
   int shards = 1;        ///< number of shards
   bool retry_failed = false;  ///< rerun points that failed before
   bool estimate_only = false; ///< print the points and the estimate, run nothing
+  /// The granrheo executable that runs each point ("" : this process's own, /proc/self/exe;
+  /// the Python module names the build's).
+  std::string executable;
 };
 
 /// Runs the sweep and writes DIR/index.csv and DIR/index.h5. Returns the exit status: 0 when
