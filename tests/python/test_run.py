@@ -120,3 +120,13 @@ def test_a_bad_output_folder_fails_before_running(smoke):
     with pytest.raises(granrheo.InputError) as e:
         granrheo.run(smoke, output="/nonexistent/x.h5")
     assert e.value.key == "output.file"
+
+
+def test_a_run_prints_nothing(smoke, tmp_path, capfd):
+    smoke["run.transient_strain"] = 0.05
+    smoke["run.strain"] = 0.2
+    smoke["run.sample_strain"] = 0.005
+    smoke["run.progress_seconds"] = 0.01  # progress lines exist, but only for a callable
+    granrheo.run(smoke, threads=1, output=str(tmp_path / "quiet.h5"))
+    out, err = capfd.readouterr()
+    assert out == "" and err == ""
