@@ -130,3 +130,26 @@ def test_a_run_prints_nothing(smoke, tmp_path, capfd):
     granrheo.run(smoke, threads=1, output=str(tmp_path / "quiet.h5"))
     out, err = capfd.readouterr()
     assert out == "" and err == ""
+
+
+def test_the_gil_is_released_while_running(smoke, tmp_path):
+    smoke["run.transient_strain"] = 0.05
+    smoke["run.strain"] = 0.3
+    smoke["run.sample_strain"] = 0.005
+    ticks, done = [0], threading.Event()
+
+    def count():
+        while not done.is_set():
+            ticks[0] += 1
+
+    t = threading.Thread(target=count)
+    t.start()
+    try:
+        before = ticks[0]
+        r = granrheo.run(smoke, threads=1, output=str(tmp_path / "gil.h5"))
+        during = ticks[0] - before
+    finally:
+        done.set()
+        t.join()
+    # the thread ran while the grains moved (holding the GIL, it could not: a few ticks at most)
+    assert r.status == "complete" and during > 100000, during
