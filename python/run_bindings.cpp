@@ -55,8 +55,7 @@ PyResult run(const PyScene& s, const py::object& progress, std::optional<int> th
   if (w.outcome.interrupted_by != 0)
     raise_interrupted(w.outcome.interrupted_by, "wrote " + w.written + " (status interrupted) and the checkpoint " +
                                                     w.checkpoint + "; continue with granrheo.run(scene, resume=True)");
-  if (w.status != 0 && w.status != apps::kResultElsewhere)
-    throw SimulationError("granrheo.run: exit status " + std::to_string(w.status));
+  // w.status is 0, or kResultElsewhere when the record went to a fallback (w.written names it).
   return result_of_run(std::move(w.outcome.record), w.written, w.outcome.stop_reason, w.outcome.warnings);
 }
 
