@@ -27,6 +27,7 @@ struct OnsetRanges {
   std::vector<double> bulk_phi;  ///< [-] targets
   std::vector<double> stresses;  ///< [-] tau d^2 / F*
   double fresh_strain, chained_strain;
+  double dt_fraction = 0.0;  ///< [-] time.dt_fraction of the flow curves (0: the base scene's)
 };
 
 std::vector<double> geometric(double lo, double hi, double factor) {
@@ -48,9 +49,12 @@ OnsetRanges ranges_of(FigurePreset p) {
               12.0,
               6.0};
     // The paper's cell at the quick cell's onset (0.567) and 0.004 on either side; one seed
-    // calibrates (6 runs, estimated CPU 50 min; the fit's scatter goes into the caption).
+    // calibrates (6 runs: CPU 1.9 h measured, 0.8 h estimated). The flow curves at the accuracy
+    // fronts' settings (docs/accuracy.md, paper cell: dt = 0.2 t_R gives the phi of 0.1 t_R and
+    // mu within 0.64 +- 0.46%) and the quick preset's strains (the 20 d cell's rate fluctuates
+    // less per strain): a DST jump does not need 1% errors.
     case FigurePreset::paper:
-      return {{0.555, 0.565, 0.575}, {1}, {0.564, 0.568, 0.572}, geometric(0.12, 0.62, 1.2), 20.0, 8.0};
+      return {{0.555, 0.565, 0.575}, {1}, {0.564, 0.568, 0.572}, geometric(0.12, 0.62, 1.2), 12.0, 6.0, 0.2};
   }
   return {};
 }
@@ -75,7 +79,10 @@ FigurePlan dst_onset_plan(FigurePreset p, FigureStages& stages) {
   s << std::setprecision(6) << "# DST onset at imposed shear stress and volume. Bulk phi targets mapped to global phi by the\n"
     << "# calibration: bulk = " << c.a << " + " << c.b << " global (" << c.points << " runs, scatter " << c.scatter << ")\n"
     << "set = [\"friction={law=\\\"tanh\\\", mu1=0.2, mu2=0.7, critical_force_ed2=" << force_over_modulus << "}\", "
-    << "\"~cell.packing_fraction\", \"run.strain=" << r.fresh_strain << "\"]\n";
+    << "\"~cell.packing_fraction\", \"run.strain=" << r.fresh_strain << "\""
+    << (r.dt_fraction > 0.0 ? ", \"time.dt_fraction=" : "");
+  if (r.dt_fraction > 0.0) s << r.dt_fraction << "\"";
+  s << "]\n";
   for (double bulk : r.bulk_phi)
     for (bool up : {true, false}) {
       const double first_tau = (up ? r.stresses.front() : r.stresses.back()) * unit;
