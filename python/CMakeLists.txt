@@ -14,7 +14,7 @@ endif()
 
 set(GRANRHEO_PYTHON_DIR ${CMAKE_BINARY_DIR}/python CACHE INTERNAL "")
 pybind11_add_module(granrheo_python MODULE module.cpp scene_bindings.cpp run_bindings.cpp result_bindings.cpp
-                    sweep_bindings.cpp meanfield_bindings.cpp network_bindings.cpp)
+                    sweep_bindings.cpp meanfield_bindings.cpp network_bindings.cpp toml_text.cpp)
 set_target_properties(granrheo_python PROPERTIES OUTPUT_NAME _granrheo
                       LIBRARY_OUTPUT_DIRECTORY ${GRANRHEO_PYTHON_DIR}/granrheo)
 target_link_libraries(granrheo_python PRIVATE granrheo::cli)

@@ -1,8 +1,6 @@
 // granrheo.Scene (python/scene.hpp): load, from_toml, item access by dotted key, unset, to_toml.
 #include <pybind11/stl.h>
 
-#include <charconv>
-#include <cmath>
 #include <sstream>
 
 #include <toml++/toml.h>
@@ -11,6 +9,7 @@
 #include "core/toml_reader.hpp"
 #include "python/bindings.hpp"
 #include "python/scene.hpp"
+#include "python/toml_text.hpp"
 
 namespace granrheo::python {
 
@@ -34,51 +33,6 @@ void PyScene::unset(const std::string& key) {
 }
 
 namespace {
-
-std::string quoted(const std::string& s) {
-  std::ostringstream o;
-  o << toml::value<std::string>(s);
-  return o.str();
-}
-
-/// A Python value as TOML text: bool, int, float (numpy scalars too), str, dict (an inline
-/// table), list or tuple (an array).
-std::string toml_text(const py::handle& v, const std::string& key) {
-  if (py::isinstance<py::bool_>(v)) return v.cast<bool>() ? "true" : "false";
-  if (py::isinstance<py::int_>(v)) return py::str(v).cast<std::string>();
-  if (py::isinstance<py::str>(v)) return quoted(v.cast<std::string>());
-  if (py::isinstance<py::dict>(v)) {
-    std::string s = "{";
-    bool first = true;
-    for (const auto& [k, x] : v.cast<py::dict>()) {
-      const std::string name = py::str(k).cast<std::string>();
-      s += (first ? "" : ", ") + quoted(name) + " = " + toml_text(x, key + "." + name);
-      first = false;
-    }
-    return s + "}";
-  }
-  if (py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v)) {
-    std::string s = "[";
-    bool first = true;
-    for (const auto& x : v) s += (first ? "" : ", ") + toml_text(x, key), first = false;
-    return s + "]";
-  }
-  if (py::hasattr(v, "__index__")) return py::str(py::int_(py::reinterpret_borrow<py::object>(v))).cast<std::string>();
-  if (py::hasattr(v, "__float__")) {
-    const double x = py::float_(py::reinterpret_borrow<py::object>(v)).cast<double>();
-    if (std::isnan(x)) return "nan";
-    if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-    char buf[64];
-    const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, x);
-    std::string s(buf, end);
-    if (s.find_first_of(".e") == std::string::npos) s += ".0";  // stays a float in TOML
-    return s;
-  }
-  const std::string type = py::str(py::type::handle_of(v).attr("__name__")).cast<std::string>();
-  throw InputError(key + " = " + py::repr(v).cast<std::string>() + " is invalid: allowed a bool, int, float, str, "
-                       "dict (an inline table) or list",
-                   key, py::repr(v).cast<std::string>(), "a bool, int, float, str, dict or list (not " + type + ")");
-}
 
 py::object to_python(const toml::node& n) {
   if (const auto* t = n.as_table()) {

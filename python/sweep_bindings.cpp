@@ -9,51 +9,19 @@
 #include <iostream>
 #include <sstream>
 
-#include <toml++/toml.h>
-
 #include "apps/sweep/sweep_runner.hpp"
 #include "apps/sweep/sweep_spec.hpp"
 #include "core/atomic_file.hpp"
 #include "core/errors.hpp"
 #include "python/bindings.hpp"
 #include "python/scene.hpp"
+#include "python/toml_text.hpp"
 
 namespace granrheo::python {
 
 namespace {
 
 namespace fs = std::filesystem;
-
-/// A dict (or value in it) as a TOML node: tables, arrays (of tables too), strings, numbers, booleans.
-std::unique_ptr<toml::node> toml_node(const py::handle& v, const std::string& key) {
-  if (py::isinstance<py::bool_>(v)) return std::make_unique<toml::value<bool>>(v.cast<bool>());
-  if (py::isinstance<py::int_>(v)) return std::make_unique<toml::value<std::int64_t>>(v.cast<std::int64_t>());
-  if (py::isinstance<py::float_>(v)) return std::make_unique<toml::value<double>>(v.cast<double>());
-  if (py::isinstance<py::str>(v)) return std::make_unique<toml::value<std::string>>(v.cast<std::string>());
-  if (py::isinstance<py::dict>(v)) {
-    auto t = std::make_unique<toml::table>();
-    for (const auto& [k, x] : v.cast<py::dict>()) {
-      const std::string name = py::str(k).cast<std::string>();
-      auto n = toml_node(x, key.empty() ? name : key + "." + name);
-      t->insert_or_assign(name, std::move(*n));
-    }
-    return t;
-  }
-  if (py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v) || py::hasattr(v, "tolist")) {
-    const py::object items = py::hasattr(v, "tolist") ? v.attr("tolist")() : py::reinterpret_borrow<py::object>(v);
-    auto a = std::make_unique<toml::array>();
-    for (const auto& x : items) {
-      auto n = toml_node(x, key);
-      a->push_back(std::move(*n));
-    }
-    return a;
-  }
-  if (py::hasattr(v, "__index__")) return std::make_unique<toml::value<std::int64_t>>(py::int_(py::reinterpret_borrow<py::object>(v)).cast<std::int64_t>());
-  if (py::hasattr(v, "__float__")) return std::make_unique<toml::value<double>>(py::float_(py::reinterpret_borrow<py::object>(v)).cast<double>());
-  throw InputError("sweep: " + key + " = " + py::repr(v).cast<std::string>() +
-                       " is invalid: allowed a dict, list, str, int, float or bool (the sweep file's TOML)",
-                   key, py::repr(v).cast<std::string>(), "a dict, list, str, int, float or bool");
-}
 
 /// The spec of a dict: its scene a path (relative to the working directory) or a granrheo.Scene
 /// (written to OUT/scene.toml).
@@ -70,9 +38,7 @@ apps::SweepSpec dict_spec(py::dict d, const std::string& out) {
     core::replace_atomically(path, [&](const std::string& tmp) { std::ofstream(tmp) << text; }, "sweep scene");
     d["scene"] = fs::absolute(path).string();
   }
-  std::ostringstream text;
-  text << *toml_node(d, "")->as_table();
-  return apps::parse_sweep(text.str(), "<sweep dict>", fs::current_path().string(), output);
+  return apps::parse_sweep(toml_document(d, "sweep"), "<sweep dict>", fs::current_path().string(), output);
 }
 
 /// Runs the sweep; returns its output folder. KeyboardInterrupt when interrupted.

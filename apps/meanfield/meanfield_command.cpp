@@ -26,8 +26,7 @@ namespace granrheo::apps {
 
 namespace {
 
-/// Six significant digits, as the messages and tables print numbers.
-std::string text(double v) { return mf::detail::number_text(v); }
+using mf::detail::number_text;  // six significant digits, as the messages and tables print numbers
 
 // ---------------------------------------------------------------------------------------
 // The model: Coulombian laws (the paper's or a rheology file), friction law Eq. (1) (step for
@@ -76,7 +75,7 @@ struct PressureOptions {
 
 int run_pressure(const PressureOptions& o) {
   require(o.i_min > 0.0, "i_min", o.i_min, "> 0");
-  require(o.i_max > o.i_min, "i_max", o.i_max, "> i_min = " + text(o.i_min));
+  require(o.i_max > o.i_min, "i_max", o.i_max, "> i_min = " + number_text(o.i_min));
   require(o.points >= 1, "points", o.points, ">= 1");
   require(!o.force_ratios.empty(), "force_ratio", "(none)", "at least one F*/(P d^2)");
   for (double x : o.force_ratios) require(x > 0.0, "force_ratio F*/(P d^2)", x, "> 0");
@@ -126,7 +125,7 @@ int run_volume(const VolumeOptions& o) {
   const ModelInputs inputs = load_inputs(o.model);
   const auto model = make_model(o.model, inputs);
   std::cout << "granrheo meanfield volume: " << describe(o.model, inputs)
-            << (o.soft.force_over_modulus > 0.0 ? "; soft grains, Eq. (9), F*/(E d^2) = " + text(o.soft.force_over_modulus)
+            << (o.soft.force_over_modulus > 0.0 ? "; soft grains, Eq. (9), F*/(E d^2) = " + number_text(o.soft.force_over_modulus)
                                                 : std::string("; rigid grains"))
             << "\nGamma = gammadot d^2/sqrt(F*/rho_p); P and tau in units of rho_p d^2 gammadot^2\n";
   std::vector<mf::FlowCurve> curves;
@@ -143,19 +142,19 @@ int run_volume(const VolumeOptions& o) {
     std::cout << curve.branches << (curve.branches == 1 ? " branch" : " branches");
     if (curve.folds.empty()) std::cout << " (monotone: continuous shear thickening)";
     for (const auto& f : curve.folds)
-      std::cout << "; fold at Gamma = " << text(f.shear_rate) << ", P = " << text(f.pressure);
+      std::cout << "; fold at Gamma = " << number_text(f.shear_rate) << ", P = " << number_text(f.pressure);
     if (curve.jamming_pressure)
-      std::cout << "; jams at P d^2/F* = " << text(*curve.jamming_pressure) << " as Gamma -> 0";
+      std::cout << "; jams at P d^2/F* = " << number_text(*curve.jamming_pressure) << " as Gamma -> 0";
     std::cout << "\n";
     if (const auto jump = mf::shear_thickening_jump(*v, curve)) {
-      std::cout << "rate-imposed up-sweep: jump at Gamma_c = " << text(jump->shear_rate_up) << " from P = "
-                << text(jump->pressure_before);
-      if (jump->pressure_after) std::cout << " to P = " << text(*jump->pressure_after);
+      std::cout << "rate-imposed up-sweep: jump at Gamma_c = " << number_text(jump->shear_rate_up) << " from P = "
+                << number_text(jump->pressure_before);
+      if (jump->pressure_after) std::cout << " to P = " << number_text(*jump->pressure_after);
       else std::cout << " to jamming (no flowing state above Gamma_c)";
       if (jump->shear_rate_down) {
-        std::cout << "; down-sweep: jump at Gamma = " << text(*jump->shear_rate_down);
+        std::cout << "; down-sweep: jump at Gamma = " << number_text(*jump->shear_rate_down);
         if (jump->pressure_down_before && jump->pressure_down_after)
-          std::cout << " from P = " << text(*jump->pressure_down_before) << " to P = " << text(*jump->pressure_down_after);
+          std::cout << " from P = " << number_text(*jump->pressure_down_before) << " to P = " << number_text(*jump->pressure_down_after);
       }
       std::cout << "\n";
     }
@@ -203,7 +202,7 @@ int run_onset(const OnsetOptions& o) {
   const bool with_errors = !errors.blocks.empty();
   const auto& s = onset.state;
   std::cout << "granrheo meanfield onset: " << describe(o.model, inputs)
-            << (o.soft.force_over_modulus > 0.0 ? "; soft grains, F*/(E d^2) = " + text(o.soft.force_over_modulus)
+            << (o.soft.force_over_modulus > 0.0 ? "; soft grains, F*/(E d^2) = " + number_text(o.soft.force_over_modulus)
                                                 : std::string("; rigid grains"))
             << "\nphi_DST = " << std::setprecision(8) << onset.volume_fraction;
   if (with_errors) std::cout << " +- " << std::setprecision(2) << errors.errors[0];
@@ -264,7 +263,7 @@ int run_fit(const FitOptions& o) {
   std::cout << "granrheo meanfield fit: " << runs.size() << " runs from "
             << (o.synthetic ? "synthetic data of the paper's laws (seed " + std::to_string(o.campaign.seed) + ")"
                             : o.data)
-            << (o.free_i0 ? ", I0 free" : ", I0 = " + text(o.i0)) << "\n\nEq. (4)-(5) at each mu_p:\n"
+            << (o.free_i0 ? ", I0 free" : ", I0 = " + number_text(o.i0)) << "\n\nEq. (4)-(5) at each mu_p:\n"
             << std::setw(7) << "mu_p" << std::setw(7) << "points" << std::setw(22) << "mu_c" << std::setw(22)
             << "mu_inf" << std::setw(22) << "I0" << std::setw(22) << "phi_c" << std::setw(22) << "phi_m"
             << std::setw(10) << "rms mu" << std::setw(10) << "rms phi" << "\n";

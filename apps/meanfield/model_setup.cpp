@@ -14,8 +14,7 @@ namespace granrheo::apps {
 
 namespace {
 
-/// Six significant digits, as the messages and tables print numbers.
-std::string text(double v) { return mf::detail::number_text(v); }
+using mf::detail::number_text;  // six significant digits, as the messages and tables print numbers
 
 }  // namespace
 
@@ -40,7 +39,7 @@ ModelInputs load_inputs(const ModelOptions& o) {
   }
   if (use_shape) in.shape = f.shape();
   t << (use_shape && !f.shape_edges.empty() ? "measured P(Fn/F0)" : "exponential P(Fn) (Eq. 7)") << ", F0/(P d^2) = "
-    << text(in.mean_force.constant) << " + " << text(in.mean_force.inertial) << " I^2"
+    << number_text(in.mean_force.constant) << " + " << number_text(in.mean_force.inertial) << " I^2"
     << (use_mean ? " (measured)" : " (Eq. 8)") << " from " << o.forces;
   in.forces_text = t.str();
   return in;
@@ -55,7 +54,7 @@ mf::MeanFieldModel make_model(const ModelOptions& o, const mf::CoulombianRheolog
     return {laws, mf::EffectiveFriction(read_friction_table(o.friction_table), o.critical_force, shape, mean_force)};
   require(o.mu1 >= 0.0, "mu1", o.mu1, ">= 0");
   require(o.mu2 >= o.mu1, "mu1", o.mu1,
-          "<= mu2 = " + text(o.mu2) + " (friction rises with the normal force, Eq. 1)");
+          "<= mu2 = " + number_text(o.mu2) + " (friction rises with the normal force, Eq. 1)");
   require(o.transition_width >= 0.0, "transition_width", o.transition_width,
           ">= 0 N (S* of Eq. 1; 0 is the sharp step)");
   if (o.transition_width == 0.0)

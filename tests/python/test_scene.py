@@ -1,5 +1,6 @@
 """granrheo.Scene: dotted keys, inline tables, unset, to_toml, and the CLI's validation as
 granrheo.InputError (a ValueError) with .key, .value and .allowed."""
+import numpy
 import pytest
 
 import granrheo
@@ -20,6 +21,17 @@ def test_inline_table_replaces_the_table(smoke):
     f = smoke["friction"]
     assert isinstance(f, dict) and f["law"] == "tanh" and f["mu2"] == 0.7
     assert "friction.mu" not in smoke  # the whole table was replaced
+
+
+def test_numpy_values_and_dict_order(smoke):
+    smoke["friction.mu"] = numpy.float64(0.3)
+    smoke["cell.lx_d"] = numpy.int64(7)
+    assert smoke["friction.mu"] == 0.3 and smoke["cell.lx_d"] == 7
+    smoke["friction"] = {"law": "tanh", "mu1": numpy.float32(0.25), "mu2": 0.7, "critical_force_pd2": 1, "transition_width_ratio": 0.1}
+    assert smoke["friction.mu1"] == 0.25
+    text = smoke.overrides[-1]
+    assert text.startswith("friction={") and "'mu1' = 0.25" in text  # float32 0.25 is exact
+    assert [text.index(k) for k in ("law", "mu1", "mu2", "critical")] == sorted(text.index(k) for k in ("law", "mu1", "mu2", "critical"))
 
 
 def test_unset_and_missing(smoke):
