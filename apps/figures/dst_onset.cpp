@@ -51,10 +51,11 @@ OnsetRanges ranges_of(FigurePreset p) {
     // The paper's cell at the quick cell's onset (0.567) and 0.004 on either side; one seed
     // calibrates (6 runs: CPU 1.9 h measured, 0.8 h estimated). The flow curves at the accuracy
     // fronts' settings (docs/accuracy.md, paper cell: dt = 0.2 t_R gives the phi of 0.1 t_R and
-    // mu within 0.64 +- 0.46%) and the quick preset's strains (the 20 d cell's rate fluctuates
-    // less per strain): a DST jump does not need 1% errors.
+    // mu within 0.64 +- 0.46%) and two thirds of the quick preset's strains (8 fresh, 4 chained:
+    // the 20 d cell's rate fluctuates 2.8 times less per strain): a DST jump does not need 1%
+    // errors.
     case FigurePreset::paper:
-      return {{0.555, 0.565, 0.575}, {1}, {0.564, 0.568, 0.572}, geometric(0.12, 0.62, 1.2), 12.0, 6.0, 0.2};
+      return {{0.555, 0.565, 0.575}, {1}, {0.564, 0.568, 0.572}, geometric(0.12, 0.62, 1.2), 8.0, 4.0, 0.2};
   }
   return {};
 }
