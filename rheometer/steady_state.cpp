@@ -121,6 +121,15 @@ SteadyState analyse_steady_state(const SampleSeries& s, std::size_t first, const
   return out;
 }
 
+double shear_uniformity(const Profile& profile, double central_shear_rate) {
+  const auto& z = profile.z;
+  const auto& v = profile.velocity_x;
+  if (z.size() < 2 || v.size() != z.size()) return std::nan("");
+  const double dv = v.back() - v.front();
+  if (!(std::abs(dv) > 0.0)) return std::nan("");
+  return central_shear_rate * (z.back() - z.front()) / dv;
+}
+
 const SteadyValue& find_value(const std::vector<SteadyValue>& values, const std::string& name) {
   for (const auto& x : values)
     if (x.name == name) return x;

@@ -7,6 +7,7 @@
 // linear in phi through the onset; phi_DST is the root of that line, with its error. Beside
 // it, the mean field's phi_DST: the paper's, and the cell's own (fig4's laws, fig5's forces)
 // with errors from their fits.
+#include <array>
 #include <cmath>
 #include <iomanip>
 #include <map>
@@ -16,6 +17,7 @@
 #include "apps/figures/phi_calibration.hpp"
 #include "meanfield/dst_onset.hpp"
 #include "meanfield/measured_onset.hpp"
+#include "rheometer/steady_state.hpp"
 
 namespace granrheo::apps {
 namespace {
@@ -107,16 +109,24 @@ FigureData dst_onset_build(const SweepSpec& spec, FigurePreset preset, const Fig
   f.title = "DST onset (" + preset_name(preset) + "): imposed shear stress at fixed volume, tanh law F*/(E d^2) = 1e-5";
   f.question = "At which bulk phi does the flow curve gammadot(tau) first turn vertical in this cell, and does the "
                "mean field built from the cell's own rheology and forces predict it?";
-  f.cols = 2;
-  f.width = 14.0;
+  f.cols = 3;
+  f.width = 20.0;
   f.height = 6.0;
   const int pa = f.add_panel({.label = "(a)", .row = 0, .col = 0, .xlabel = "$\\tau d^2/F^*$",
                               .ylabel = "$\\dot\\gamma d^2/\\sqrt{F^*/\\rho_p}$", .xscale = "log", .yscale = "log"});
   const int pb = f.add_panel({.label = "(b)", .row = 0, .col = 1, .xlabel = "bulk $\\phi$",
                               .ylabel = "smallest $d\\ln\\dot\\gamma/d\\ln\\tau$ of each curve"});
-  // The curves: one per sub-sweep, the stresses measured on the layer and the rates.
+  const int pc = f.add_panel({.label = "(c)", .row = 0, .col = 2, .xlabel = "imposed $\\tau d^2/F^*$",
+                              .ylabel = "uniformity $\\dot\\gamma\\,\\Delta z/\\Delta v_x$ of the shear", .xscale = "log"});
+  // The curves: one per sub-sweep, the stresses measured on the layer and the rates. A point
+  // whose central shear carries less than localised_below of the layer's (a shear band at a
+  // plate, the centre a plug) is no point of a uniform flow curve: drawn, left out.
   std::map<std::string, MeasuredCurve> curves;
   std::map<std::string, std::vector<double>> phis;
+  std::map<std::string, std::vector<std::array<double, 2>>> uniformity;  // (imposed tau d^2/F*, share)
+  Series localised{.panel = pa, .label = "localised: shear band at a plate (left out)", .marker = "x", .color = "tab:red"};
+  std::size_t point_count = 0;
+  std::map<std::string, std::size_t> localised_per_curve;
   double stress_unit = 0.0, rate_unit = 0.0;
   for (const auto& r : finished_points(spec)) {
     const std::string name = sub_sweep_of(*r.point);
@@ -124,6 +134,14 @@ FigureData dst_onset_build(const SweepSpec& spec, FigurePreset preset, const Fig
     const double fstar = force_over_modulus * e * d * d;
     stress_unit = fstar / (d * d);                             // [Pa]
     rate_unit = std::sqrt(fstar / r.scene.grains.density) / (d * d);  // [1/s]
+    const double share = rheometer::shear_uniformity(r.record.profile, r.value("shear_rate"));
+    uniformity[name].push_back({r.scene.drive.rate_value / stress_unit, share});  // rate_value: the imposed tau [Pa]
+    ++point_count;
+    if (!(share >= rheometer::localised_below)) {
+      localised.x.push_back(r.value("shear_stress") / stress_unit), localised.y.push_back(r.value("shear_rate") / rate_unit);
+      ++localised_per_curve[name];
+      continue;
+    }
     MeasuredCurve& c = curves[name];
     c.label = name;
     c.points.push_back({r.value("shear_rate"), r.error("shear_rate"), r.value("shear_stress"), r.error("shear_stress")});
@@ -152,8 +170,35 @@ FigureData dst_onset_build(const SweepSpec& spec, FigurePreset preset, const Fig
       s.x.push_back(p.stress / stress_unit), s.y.push_back(p.rate / rate_unit), s.yerr.push_back(p.rate_error / rate_unit);
     f.add(s);
   }
+  if (!localised.x.empty()) f.add(localised);
+  for (auto& [name, u] : uniformity) {
+    std::sort(u.begin(), u.end());
+    const bool up = name.ends_with("-up");
+    const double phi = std::stod(name.substr(3, name.find('-') - 3));  // the target of "phi0.566-up"
+    std::ostringstream colour;
+    colour << "viridis:" << std::clamp((phi - phi_lo) / (phi_hi - phi_lo), 0.0, 1.0);
+    Series s{.panel = pc, .label = "", .marker = up ? "o" : "s", .color = colour.str(), .open = !up};
+    for (const auto& [tau, share] : u) s.x.push_back(tau), s.y.push_back(share);
+    f.add(s);
+  }
+  if (!uniformity.empty()) {
+    Series limit{.panel = pc, .label = "localised below", .kind = "line", .linestyle = "--", .color = "tab:red"};
+    limit.x = {ranges.stresses.front(), ranges.stresses.back()}, limit.y = {rheometer::localised_below, rheometer::localised_below};
+    f.add(limit);
+  }
+  if (!localised_per_curve.empty()) {
+    std::ostringstream m;
+    std::size_t total = 0;
+    for (const auto& [name, k] : localised_per_curve) total += k;
+    m << "localised (central shear below " << rheometer::localised_below << " of the layer's: a shear band at a plate): "
+      << total << " of " << point_count << " points, left out of the criterion:";
+    for (const auto& [name, k] : localised_per_curve) m << " " << name << " " << k << ",";
+    std::string text = m.str();
+    text.back() = ';';
+    f.findings.push_back(text + " the others are uniform shears");
+  }
   if (all.empty()) {
-    f.findings.push_back("no finished curve with 3 or more stresses");
+    f.findings.push_back("no finished curve with 3 or more uniform stresses");
     return f;
   }
   std::ostringstream line;

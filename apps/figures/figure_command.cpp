@@ -43,6 +43,7 @@ struct FigureOptions {
   std::string preset = "quick";
   std::string out;
   bool no_plot = false;
+  bool draw_only = false;  // draw from the finished points, run and write no sweep
   std::string rheology, forces;  // the cell's own fits (default: found in DIR)
   SweepOptions sweep;
 };
@@ -56,8 +57,17 @@ const FigureApp& find_app(const std::string& name) {
   throw InputError("figure " + name + " is not a known figure: allowed " + names);
 }
 
-/// Writes a sweep's base scene and sweep file into `dir` and runs it there.
-SweepSpec run_in(const std::string& dir, const FigurePlan& plan, const SweepOptions& options, int& status) {
+/// Writes a sweep's base scene and sweep file into `dir` and runs it there; with `draw_only`
+/// the sweep of an earlier invocation in `dir` is read as it stands (it may still be running).
+SweepSpec run_in(const std::string& dir, const FigurePlan& plan, const SweepOptions& options, bool draw_only, int& status) {
+  status = 0;
+  if (draw_only) {
+    const std::string sweep_file = (fs::path(dir) / "sweep.toml").string();
+    if (!fs::exists(sweep_file))
+      throw InputError("--draw-only with --out " + dir + " is invalid: " + sweep_file +
+                       " is missing: allowed the folder of an earlier invocation of this figure");
+    return load_sweep(sweep_file, dir);
+  }
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir))
@@ -73,11 +83,12 @@ SweepSpec run_in(const std::string& dir, const FigurePlan& plan, const SweepOpti
 
 class Stages final : public FigureStages {
  public:
-  Stages(std::string dir, const SweepOptions& options) : dir_(std::move(dir)), options_(options) {}
+  Stages(std::string dir, const SweepOptions& options, bool draw_only)
+      : dir_(std::move(dir)), options_(options), draw_only_(draw_only) {}
   SweepSpec run(const std::string& name, const FigurePlan& plan) override {
     if (launched_rank() == 0) std::cout << "stage " << name << ":\n";
     int status = 0;
-    SweepSpec spec = run_in((fs::path(dir_) / name).string(), plan, options_, status);
+    SweepSpec spec = run_in((fs::path(dir_) / name).string(), plan, options_, draw_only_, status);
     if (status != 0 && status != 4) throw CLI::RuntimeError(status);  // interrupted
     specs_.push_back(spec);
     return spec;
@@ -87,6 +98,7 @@ class Stages final : public FigureStages {
  private:
   std::string dir_;
   const SweepOptions& options_;
+  bool draw_only_;
   std::vector<SweepSpec> specs_;
 };
 
@@ -108,10 +120,10 @@ int figure(const FigureOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const bool root = launched_rank() == 0;  // under mpirun, rank 0 draws the figure
   if (root) std::cout << "granrheo figure " << app.name << " (" << o.preset << "): " << app.summary << "\n";
-  Stages stages(dir, o.sweep);
+  Stages stages(dir, o.sweep, o.draw_only);
   const FigurePlan plan = app.plan(preset, stages);
   int status = 0;
-  const SweepSpec spec = run_in(dir, plan, o.sweep, status);
+  const SweepSpec spec = run_in(dir, plan, o.sweep, o.draw_only, status);
   if (o.sweep.estimate_only || !root) return o.sweep.estimate_only ? 0 : status;
   if (status != 0 && status != 4) return status;  // interrupted
 
@@ -157,6 +169,10 @@ void add_figure_command(CLI::App& app) {
   cmd->add_flag("--estimate", opt->sweep.estimate_only, "print the points and the estimated cost, run nothing");
   cmd->add_flag("--retry-failed", opt->sweep.retry_failed, "rerun the points that failed before");
   cmd->add_flag("--no-plot", opt->no_plot, "write the data only");
+  cmd->add_flag("--draw-only", opt->draw_only,
+                "draw from the points finished so far in --out, run nothing (the sweep may be running elsewhere)")
+      ->excludes(cmd->get_option("--estimate"))
+      ->excludes(cmd->get_option("--retry-failed"));
   cmd->add_option("--rheology", opt->rheology,
                   "the cell's own Coulombian laws for the second mean field (default: DIR/rheology.toml of fig4, if present)");
   cmd->add_option("--forces", opt->forces,

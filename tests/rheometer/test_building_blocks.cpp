@@ -1,5 +1,6 @@
 // Building blocks of the rheometer against analytic results: sphere-slab volumes, block
-// averaging of a correlated series, MSER transient detection, line fits, the wall servo.
+// averaging of a correlated series, MSER transient detection, line fits, the shear's
+// uniformity across the layer, the wall servo.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>
@@ -7,6 +8,7 @@
 
 #include "rheometer/slab_volume.hpp"
 #include "rheometer/statistics.hpp"
+#include "rheometer/steady_state.hpp"
 #include "rheometer/wall_servo.hpp"
 
 using namespace granrheo::rheometer;
@@ -67,6 +69,27 @@ TEST_CASE("line fit", "[rheometer]") {
   CHECK(f.slope == Approx(2.0));
   CHECK(f.intercept == Approx(1.0));
   CHECK(f.r2 == Approx(1.0));
+}
+
+TEST_CASE("shear uniformity tells a uniform shear from a shear band at a plate", "[rheometer]") {
+  // Gap 20 d in 40 bins (d = 1 mm), v_x(z) sampled at the bin centres.
+  Profile uniform, banded;
+  for (int b = 0; b < 40; ++b) {
+    const double z = (b + 0.5) * 0.5e-3;
+    uniform.z.push_back(z), banded.z.push_back(z);
+    uniform.velocity_x.push_back(0.01 + 25.0 * z);  // 25/s, the bottom plate's grains slipping by 0.01 m/s
+    // A plug sheared at 2/s below z = 16 d, a band carrying the rest up to 0.5 m/s.
+    banded.velocity_x.push_back(z < 0.016 ? 2.0 * z : 0.032 + (0.5 - 0.032) * (z - 0.016) / (0.01975 - 0.016));
+  }
+  const double span = uniform.z.back() - uniform.z.front();  // 19.5 d
+  CHECK(shear_uniformity(uniform, 25.0) == Approx(1.0).epsilon(1e-12));
+  // Banded: the centre's 2/s carries 2 * 0.0195 / (0.5 - 0.0005) = 8% of the difference.
+  CHECK(shear_uniformity(banded, 2.0) == Approx(2.0 * span / (0.5 - 2.0 * 0.25e-3)).epsilon(1e-12));
+  CHECK(shear_uniformity(banded, 2.0) < localised_below);
+  CHECK(std::isnan(shear_uniformity(Profile{}, 1.0)));
+  Profile still = uniform;
+  for (auto& v : still.velocity_x) v = 0.0;
+  CHECK(std::isnan(shear_uniformity(still, 1.0)));
 }
 
 TEST_CASE("wall servo integrates the plate's ODE", "[rheometer]") {
