@@ -7,6 +7,7 @@
 // linear in phi through the onset; phi_DST is the root of that line, with its error. Beside
 // it, the mean field's phi_DST: the paper's, and the cell's own (fig4's laws, fig5's forces)
 // with errors from their fits.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <iomanip>
@@ -157,13 +158,28 @@ FigureData dst_onset_build(const SweepSpec& spec, FigurePreset preset, const Fig
     if (c.points.size() >= 3) all.push_back(c);
   }
   const double phi_lo = ranges.bulk_phi.front() - 0.003, phi_hi = ranges.bulk_phi.back() + 0.003;
-  for (const auto& c : all) {
+  // Colour by the target bulk phi of the sub-sweep ("phi0.566-up"), so that an up- and a
+  // down-sweep of one target share it; one legend line per target with both measured phi.
+  const auto target_of = [](const std::string& name) { return name.substr(0, name.find('-')); };
+  const auto colour_of = [&](const std::string& name) {
     std::ostringstream colour;
-    colour << "viridis:" << std::clamp((c.volume_fraction - phi_lo) / (phi_hi - phi_lo), 0.0, 1.0);
+    colour << "viridis:" << std::clamp((std::stod(name.substr(3, name.find('-') - 3)) - phi_lo) / (phi_hi - phi_lo), 0.0, 1.0);
+    return colour.str();
+  };
+  for (const auto& c : all) {
     const bool up = c.label.ends_with("-up");
-    Series s{.panel = pa, .label = c.label.substr(0, c.label.find('-')) + (up ? "" : " (down)"), .marker = up ? "o" : "s",
-             .color = colour.str(), .open = !up};
-    if (!up) s.label.clear();
+    const std::string target = target_of(c.label);
+    const auto twin = std::find_if(all.begin(), all.end(),
+                                   [&](const auto& o) { return o.label == target + (up ? "-down" : "-up"); });
+    std::ostringstream label;
+    label << std::fixed << std::setprecision(4);
+    if (up) {
+      label << "bulk " << c.volume_fraction << " up (filled)";
+      if (twin != all.end()) label << ", " << twin->volume_fraction << " down (open)";
+    } else if (twin == all.end()) {
+      label << "bulk " << c.volume_fraction << " down (open)";
+    }
+    Series s{.panel = pa, .label = label.str(), .marker = up ? "o" : "s", .color = colour_of(c.label), .open = !up};
     std::vector<FlowCurveSample> q = c.points;
     std::sort(q.begin(), q.end(), [](const auto& a, const auto& b) { return a.stress < b.stress; });
     for (const auto& p : q)
@@ -174,10 +190,7 @@ FigureData dst_onset_build(const SweepSpec& spec, FigurePreset preset, const Fig
   for (auto& [name, u] : uniformity) {
     std::sort(u.begin(), u.end());
     const bool up = name.ends_with("-up");
-    const double phi = std::stod(name.substr(3, name.find('-') - 3));  // the target of "phi0.566-up"
-    std::ostringstream colour;
-    colour << "viridis:" << std::clamp((phi - phi_lo) / (phi_hi - phi_lo), 0.0, 1.0);
-    Series s{.panel = pc, .label = "", .marker = up ? "o" : "s", .color = colour.str(), .open = !up};
+    Series s{.panel = pc, .label = "", .marker = up ? "o" : "s", .color = colour_of(name), .open = !up};
     for (const auto& [tau, share] : u) s.x.push_back(tau), s.y.push_back(share);
     f.add(s);
   }
