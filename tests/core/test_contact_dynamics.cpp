@@ -162,6 +162,34 @@ TEST_CASE("Binary impacts: restitution and the sticking or Coulomb outcome equal
   CHECK(sticking > 20);
 }
 
+TEST_CASE("A grain hitting a touching pair meets both as one mass: Newton's law at the new contact, the old one plastic",
+          "[core][contact_dynamics][impacts]") {
+  // Grain A at v onto B and C, touching along x, head-on. The step's problem holds both
+  // contacts at once: A-B is an impact (floor -e u_n^-), B-C persists at u_n^- = 0 (floor 0),
+  // so B and C leave together and A meets a mass 2m: v_A = (1 - 2e) v / 3, v_B = v_C = (1 + e) v / 3.
+  // (A sequence of binary impacts, the soft grains' limit in a chain, would stop A and B and
+  // send C off at v for e = 1, Newton's cradle; in the dense flows of docs/contact_dynamics.md
+  // that choice changed nothing resolved.)
+  const double h = 1e-6, v = 1.0;
+  for (double e : {1.0, 0.5, 0.0}) {
+    INFO("e = " << e);
+    core::Box box({-4 * d, -4 * d, -4 * d}, {4 * d, 4 * d, 4 * d}, {true, true, true});
+    core::Particles p;
+    p.add({-d, 0, 0}, 0.5 * d, rho, {v, 0, 0});
+    p.add({0, 0, 0}, 0.5 * d, rho);
+    p.add({d, 0, 0}, 0.5 * d, rho);
+    auto o = options(h);
+    o.tolerance = 1e-12;
+    core::ContactDynamicsEngine engine(p, box, coulomb(0.5, e, h), o);
+    engine.step();
+    const double a = p.velocity[slot(p, 0)].x, b = p.velocity[slot(p, 1)].x, c = p.velocity[slot(p, 2)].x;
+    CHECK(a + b + c == Approx(v).epsilon(1e-12));
+    CHECK(a == Approx((1.0 - 2.0 * e) * v / 3.0).margin(1e-10));
+    CHECK(b == Approx((1.0 + e) * v / 3.0).margin(1e-10));
+    CHECK(c == Approx((1.0 + e) * v / 3.0).margin(1e-10));
+  }
+}
+
 TEST_CASE("Contact dynamics conserves momentum and angular momentum of colliding free grains",
           "[core][contact_dynamics]") {
   // A cloud contracting towards its centre in an open box: many collisions, no boundary.
