@@ -12,6 +12,7 @@ void CellList::build(const std::vector<Vec3>& position, const Box& box, double m
     dims_[k] = std::min(dims_[k], 1024);  // bounds the cell count for dilute boxes
     inv_size_[k] = dims_[k] / box.length(k);
   }
+  order_rows();
   const std::size_t ncell = static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2];
   const std::size_t n = position.size();
   cell_.resize(n);
@@ -26,13 +27,33 @@ void CellList::build(const std::vector<Vec3>& position, const Box& box, double m
   for (std::size_t i = 0; i < n; ++i) sorted_[fill[cell_[i]]++] = static_cast<std::uint32_t>(i);
 }
 
+// Blocks of whole y-rows, as even as the block size allows; within a block z-major, so that
+// the rows about a cell are at most 2 block_rows_ + 1 rows apart except across a block's edge.
+void CellList::order_rows() {
+  const int nx = dims_[0], ny = dims_[1], nz = dims_[2];
+  const int blocks = std::max(1, (nx * ny + block_cells_ - 1) / block_cells_);
+  block_rows_ = (ny + std::min(blocks, ny) - 1) / std::min(blocks, ny);
+  const std::size_t rows = static_cast<std::size_t>(ny) * nz;
+  row_of_.resize(rows);
+  y_of_row_.resize(rows);
+  z_of_row_.resize(rows);
+  std::uint32_t r = 0;
+  for (int y0 = 0; y0 < ny; y0 += block_rows_)
+    for (int z = 0; z < nz; ++z)
+      for (int y = y0; y < std::min(ny, y0 + block_rows_); ++y, ++r) {
+        row_of_[static_cast<std::size_t>(z * ny + y)] = r;
+        y_of_row_[r] = static_cast<std::uint32_t>(y);
+        z_of_row_[r] = static_cast<std::uint32_t>(z);
+      }
+}
+
 int CellList::cell_of(const Vec3& x) const {
   int c[3];
   for (int k = 0; k < 3; ++k) {
     c[k] = static_cast<int>(std::floor((x[k] - box_.lo()[k]) * inv_size_[k]));
     c[k] = std::clamp(c[k], 0, dims_[k] - 1);  // non-periodic axes: grains beyond the faces
   }
-  return (c[2] * dims_[1] + c[1]) * dims_[0] + c[0];
+  return row(c[1], c[2]) * dims_[0] + c[0];
 }
 
 namespace {
@@ -65,7 +86,9 @@ int adjacent_cells(const std::array<int, 3>& dims, const Box& box, int c, std::a
 }
 
 int CellList::neighbour_runs(int c, std::array<std::array<std::uint32_t, 2>, 18>& out) const {
-  const int nx = dims_[0], cx = c % nx, cy = (c / nx) % dims_[1], cz = c / (nx * dims_[1]);
+  const int nx = dims_[0], cx = c % nx;
+  const int cy = static_cast<int>(y_of_row_[static_cast<std::size_t>(c / nx)]);
+  const int cz = static_cast<int>(z_of_row_[static_cast<std::size_t>(c / nx)]);
   // Distinct rows (y, z) about the cell.
   int ys[3], zs[3];
   const int ny = axis_neighbours(cy, dims_[1], box_.periodic(1), ys);
@@ -93,7 +116,7 @@ int CellList::neighbour_runs(int c, std::array<std::array<std::uint32_t, 2>, 18>
     const bool across = box_.sheared() && std::abs(zs[a] - cz) > 1;
     const bool two_layers = box_.sheared() && dims_[2] <= 2;
     for (int b = 0; b < ny; ++b) {
-      const int row = (zs[a] * dims_[1] + ys[b]) * nx;
+      const int row = this->row(ys[b], zs[a]) * nx;
       if (across || two_layers) {
         const std::uint32_t begin = start_[static_cast<std::size_t>(row)], end = start_[static_cast<std::size_t>(row + nx)];
         if (end > begin) out[static_cast<std::size_t>(m++)] = {begin, end};

@@ -121,6 +121,10 @@ class NeighborList {
       if (reference_.size() != n) throw InputError("checkpoint: the reference positions do not match the grains (damaged file)");
   }
 
+  /// The cell order's block size (CellList::set_block_cells), from the next build on.
+  void set_block_cells(int cells) { cells_.set_block_cells(cells); }
+  int block_rows() const { return cells_.block_rows(); }
+
   std::size_t bytes() const {
     std::size_t b = list_.bytes() + cells_.bytes() + history_.capacity() * sizeof(History) + touching_.capacity() +
                     reference_.capacity() * sizeof(std::array<float, 3>);

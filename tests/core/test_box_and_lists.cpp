@@ -54,10 +54,18 @@ TEST_CASE("Box wraps positions and counts images", "[core][box]") {
 }
 
 TEST_CASE("Neighbour list equals brute force after displacements and wrapping", "[core][list]") {
+  // Block sizes: the default (one block, row-major) and blocks of a few rows (the order of
+  // planes too large for the caches, core/cell_list.hpp).
+  for (int block_cells : {core::CellList::default_block_cells, 8})
   for (std::array<bool, 3> periodic : {std::array<bool, 3>{true, true, true},
                                        std::array<bool, 3>{true, true, false},
                                        std::array<bool, 3>{false, false, false}}) {
+    INFO("block of " << block_cells << " cells, periodic " << periodic[0] << periodic[1] << periodic[2]);
+    for (bool sheared : {false, true}) {
+    if (sheared && !periodic[2]) continue;
+    INFO((sheared ? "Lees-Edwards images" : "no shear"));
     auto b = testing::make_dense_box(800, 0.5, 0.0, 0.0, 3, periodic);
+    if (sheared) b.box.set_lees_edwards(1.0, 0.37 * b.box.length(0));
     // Polydisperse radii and a few frozen grains make the check less forgiving.
     std::mt19937_64 rng(5);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -65,6 +73,7 @@ TEST_CASE("Neighbour list equals brute force after displacements and wrapping", 
     for (std::size_t i = 0; i < 50; ++i) b.particles.freeze(i);
     const double skin = 1e-4;
     core::NeighborList<core::NoHistory> list(skin);
+    list.set_block_cells(block_cells);
     for (int round = 0; round < 4; ++round) {
       // Random displacements up to 3 d, so that many grains cross periodic faces.
       for (auto& x : b.particles.position) x += 3e-3 * Vec3{u(rng), u(rng), u(rng)};
@@ -86,12 +95,14 @@ TEST_CASE("Neighbour list equals brute force after displacements and wrapping", 
       INFO("round " << round << ": missing " << missing << ", extra " << extra);
       CHECK(missing == 0);
       CHECK(extra == 0);
+      if (block_cells == 8) CHECK(list.block_rows() < 4);  // blocked
       for (const auto& x : b.particles.position)
         for (int k = 0; k < 3; ++k)
           if (periodic[k]) {
             CHECK(x[k] >= b.box.lo()[k]);
             CHECK(x[k] < b.box.hi()[k]);
           }
+    }
     }
   }
 }
