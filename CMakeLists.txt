@@ -42,14 +42,14 @@ if(GRANRHEO_SANITIZE)
   add_link_options(-fsanitize=${GRANRHEO_SANITIZE})
 endif()
 
-# Version string stored in every output file.
-execute_process(COMMAND git describe --always --dirty
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE GRANRHEO_GIT_VERSION OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT GRANRHEO_GIT_VERSION)
-  set(GRANRHEO_GIT_VERSION "unknown")
-endif()
+# Version string stored in every output file: generated at each build (cmake/version.cmake),
+# so that a rebuild after a commit stores the new version without a new configure.
+set(GRANRHEO_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/granrheo_version.hpp)
+add_custom_target(granrheo_version
+                  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${GRANRHEO_VERSION_HEADER}
+                          -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
+                  BYPRODUCTS ${GRANRHEO_VERSION_HEADER}
+                  COMMENT "granrheo version")
 
 add_subdirectory(core)
 add_subdirectory(contact)

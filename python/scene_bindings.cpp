@@ -38,12 +38,12 @@ py::object to_python(const toml::node& n) {
   if (const auto* t = n.as_table()) {
     py::dict d;
     for (const auto& [k, v] : *t) d[py::str(std::string(k.str()))] = to_python(v);
-    return std::move(d);
+    return d;
   }
   if (const auto* a = n.as_array()) {
     py::list l;
     for (const auto& v : *a) l.append(to_python(v));
-    return std::move(l);
+    return l;
   }
   if (const auto* s = n.as_string()) return py::str(s->get());
   if (const auto* i = n.as_integer()) return py::int_(i->get());

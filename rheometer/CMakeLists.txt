@@ -18,4 +18,5 @@ target_link_libraries(granrheo_rheometer PUBLIC granrheo::rheometer_io granrheo:
                       PRIVATE tomlplusplus::tomlplusplus SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
                               SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
                               SUNDIALS::sunnonlinsolfixedpoint_shared)
-target_compile_definitions(granrheo_rheometer PRIVATE GRANRHEO_VERSION="${GRANRHEO_GIT_VERSION}")
+add_dependencies(granrheo_rheometer granrheo_version)
+target_include_directories(granrheo_rheometer PRIVATE ${CMAKE_BINARY_DIR}/generated)

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "granrheo_version.hpp"  // GRANRHEO_VERSION, generated at build time (cmake/version.cmake)
 
 namespace granrheo::rheometer {
 

@@ -9,10 +9,7 @@
 #include "rheometer/sample_series.hpp"
 #include "rheometer/shear_run.hpp"
 #include "rheometer/steady_state.hpp"
-
-#ifndef GRANRHEO_VERSION
-#define GRANRHEO_VERSION "unknown"
-#endif
+#include "granrheo_version.hpp"  // GRANRHEO_VERSION, generated at build time (cmake/version.cmake)
 
 namespace granrheo::rheometer {
 
