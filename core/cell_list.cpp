@@ -28,11 +28,11 @@ void CellList::build(const std::vector<Vec3>& position, const Box& box, double m
 }
 
 // Blocks of whole y-rows, as even as the block size allows; within a block z-major, so that
-// the rows about a cell are at most 2 block_rows_ + 1 rows apart except across a block's edge.
+// the rows about a cell are at most block_rows_ + 1 rows apart except across a block's edge.
 void CellList::order_rows() {
   const int nx = dims_[0], ny = dims_[1], nz = dims_[2];
-  const int blocks = std::max(1, (nx * ny + block_cells_ - 1) / block_cells_);
-  block_rows_ = (ny + std::min(blocks, ny) - 1) / std::min(blocks, ny);
+  const int blocks = std::clamp((nx * ny + block_cells_ - 1) / block_cells_, 1, ny);
+  block_rows_ = (ny + blocks - 1) / blocks;
   const std::size_t rows = static_cast<std::size_t>(ny) * nz;
   row_of_.resize(rows);
   y_of_row_.resize(rows);

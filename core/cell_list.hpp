@@ -11,7 +11,8 @@
 namespace granrheo::core {
 
 /// Distinct cells adjacent to (and including) cell c of a grid of dims cells filling box
-/// (x fastest, then y, z; periodic axes wrap); returns their count.
+/// (row-major index: x fastest, then y, z; periodic axes wrap; not CellList's blocked order);
+/// returns their count.
 int adjacent_cells(const std::array<int, 3>& dims, const Box& box, int c, std::array<int, 27>& out);
 
 /// The cells' order: x fastest within a row of cells along x, the rows (y, z) in blocks of
