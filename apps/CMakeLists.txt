@@ -35,5 +35,22 @@ if(MPI_CXX_FOUND)
   target_compile_definitions(granrheo_cli PRIVATE GRANRHEO_HAVE_MPI)
 endif()
 
+# Siconos Numerics (Debian libsiconos-numerics-dev, installed by setup.sh): the reference
+# frictional-contact solver of the tests and of the solver benchmark. Its CMake package needs
+# the whole of Siconos: found by path instead.
+find_path(SICONOS_NUMERICS_INCLUDE_DIR NAMES siconos/numerics/FrictionContactProblem.h)
+find_library(SICONOS_NUMERICS_LIBRARY NAMES siconos_numerics)
+if(NOT SICONOS_NUMERICS_INCLUDE_DIR OR NOT SICONOS_NUMERICS_LIBRARY)
+  message(FATAL_ERROR "Siconos Numerics not found: apt-get install libsiconos-numerics-dev (setup.sh does)")
+endif()
+add_library(granrheo_siconos_bridge STATIC bench/siconos_nsgs.cpp)
+add_library(granrheo::siconos_bridge ALIAS granrheo_siconos_bridge)
+target_include_directories(granrheo_siconos_bridge PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(granrheo_siconos_bridge PRIVATE ${SICONOS_NUMERICS_INCLUDE_DIR}/siconos)
+target_link_libraries(granrheo_siconos_bridge PUBLIC granrheo::core ${SICONOS_NUMERICS_LIBRARY})
+# Contact dynamics' solver against Siconos' NSGS on the same problems (docs/contact_dynamics.md).
+add_executable(bench_cd_siconos bench/cd_siconos_bench.cpp)
+target_link_libraries(bench_cd_siconos PRIVATE granrheo::siconos_bridge granrheo::contact)
+
 add_executable(granrheo granrheo/main.cpp)
 target_link_libraries(granrheo PRIVATE granrheo::cli)

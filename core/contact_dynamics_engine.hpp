@@ -28,7 +28,10 @@
 // list order, sharing no free grain), then the interface on one thread: a Gauss-Seidel sweep
 // in a fixed order, with two waits. The halves, the order and every sum do not depend on the
 // thread count, so neither does the result: bit for bit. (Colouring the contacts instead, a
-// wait after each colour, took 5.47 s on two threads for 4.88 s on one: quick cell, 500 steps.)
+// wait after each colour, took 5.47 s on two threads for 4.88 s on one: quick cell, 500 steps.
+// Four slabs swept in two parallel phases, the even pairs then the odd ones, with no contact on
+// one thread: slower, each thread then touching three of the four slabs' grains, 1.53-1.66 times
+// faster on two threads than on one against 1.83-1.97 for the halves, 10,464 grains.)
 #include <omp.h>
 
 #include <algorithm>
@@ -188,6 +191,9 @@ class ContactDynamicsEngine {
   const StepContacts& last_contacts() const { return c_; }
   const std::vector<Vec3>& velocity_before_step() const { return old_velocity_; }
   const std::vector<Vec3>& spin_before_step() const { return old_spin_; }
+  /// The impulses the last step's sweeps started from (the warm start), per contact of last_contacts().
+  const std::vector<double>& warm_normal_impulses() const { return warm_rn_; }
+  const std::vector<Vec3>& warm_tangential_impulses() const { return warm_rt_; }
 
   /// One Moreau-Jean step. Throws SimulationError when the solver does not converge within
   /// max_iterations sweeps (naming the contacts that changed most) or a grain moves too far.

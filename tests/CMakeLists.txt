@@ -68,16 +68,10 @@ granrheo_test_binary(test_accuracy main.cpp accuracy/test_error_model.cpp accura
                      accuracy/test_knobs_and_targets.cpp accuracy/test_skin_invariance.cpp)
 target_link_libraries(test_accuracy PRIVATE granrheo::accuracy granrheo::rheometer)
 add_test(NAME cli_accuracy COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_accuracy.sh $<TARGET_FILE:granrheo>)
-# Siconos Numerics (Debian libsiconos-numerics-dev, installed by setup.sh) is the oracle of the
-# contact-dynamics solver. Its CMake package needs the whole of Siconos: found by path instead.
-find_path(SICONOS_NUMERICS_INCLUDE_DIR NAMES siconos/numerics/FrictionContactProblem.h)
-find_library(SICONOS_NUMERICS_LIBRARY NAMES siconos_numerics)
-if(NOT SICONOS_NUMERICS_INCLUDE_DIR OR NOT SICONOS_NUMERICS_LIBRARY)
-  message(FATAL_ERROR "Siconos Numerics not found: apt-get install libsiconos-numerics-dev (setup.sh does)")
-endif()
+# Siconos Numerics' fc3d NSGS is the oracle of the contact-dynamics solver (apps/bench/siconos_nsgs.hpp).
 granrheo_test_binary(test_siconos_oracle main.cpp core/test_contact_dynamics_siconos.cpp)
-target_include_directories(test_siconos_oracle PRIVATE ${SICONOS_NUMERICS_INCLUDE_DIR}/siconos)
-target_link_libraries(test_siconos_oracle PRIVATE ${SICONOS_NUMERICS_LIBRARY})
+target_link_libraries(test_siconos_oracle PRIVATE granrheo::siconos_bridge)
+add_test(NAME cli_bench_cd_siconos COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bench_cd_siconos.sh $<TARGET_FILE:bench_cd_siconos>)
 
 # The Python API (python/, docs/python.md) with pytest from Debian, against the build's module
 # and executable.
