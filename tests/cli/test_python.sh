@@ -52,6 +52,10 @@ check "a short run for the scripts" test -s "$tmp/run.h5"
 out=$(python3 "$root/apps/scripts/check_run_file.py" "$tmp/run.h5" 2>&1); rc=$?
 check "check_run_file.py run by the bare python3 re-runs itself and works (exit $rc: $out)" test $rc -eq 0
 check "and summarises the file" grep -Eq '^ +mu +[0-9.]+' <<< "$out"
+out=$(python3 "$root/apps/scripts/pressure_at_common_phi.py" a:"$tmp/run.h5" b:"$tmp/run.h5" 2>&1); rc=$?
+check "pressure_at_common_phi.py compares a run with itself: ratio 1 (exit $rc: $out)" grep -q "b / a = 1.000" <<< "$out"
+out=$(python3 "$root/apps/scripts/pressure_at_common_phi.py" --blocks 1 a:"$tmp/run.h5" 2>&1); rc=$?
+check "and refuses --blocks 1, naming it (exit $rc: $out)" test $rc -eq 1 -a -n "$(grep -- '--blocks 1 is out of range' <<< "$out")"
 out=$(cd "$tmp" && "$bin" network "$tmp/run.h5" --output "$tmp/net" 2>&1); rc=$?
 check "granrheo network plots through the chosen Python (exit $rc)" test -s "$tmp/net.png"
 finish
