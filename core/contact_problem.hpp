@@ -14,6 +14,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <string>
 #include <unordered_map>
 #include <vector>
 
@@ -72,9 +73,12 @@ inline std::array<Vec3, 3> contact_frame(const Vec3& n) {
 /// coefficient at the solved mean force r_n / h.
 template <class Engine>
 ContactProblem step_contact_problem(const Engine& engine, const Particles& p) {
-  for (const auto& body : engine.bodies())
-    for (bool f : body.free)
-      require(!f, "contact problem", 1, "no rigid body with a free axis (its unknowns are not in this form)");
+  for (std::size_t b = 0; b < engine.bodies().size(); ++b)
+    for (bool f : engine.bodies()[b].free)
+      if (f)
+        throw InputError("step_contact_problem: body " + std::to_string(b) +
+                         " has a free axis, whose velocity is an unknown of the engine's problem and not of this "
+                         "form (contacts only); use bodies of imposed velocity");
   const auto& c = engine.last_contacts();
   const std::vector<Vec3>& v_before = engine.velocity_before_step();
   const std::vector<Vec3>& w_before = engine.spin_before_step();
