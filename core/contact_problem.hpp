@@ -69,8 +69,8 @@ inline std::array<Vec3, 3> contact_frame(const Vec3& n) {
 }
 
 /// The last step's problem of a contact-dynamics engine (core/contact_dynamics_engine.hpp)
-/// over particles p; body_acceleration [m/s^2] as in its options. mu_k is the law's
-/// coefficient at the solved mean force r_n / h.
+/// over particles p, with the body acceleration of the engine's options in q. mu_k is the
+/// law's coefficient at the solved mean force r_n / h.
 template <class Engine>
 ContactProblem step_contact_problem(const Engine& engine, const Particles& p) {
   for (std::size_t b = 0; b < engine.bodies().size(); ++b)

@@ -28,7 +28,6 @@
 #include "contact/nonsmooth_contact.hpp"
 #include "core/contact_dynamics_engine.hpp"
 #include "core/contact_problem.hpp"
-#include "core/errors.hpp"
 #include "core/packing.hpp"
 
 using namespace granrheo;
