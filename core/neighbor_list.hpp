@@ -91,6 +91,7 @@ class NeighborList {
   /// non-zero), kept by the force loop: separations are found from one byte per entry
   /// instead of reading every history.
   std::uint8_t* touching() { return touching_.data(); }
+  const std::uint8_t* touching() const { return has_history ? touching_.data() : nullptr; }
   const std::vector<History>& history_values() const { return history_; }
   /// Positions at the last build, as single-precision offsets from the box's lower corner
   /// (12 bytes a grain instead of 24); each is within reference_error() of the true one.

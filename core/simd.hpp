@@ -61,14 +61,51 @@ GRANRHEO_INLINE Pack tanh(const Pack& x) {
 
 #if defined(__AVX512F__) && defined(__AVX512VL__)
 #define GRANRHEO_AVX512 1
+#elif defined(__AVX2__)
+#define GRANRHEO_AVX2 1  // 4-lane packs: shuffles and masked loads in place of lane loops
 #endif
-#if defined(GRANRHEO_AVX512) || defined(__BMI2__)
+#if defined(GRANRHEO_AVX512) || defined(GRANRHEO_AVX2) || defined(__BMI2__)
 #include <immintrin.h>
 #endif
 
+#include <array>
 #include <cstdint>
 
 namespace granrheo::simd {
+
+#ifdef GRANRHEO_AVX2
+namespace avx2 {
+// Lookup tables for compress stores of 4 lanes: for each 4-bit mask, the lanes it selects in
+// lane order, first, the rest filled with lane 0 (their values land beyond the count).
+// Doubles as pairs of 32-bit words (vpermd indices); 32-bit indices as bytes (pshufb).
+constexpr std::array<std::array<std::uint32_t, 8>, 16> double_lanes() {
+  std::array<std::array<std::uint32_t, 8>, 16> t{};
+  for (unsigned bits = 0; bits < 16; ++bits) {
+    unsigned n = 0;
+    for (unsigned l = 0; l < 4; ++l)
+      if (bits >> l & 1u) t[bits][2 * n] = 2 * l, t[bits][2 * n + 1] = 2 * l + 1, ++n;
+    for (; n < 4; ++n) t[bits][2 * n] = 0, t[bits][2 * n + 1] = 1;
+  }
+  return t;
+}
+constexpr std::array<std::array<std::uint8_t, 16>, 16> index_lanes() {
+  std::array<std::array<std::uint8_t, 16>, 16> t{};
+  for (unsigned bits = 0; bits < 16; ++bits) {
+    unsigned n = 0;
+    for (unsigned l = 0; l < 4; ++l)
+      if (bits >> l & 1u) {
+        for (unsigned b = 0; b < 4; ++b) t[bits][4 * n + b] = static_cast<std::uint8_t>(4 * l + b);
+        ++n;
+      }
+    for (; n < 4; ++n)
+      for (unsigned b = 0; b < 4; ++b) t[bits][4 * n + b] = static_cast<std::uint8_t>(b);
+  }
+  return t;
+}
+alignas(32) inline constexpr auto compress_doubles = double_lanes();
+alignas(16) inline constexpr auto compress_indices = index_lanes();
+}  // namespace avx2
+#endif
 
 /// Pack of base[stride * idx[l]] for the lanes l of one pack (hardware gather where present).
 GRANRHEO_INLINE Pack gather(const double* base, const std::uint32_t* idx, int stride) {
@@ -82,6 +119,30 @@ GRANRHEO_INLINE Pack gather(const double* base, const std::uint32_t* idx, int st
   return Pack([&](auto l) { return base[static_cast<std::size_t>(stride) * idx[l]]; });
 }
 
+/// The three packs x, y, z of base[3 idx[l] + 0, 1, 2]: one pack-wide gather of 3-vectors
+/// stored as consecutive triples (positions, velocities, spins, spring histories). With AVX2
+/// each triple is one masked load (nothing read beyond it) and the four are transposed.
+GRANRHEO_INLINE void gather3(const double* base, const std::uint32_t* idx, Pack& x, Pack& y, Pack& z) {
+#ifdef GRANRHEO_AVX2
+  if constexpr (width == 4) {
+    const __m256i xyz = _mm256_setr_epi64x(-1, -1, -1, 0);
+    const __m256d r0 = _mm256_maskload_pd(base + 3 * static_cast<std::size_t>(idx[0]), xyz);
+    const __m256d r1 = _mm256_maskload_pd(base + 3 * static_cast<std::size_t>(idx[1]), xyz);
+    const __m256d r2 = _mm256_maskload_pd(base + 3 * static_cast<std::size_t>(idx[2]), xyz);
+    const __m256d r3 = _mm256_maskload_pd(base + 3 * static_cast<std::size_t>(idx[3]), xyz);
+    const __m256d xz01 = _mm256_unpacklo_pd(r0, r1), y01 = _mm256_unpackhi_pd(r0, r1);  // x0 x1 z0 z1, y0 y1 . .
+    const __m256d xz23 = _mm256_unpacklo_pd(r2, r3), y23 = _mm256_unpackhi_pd(r2, r3);
+    x = Pack(_mm256_permute2f128_pd(xz01, xz23, 0x20));
+    y = Pack(_mm256_permute2f128_pd(y01, y23, 0x20));
+    z = Pack(_mm256_permute2f128_pd(xz01, xz23, 0x31));
+    return;
+  }
+#endif
+  x = gather(base, idx, 3);
+  y = gather(base + 1, idx, 3);
+  z = gather(base + 2, idx, 3);
+}
+
 /// base[stride * idx[l]] = value[l] for every lane (indices distinct).
 GRANRHEO_INLINE void scatter(double* base, const std::uint32_t* idx, int stride, const Pack& value) {
 #ifdef GRANRHEO_AVX512
@@ -93,6 +154,31 @@ GRANRHEO_INLINE void scatter(double* base, const std::uint32_t* idx, int stride,
   }
 #endif
   for (int l = 0; l < width; ++l) base[static_cast<std::size_t>(stride) * idx[l]] = value[l];
+}
+
+/// The converse of gather3: base[3 idx[l] + 0, 1, 2] = x[l], y[l], z[l] (indices distinct).
+GRANRHEO_INLINE void scatter3(double* base, const std::uint32_t* idx, const Pack& x, const Pack& y, const Pack& z) {
+#ifdef GRANRHEO_AVX2
+  if constexpr (width == 4) {
+    const __m256d vx = static_cast<__m256d>(x), vy = static_cast<__m256d>(y), vz = static_cast<__m256d>(z);
+    const __m256d xy02 = _mm256_unpacklo_pd(vx, vy), xy13 = _mm256_unpackhi_pd(vx, vy);  // x0 y0 x2 y2, x1 y1 x3 y3
+    const __m128d zlo = _mm256_castpd256_pd128(vz), zhi = _mm256_extractf128_pd(vz, 1);
+    double* const out[4] = {base + 3 * static_cast<std::size_t>(idx[0]), base + 3 * static_cast<std::size_t>(idx[1]),
+                            base + 3 * static_cast<std::size_t>(idx[2]), base + 3 * static_cast<std::size_t>(idx[3])};
+    _mm_storeu_pd(out[0], _mm256_castpd256_pd128(xy02));
+    _mm_storel_pd(out[0] + 2, zlo);
+    _mm_storeu_pd(out[1], _mm256_castpd256_pd128(xy13));
+    _mm_storeh_pd(out[1] + 2, zlo);
+    _mm_storeu_pd(out[2], _mm256_extractf128_pd(xy02, 1));
+    _mm_storel_pd(out[2] + 2, zhi);
+    _mm_storeu_pd(out[3], _mm256_extractf128_pd(xy13, 1));
+    _mm_storeh_pd(out[3] + 2, zhi);
+    return;
+  }
+#endif
+  scatter(base, idx, 3, x);
+  scatter(base + 1, idx, 3, y);
+  scatter(base + 2, idx, 3, z);
 }
 
 /// 1/sqrt(x) for x > 0, lane by lane: the hardware estimate (relative error < 2^-14) refined
@@ -119,6 +205,11 @@ GRANRHEO_INLINE unsigned less_bits(const Pack& a, const Pack& b) {
   if constexpr (width == 8)
     return _mm512_cmp_pd_mask(static_cast<__m512d>(a), static_cast<__m512d>(b), _CMP_LT_OQ);
 #endif
+#ifdef GRANRHEO_AVX2
+  if constexpr (width == 4)
+    return static_cast<unsigned>(
+        _mm256_movemask_pd(_mm256_cmp_pd(static_cast<__m256d>(a), static_cast<__m256d>(b), _CMP_LT_OQ)));
+#endif
   unsigned m = 0;
   for (int l = 0; l < width; ++l) m |= static_cast<unsigned>(a[l] < b[l]) << l;
   return m;
@@ -130,6 +221,14 @@ GRANRHEO_INLINE unsigned greater_bits(const std::uint32_t* idx, std::uint32_t i)
   if constexpr (width == 8)
     return _mm256_cmpgt_epu32_mask(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(idx)),
                                    _mm256_set1_epi32(static_cast<int>(i)));
+#endif
+#ifdef GRANRHEO_AVX2
+  if constexpr (width == 4) {  // unsigned order as signed order after flipping the top bit
+    const __m128i flip = _mm_set1_epi32(static_cast<int>(0x80000000u));
+    const __m128i a = _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(idx)), flip);
+    const __m128i b = _mm_xor_si128(_mm_set1_epi32(static_cast<int>(i)), flip);
+    return static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpgt_epi32(a, b))));
+  }
 #endif
   unsigned m = 0;
   for (int l = 0; l < width; ++l) m |= static_cast<unsigned>(idx[l] > i) << l;
@@ -159,11 +258,21 @@ GRANRHEO_INLINE unsigned bytes_to_bits(std::uint64_t bytes) {
 }
 
 /// Appends the lanes of v selected by `bits` to out (in lane order); returns their count.
+/// out must have room for `width` values: with AVX2 a whole pack is stored, the lanes beyond
+/// the count holding copies that the next append overwrites.
 GRANRHEO_INLINE int compress_store(double* out, unsigned bits, const Pack& v) {
 #ifdef GRANRHEO_AVX512
   if constexpr (width == 8) {
     _mm512_mask_compressstoreu_pd(out, static_cast<__mmask8>(bits), static_cast<__m512d>(v));
     return __builtin_popcount(bits);
+  }
+#endif
+#ifdef GRANRHEO_AVX2
+  if constexpr (width == 4) {
+    const __m256i lanes = _mm256_load_si256(reinterpret_cast<const __m256i*>(avx2::compress_doubles[bits & 15u].data()));
+    _mm256_storeu_pd(out, _mm256_castsi256_pd(_mm256_permutevar8x32_epi32(
+                              _mm256_castpd_si256(static_cast<__m256d>(v)), lanes)));
+    return __builtin_popcount(bits & 15u);
   }
 #endif
   int n = 0;
@@ -172,13 +281,21 @@ GRANRHEO_INLINE int compress_store(double* out, unsigned bits, const Pack& v) {
   return n;
 }
 
-/// The same for 32-bit indices idx[0..width) selected by `bits`.
+/// The same for 32-bit indices idx[0..width) selected by `bits` (out: room for `width`).
 GRANRHEO_INLINE int compress_store(std::uint32_t* out, unsigned bits, const std::uint32_t* idx) {
 #ifdef GRANRHEO_AVX512
   if constexpr (width == 8) {
     const __m256i vi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(idx));
     _mm256_mask_compressstoreu_epi32(out, static_cast<__mmask8>(bits), vi);
     return __builtin_popcount(bits);
+  }
+#endif
+#ifdef GRANRHEO_AVX2
+  if constexpr (width == 4) {
+    const __m128i vi = _mm_loadu_si128(reinterpret_cast<const __m128i*>(idx));
+    const __m128i bytes = _mm_load_si128(reinterpret_cast<const __m128i*>(avx2::compress_indices[bits & 15u].data()));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out), _mm_shuffle_epi8(vi, bytes));
+    return __builtin_popcount(bits & 15u);
   }
 #endif
   int n = 0;

@@ -67,16 +67,24 @@ class SoftSphereEngine {
     compute_forces();
   }
 
-  /// One velocity-Verlet step of dt.
+  /// One velocity-Verlet step of dt: the opening half kick and the drift, the list rebuilt
+  /// when an unlisted pair could touch, the forces with the closing half kick. A step without
+  /// a rebuild runs in one parallel region (each thread drifts the grains of its own row
+  /// block, then evaluates their forces); the arithmetic is the same either way.
   void step() {
-    kick_and_drift();
-    if (needs_rebuild()) {
-      const bool resort = opt_.resort_every_builds > 0 &&
-                          list_.builds() % static_cast<std::size_t>(opt_.resort_every_builds) == 0;
-      list_.rebuild(p_, box_, resort);
-      refresh_contact_masses();
+    const double h = 0.5 * opt_.time_step;
+    bool forces_done = false;
+    if (blocks_current()) forces_done = drift_then_forces(h);
+    else kick_and_drift();
+    if (!forces_done) {
+      if (needs_rebuild()) {
+        const bool resort = opt_.resort_every_builds > 0 &&
+                            list_.builds() % static_cast<std::size_t>(opt_.resort_every_builds) == 0;
+        list_.rebuild(p_, box_, resort);
+        refresh_contact_masses();
+      }
+      compute_forces(h);
     }
-    compute_forces(0.5 * opt_.time_step);  // with the closing half kick
     ++steps_;
   }
   void run(std::size_t steps) {
@@ -248,41 +256,119 @@ class SoftSphereEngine {
   // pair had r_ij >= 2 R_max + skin at the build: rebuild when that eats the skin. Without
   // an affine field this is the usual test max displacement > skin/2. The reference positions
   // are floats: their rounding error is added to every displacement.
-  bool needs_rebuild() const {
+  bool needs_rebuild() const { return rebuild_due(max_displacement2_); }
+  /// The same test for a largest residual displacement^2 disp2 [m^2].
+  bool rebuild_due(double disp2) const {
     const double tau = static_cast<double>(steps_since_build_) * opt_.time_step;
     const double shear = std::abs(affine_rate_) * tau;
     const double margin = opt_.skin * (1.0 - shear) - shear * 2.0 * max_radius_;
-    return margin <= 0.0 || 2.0 * (std::sqrt(max_displacement2_) + list_.reference_error()) > margin;
+    return margin <= 0.0 || 2.0 * (std::sqrt(disp2) + list_.reference_error()) > margin;
   }
 
-  void kick_and_drift() {
-    const double h = 0.5 * opt_.time_step, dt = opt_.time_step;
-    const std::size_t n = p_.size();
-    const std::array<float, 3>* ref = list_.reference_offset().data();
-    const Vec3 lo = box_.lo();
+  /// What the drift of any range of grains needs: the half step, the list's reference
+  /// positions and the affine shear field since the build.
+  struct DriftPlan {
+    double h = 0.0, dt = 0.0, shift_per_z = 0.0, z0 = 0.0;  // [s], [s], [1], [m]
+    Vec3 lo;                                                // [m] box corner of the references
+    const std::array<float, 3>* ref = nullptr;
+  };
+  struct DriftResult {
+    double disp2 = 0.0;  // [m^2] largest residual displacement since the build
+    std::size_t fast = 0;  // first grain that moved too far in one step (n: none)
+  };
+
+  // Counts the step against the list, then moves the Lees-Edwards images to where the
+  // positions will be (the drift itself does not read them).
+  DriftPlan begin_drift() {
+    DriftPlan d;
+    d.h = 0.5 * opt_.time_step, d.dt = opt_.time_step;
+    d.ref = list_.reference_offset().data();
+    d.lo = box_.lo();
     if (list_.builds() != builds_seen_) builds_seen_ = list_.builds(), steps_since_build_ = 0;
     ++steps_since_build_;
     // Affine displacement of a grain since the build: shift_per_z (z_ref - z0) along x.
-    const double shift_per_z = affine_rate_ * static_cast<double>(steps_since_build_) * dt;
-    const double z0 = affine_origin_z_;
-    double disp2 = 0.0;
-    std::size_t fast = n;  // first grain that moved too far in one step
-#pragma omp parallel for schedule(static) reduction(max : disp2) reduction(min : fast)
-    for (std::size_t i = 0; i < n; ++i) {
+    d.shift_per_z = affine_rate_ * static_cast<double>(steps_since_build_) * d.dt;
+    d.z0 = affine_origin_z_;
+    if (box_.sheared()) box_.advance_shear(d.dt);
+    return d;
+  }
+
+  /// Opening half kick and drift of grains [first, last), folded into r.
+  void drift_range(const DriftPlan& d, std::size_t first, std::size_t last, DriftResult& r) {
+    for (std::size_t i = first; i < last; ++i) {
       Vec3& v = p_.velocity[i];
-      v += (h * p_.inv_mass[i]) * p_.force[i];
-      if constexpr (rotation) p_.angular_velocity[i] += (h * p_.inv_inertia[i]) * p_.torque[i];
+      v += (d.h * p_.inv_mass[i]) * p_.force[i];
+      if constexpr (rotation) p_.angular_velocity[i] += (d.h * p_.inv_inertia[i]) * p_.torque[i];
       const double limit = opt_.max_step_fraction * p_.radius[i];
-      if (!(norm2(v) * dt * dt < limit * limit)) fast = std::min(fast, i);  // also NaN
-      p_.position[i] += dt * v;
-      const Vec3 x_ref{lo.x + ref[i][0], lo.y + ref[i][1], lo.z + ref[i][2]};
+      if (!(norm2(v) * d.dt * d.dt < limit * limit)) r.fast = std::min(r.fast, i);  // also NaN
+      p_.position[i] += d.dt * v;
+      const Vec3 x_ref{d.lo.x + d.ref[i][0], d.lo.y + d.ref[i][1], d.lo.z + d.ref[i][2]};
       Vec3 rho = p_.position[i] - x_ref;
-      rho.x -= shift_per_z * (x_ref.z - z0);
-      disp2 = std::max(disp2, norm2(rho));
+      rho.x -= d.shift_per_z * (x_ref.z - d.z0);
+      r.disp2 = std::max(r.disp2, norm2(rho));
     }
-    max_displacement2_ = disp2;
-    if (box_.sheared()) box_.advance_shear(dt);  // the images where the positions now are
-    if (fast < n) report_fast_grain(fast);
+  }
+
+  void end_drift(const DriftResult& r) {
+    max_displacement2_ = r.disp2;
+    if (r.fast < p_.size()) report_fast_grain(r.fast);
+  }
+
+  void kick_and_drift() {
+    const DriftPlan plan = begin_drift();
+    const std::size_t n = p_.size();
+    double disp2 = 0.0;
+    std::size_t fast = n;
+#pragma omp parallel reduction(max : disp2) reduction(min : fast)
+    {
+      const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+      const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
+      DriftResult r{0.0, n};
+      drift_range(plan, n * t / nt, n * (t + 1) / nt, r);
+      disp2 = std::max(disp2, r.disp2);
+      fast = std::min(fast, r.fast);
+    }
+    end_drift({disp2, fast});
+  }
+
+  bool blocks_current() const {
+    const std::size_t nthreads = static_cast<std::size_t>(omp_get_max_threads());
+    return block_.size() == nthreads + 1 && blocks_for_build_ == list_.builds();
+  }
+
+  // The step's drift and forces in one parallel region: after the drift of its own block
+  // each thread folds all blocks' results in thread order (max and min: exact), so all agree
+  // on the rebuild test; without a rebuild they go on to the forces. Returns whether the
+  // forces were evaluated (if not, the list is due for a rebuild and the drift is done).
+  bool drift_then_forces(double kick_h) {
+    const int nthreads = static_cast<int>(block_.size()) - 1;
+    const std::size_t n = p_.size();
+    const DriftPlan plan = begin_drift();
+    drift_results_.resize(static_cast<std::size_t>(nthreads));
+    const bool record = begin_forces(nthreads);
+    DriftResult all{0.0, n};
+    bool due = false;
+#pragma omp parallel num_threads(nthreads)
+    {
+      const int t = omp_get_thread_num();
+      DriftResult r{0.0, n};
+      drift_range(plan, block_[static_cast<std::size_t>(t)], block_[static_cast<std::size_t>(t) + 1], r);
+      drift_results_[static_cast<std::size_t>(t)] = r;
+#pragma omp barrier
+      DriftResult folded{0.0, n};
+      for (const DriftResult& d : drift_results_)
+        folded.disp2 = std::max(folded.disp2, d.disp2), folded.fast = std::min(folded.fast, d.fast);
+      const bool rebuild = folded.fast < n || rebuild_due(folded.disp2);
+      if (t == 0) all = folded, due = rebuild;
+      if (!rebuild) force_block(t, nthreads, kick_h);
+    }
+    end_drift(all);
+    if (due) {
+      record_next_ = record;  // the recording goes to the evaluation after the rebuild
+      return false;
+    }
+    end_forces();
+    return true;
   }
 
   /// Half kick of h [s] for grains [first, last).
@@ -345,27 +431,25 @@ class SoftSphereEngine {
       in.radius_j = simd::gather(p_.radius.data(), bj, 1);
       in.overlap = in.radius_i + in.radius_j - r;
       in.effective_mass = 1.0 / (simd::gather(inv_m, bi, 1) + simd::gather(inv_m, bj, 1));
-      in.relative_velocity = {simd::gather(v, bi, 3) - simd::gather(v, bj, 3),
-                              simd::gather(v + 1, bi, 3) - simd::gather(v + 1, bj, 3),
-                              simd::gather(v + 2, bi, 3) - simd::gather(v + 2, bj, 3)};
+      BasicVec3<Pack> vi, vj;
+      simd::gather3(v, bi, vi.x, vi.y, vi.z);
+      simd::gather3(v, bj, vj.x, vj.y, vj.z);
+      in.relative_velocity = vi - vj;
       if (box_.sheared()) in.relative_velocity.x -= Pack(b.z_image + c, aligned) * box_.shear_velocity();
       if constexpr (rotation) {
-        in.omega_i = {simd::gather(w, bi, 3), simd::gather(w + 1, bi, 3), simd::gather(w + 2, bi, 3)};
-        in.omega_j = {simd::gather(w, bj, 3), simd::gather(w + 1, bj, 3), simd::gather(w + 2, bj, 3)};
+        simd::gather3(w, bi, in.omega_i.x, in.omega_i.y, in.omega_i.z);
+        simd::gather3(w, bj, in.omega_j.x, in.omega_j.y, in.omega_j.z);
       }
       typename Model::template HistoryT<Pack> h{};
       double* xi = nullptr;
       if constexpr (NeighborList<History>::has_history) {
         static_assert(sizeof(History) == 3 * sizeof(double));
         xi = &history[0].xi.x;
-        h.xi = {simd::gather(xi, b.k + c, 3), simd::gather(xi + 1, b.k + c, 3),
-                simd::gather(xi + 2, b.k + c, 3)};
+        simd::gather3(xi, b.k + c, h.xi.x, h.xi.y, h.xi.z);
       }
       const BasicPairForce<Pack> pf = model_.evaluate(in, h);
       if constexpr (NeighborList<History>::has_history) {
-        simd::scatter(xi, b.k + c, 3, h.xi.x);
-        simd::scatter(xi + 1, b.k + c, 3, h.xi.y);
-        simd::scatter(xi + 2, b.k + c, 3, h.xi.z);
+        simd::scatter3(xi, b.k + c, h.xi.x, h.xi.y, h.xi.z);
       }
       pf.force.x.copy_to(b.fx + c, aligned);
       pf.force.y.copy_to(b.fy + c, aligned);
@@ -410,6 +494,11 @@ class SoftSphereEngine {
       block_[t] = i;
     }
     blocks_for_build_ = list_.builds();
+    size_thread_buffers(nthreads);
+  }
+
+  void size_thread_buffers(int nthreads) {
+    const auto& start = list_.pairs().row_start();
     // Room for every reaction a block can send elsewhere (its entries with j beyond the
     // block), so that the force loop never allocates.
     foreign_.resize(static_cast<std::size_t>(nthreads));
@@ -435,137 +524,174 @@ class SoftSphereEngine {
     const int nthreads = omp_get_max_threads();
     if (block_.size() != static_cast<std::size_t>(nthreads) + 1 || blocks_for_build_ != list_.builds())
       split_rows(nthreads);  // also sizes the per-thread foreign lists and batches
+    begin_forces(nthreads);
+#pragma omp parallel num_threads(nthreads)
+    force_block(omp_get_thread_num(), nthreads, kick_h);
+    end_forces();
+  }
+
+  // Per-thread state of one force evaluation; returns whether it records the contacts.
+  bool begin_forces(int nthreads) {
     worst_.assign(static_cast<std::size_t>(nthreads), OverlapRecord{});
-    const bool record = record_next_;
+    thread_sums_.assign(static_cast<std::size_t>(nthreads), ThreadSums{});
+    recording_ = record_next_;
     record_next_ = false;
-    if (record) recorded_.resize(static_cast<std::size_t>(nthreads));
-    std::size_t contacts = 0;
+    if (recording_) recorded_.resize(static_cast<std::size_t>(nthreads));
+    return recording_;
+  }
+
+  // The forces of thread t's row block (called by every thread of the region, which contains
+  // a barrier when nthreads > 1).
+  void force_block(int t, int nthreads, double kick_h) {
     const auto& start = list_.pairs().row_start();
     const auto& nbr = list_.pairs().neighbour();
     History* history = list_.history();
     std::uint8_t* touch = list_.touching();
     Vec3* f = p_.force.data();
     Vec3* tq = p_.torque.data();
-
+    std::size_t contacts = 0;
     double virial = 0.0;
-#pragma omp parallel num_threads(nthreads) reduction(+ : contacts, virial)
-    {
-      const int t = omp_get_thread_num();
-      const std::size_t first = block_[t], last = block_[t + 1];
-      std::vector<ForeignReaction>& foreign = foreign_[static_cast<std::size_t>(t)];
-      ContactBatch& batch = batch_[static_cast<std::size_t>(t)];
-      std::vector<ContactForce>* recorded = record ? &recorded_[static_cast<std::size_t>(t)] : nullptr;
-      if (recorded) recorded->clear();
-      foreign.clear();
-      std::fill(f + first, f + last, Vec3{});
-      if constexpr (rotation) std::fill(tq + first, tq + last, Vec3{});
-      OverlapRecord w;
+    const std::size_t first = block_[t], last = block_[t + 1];
+    std::vector<ForeignReaction>& foreign = foreign_[static_cast<std::size_t>(t)];
+    ContactBatch& batch = batch_[static_cast<std::size_t>(t)];
+    std::vector<ContactForce>* recorded = recording_ ? &recorded_[static_cast<std::size_t>(t)] : nullptr;
+    if (recorded) recorded->clear();
+    foreign.clear();
+    std::fill(f + first, f + last, Vec3{});
+    if constexpr (rotation) std::fill(tq + first, tq + last, Vec3{});
+    OverlapRecord w;
 
-      // Contacts are detected over the block's list entries a SIMD pack at a time, collected
-      // into a batch, evaluated by the SIMD instantiation of the model, then scattered.
-      using simd::Pack;
-      constexpr int W = simd::width;
-      const std::uint32_t* owner = list_.pairs().owner().data();
-      const std::uint32_t* j_of = nbr.data();
-      int nc = 0;
-      auto flush = [&]() {
-        evaluate_batch(batch, nc, history);
-        if (recorded)
-          for (int c = 0; c < nc; ++c)
-            recorded->push_back({batch.i[c], batch.j[c], {batch.dx[c], batch.dy[c], batch.dz[c]},
-                                 batch.force(c)});
-        for (int c = 0; c < nc; ++c) {
-          const std::size_t ci = batch.i[c], cj = batch.j[c];
-          const Vec3 fc = batch.force(c);
-          virial += fc.z * batch.dz[c];
-          f[ci] += fc;
-          if constexpr (rotation) tq[ci] += batch.torque_i(c);
-          if (cj < last) {
-            f[cj] -= fc;
-            if constexpr (rotation) tq[cj] += batch.torque_j(c);
-          } else {
-            foreign.push_back({static_cast<std::uint32_t>(cj), fc, batch.torque_j(c)});
+    // Contacts are detected over the block's list entries a SIMD pack at a time, collected
+    // into a batch, evaluated by the SIMD instantiation of the model, then scattered.
+    using simd::Pack;
+    constexpr int W = simd::width;
+    const std::uint32_t* owner = list_.pairs().owner().data();
+    const std::uint32_t* j_of = nbr.data();
+    int nc = 0;
+    auto flush = [&]() {
+      evaluate_batch(batch, nc, history);
+      if (recorded)
+        for (int c = 0; c < nc; ++c)
+          recorded->push_back({batch.i[c], batch.j[c], {batch.dx[c], batch.dy[c], batch.dz[c]},
+                               batch.force(c)});
+      // The row owner's force and torque stay in registers while its contacts follow one
+      // another (j > i: no reaction of the batch lands on the row being summed), added in
+      // the same order as f[ci] += fc would.
+      std::size_t row = last;
+      Vec3 f_row{}, t_row{};
+      for (int c = 0; c < nc; ++c) {
+        const std::size_t ci = batch.i[c], cj = batch.j[c];
+        const Vec3 fc = batch.force(c);
+        virial += fc.z * batch.dz[c];
+        if (ci != row) {
+          if (row != last) {
+            f[row] = f_row;
+            if constexpr (rotation) tq[row] = t_row;
           }
-          if (batch.overlap[c] > w.overlap) {  // cheap pre-check; the fraction needs a division
-            const double frac =
-                batch.overlap[c] / (2.0 * std::min(p_.radius[ci], p_.radius[cj]));
-            if (frac > w.fraction) w = {frac, batch.overlap[c], ci, cj};
-          }
+          row = ci;
+          f_row = f[ci];
+          if constexpr (rotation) t_row = tq[ci];
         }
-        contacts += static_cast<std::size_t>(nc);
-        nc = 0;
-      };
-      const double* x = &p_.position[0].x;
-      const bool sheared = box_.sheared();
-      const std::uint32_t k_end = start[last];
-      std::uint32_t k = start[first];
-      alignas(64) std::uint32_t lane_k[W];
-      for (; k + W <= k_end; k += W) {
-        if (nc > ContactBatch::size - W) flush();
-        const std::uint32_t* oi = owner + k;
-        const std::uint32_t* oj = j_of + k;
-        const BasicVec3<Pack> raw{simd::gather(x, oi, 3) - simd::gather(x, oj, 3),
-                                  simd::gather(x + 1, oi, 3) - simd::gather(x + 1, oj, 3),
-                                  simd::gather(x + 2, oi, 3) - simd::gather(x + 2, oj, 3)};
-        const BasicVec3<Pack> d = box_.minimum_image(raw);
-        const Pack r2 = norm2(d);
-        const Pack rsum = simd::gather(p_.radius.data(), oi, 1) + simd::gather(p_.radius.data(), oj, 1);
-        const unsigned touching = simd::less_bits(r2, rsum * rsum);
-        for (int l = 0; l < W; ++l) lane_k[l] = k + static_cast<std::uint32_t>(l);
-        simd::compress_store(batch.i + nc, touching, oi);
-        simd::compress_store(batch.j + nc, touching, oj);
-        simd::compress_store(batch.k + nc, touching, lane_k);
-        simd::compress_store(batch.dx + nc, touching, d.x);
-        simd::compress_store(batch.dy + nc, touching, d.y);
-        simd::compress_store(batch.dz + nc, touching, d.z);
-        if (sheared) simd::compress_store(batch.z_image + nc, touching, box_.z_image(raw.z));
-        nc += simd::compress_store(batch.distance2 + nc, touching, r2);
-        if constexpr (NeighborList<History>::has_history) {
-          // Pairs that touched at the last evaluation and no longer do lose their history.
-          static_assert(W <= 8, "one byte per lane in a 64-bit word");
-          std::uint64_t was = 0;
-          std::memcpy(&was, touch + k, W);
-          const std::uint64_t now = simd::bits_to_bytes(touching);
-          std::memcpy(touch + k, &now, W);
-          for (unsigned apart = simd::bytes_to_bits(was & ~now); apart; apart &= apart - 1)
-            history[k + static_cast<std::uint32_t>(__builtin_ctz(apart))].reset();
+        f_row += fc;
+        if constexpr (rotation) t_row += batch.torque_i(c);
+        if (cj < last) {
+          f[cj] -= fc;
+          if constexpr (rotation) tq[cj] += batch.torque_j(c);
+        } else {
+          foreign.push_back({static_cast<std::uint32_t>(cj), fc, batch.torque_j(c)});
+        }
+        if (batch.overlap[c] > w.overlap) {  // cheap pre-check; the fraction needs a division
+          const double frac =
+              batch.overlap[c] / (2.0 * std::min(p_.radius[ci], p_.radius[cj]));
+          if (frac > w.fraction) w = {frac, batch.overlap[c], ci, cj};
         }
       }
-      for (; k < k_end; ++k) {
-        if (nc == ContactBatch::size) flush();
-        const Vec3 raw = p_.position[owner[k]] - p_.position[j_of[k]];
-        const Vec3 d = box_.minimum_image(raw);
-        const double rsum = p_.radius[owner[k]] + p_.radius[j_of[k]];
-        const double r2 = norm2(d);
-        if (r2 < rsum * rsum) {
-          batch.i[nc] = owner[k];
-          batch.j[nc] = j_of[k];
-          batch.k[nc] = k;
-          batch.dx[nc] = d.x, batch.dy[nc] = d.y, batch.dz[nc] = d.z;
-          if (sheared) batch.z_image[nc] = box_.z_image(raw.z);
-          batch.distance2[nc] = r2;
-          ++nc;
-          if constexpr (NeighborList<History>::has_history) touch[k] = 1;
-        } else if constexpr (NeighborList<History>::has_history) {
-          if (touch[k]) history[k].reset(), touch[k] = 0;
-        }
+      if (row != last) {
+        f[row] = f_row;
+        if constexpr (rotation) tq[row] = t_row;
       }
-      flush();
-      worst_[static_cast<std::size_t>(t)] = w;
-      if (nthreads > 1) {
-#pragma omp barrier
-        for (int s = 0; s < nthreads; ++s)
-          for (const ForeignReaction& r : foreign_[static_cast<std::size_t>(s)])
-            if (r.j >= first && r.j < last) {
-              f[r.j] -= r.force;
-              if constexpr (rotation) tq[r.j] += r.torque;
-            }
+      contacts += static_cast<std::size_t>(nc);
+      nc = 0;
+    };
+    const double* x = &p_.position[0].x;
+    const bool sheared = box_.sheared();
+    const std::uint32_t k_end = start[last];
+    std::uint32_t k = start[first];
+    alignas(64) std::uint32_t lane_k[W];
+    for (; k + W <= k_end; k += W) {
+      if (nc > ContactBatch::size - W) flush();
+      const std::uint32_t* oi = owner + k;
+      const std::uint32_t* oj = j_of + k;
+      BasicVec3<Pack> xi, xj;
+      simd::gather3(x, oi, xi.x, xi.y, xi.z);
+      simd::gather3(x, oj, xj.x, xj.y, xj.z);
+      const BasicVec3<Pack> raw = xi - xj;
+      const BasicVec3<Pack> d = box_.minimum_image(raw);
+      const Pack r2 = norm2(d);
+      const Pack rsum = simd::gather(p_.radius.data(), oi, 1) + simd::gather(p_.radius.data(), oj, 1);
+      const unsigned touching = simd::less_bits(r2, rsum * rsum);
+      for (int l = 0; l < W; ++l) lane_k[l] = k + static_cast<std::uint32_t>(l);
+      simd::compress_store(batch.i + nc, touching, oi);
+      simd::compress_store(batch.j + nc, touching, oj);
+      simd::compress_store(batch.k + nc, touching, lane_k);
+      simd::compress_store(batch.dx + nc, touching, d.x);
+      simd::compress_store(batch.dy + nc, touching, d.y);
+      simd::compress_store(batch.dz + nc, touching, d.z);
+      if (sheared) simd::compress_store(batch.z_image + nc, touching, box_.z_image(raw.z));
+      nc += simd::compress_store(batch.distance2 + nc, touching, r2);
+      if constexpr (NeighborList<History>::has_history) {
+        // Pairs that touched at the last evaluation and no longer do lose their history.
+        static_assert(W <= 8, "one byte per lane in a 64-bit word");
+        std::uint64_t was = 0;
+        std::memcpy(&was, touch + k, W);
+        const std::uint64_t now = simd::bits_to_bytes(touching);
+        std::memcpy(touch + k, &now, W);
+        for (unsigned apart = simd::bytes_to_bits(was & ~now); apart; apart &= apart - 1)
+          history[k + static_cast<std::uint32_t>(__builtin_ctz(apart))].reset();
       }
-      if (kick_h > 0.0) kick_range(kick_h, first, last);
     }
+    for (; k < k_end; ++k) {
+      if (nc == ContactBatch::size) flush();
+      const Vec3 raw = p_.position[owner[k]] - p_.position[j_of[k]];
+      const Vec3 d = box_.minimum_image(raw);
+      const double rsum = p_.radius[owner[k]] + p_.radius[j_of[k]];
+      const double r2 = norm2(d);
+      if (r2 < rsum * rsum) {
+        batch.i[nc] = owner[k];
+        batch.j[nc] = j_of[k];
+        batch.k[nc] = k;
+        batch.dx[nc] = d.x, batch.dy[nc] = d.y, batch.dz[nc] = d.z;
+        if (sheared) batch.z_image[nc] = box_.z_image(raw.z);
+        batch.distance2[nc] = r2;
+        ++nc;
+        if constexpr (NeighborList<History>::has_history) touch[k] = 1;
+      } else if constexpr (NeighborList<History>::has_history) {
+        if (touch[k]) history[k].reset(), touch[k] = 0;
+      }
+    }
+    flush();
+    worst_[static_cast<std::size_t>(t)] = w;
+    if (nthreads > 1) {
+#pragma omp barrier
+      for (int s = 0; s < nthreads; ++s)
+        for (const ForeignReaction& r : foreign_[static_cast<std::size_t>(s)])
+          if (r.j >= first && r.j < last) {
+            f[r.j] -= r.force;
+            if constexpr (rotation) tq[r.j] += r.torque;
+          }
+    }
+    if (kick_h > 0.0) kick_range(kick_h, first, last);
+    thread_sums_[static_cast<std::size_t>(t)] = {contacts, virial};
+  }
+
+  // Folds the threads' sums in thread order and checks the largest overlap.
+  void end_forces() {
     OverlapRecord worst_all;
     for (const auto& w : worst_)
       if (w.fraction > worst_all.fraction) worst_all = w;
+    std::size_t contacts = 0;
+    double virial = 0.0;
+    for (const ThreadSums& s : thread_sums_) contacts += s.contacts, virial += s.virial;
     stats_.contacts = contacts;
     virial_zz_ = virial;
     stats_.max_overlap_fraction = worst_all.fraction;
@@ -602,7 +728,13 @@ class SoftSphereEngine {
   std::vector<std::vector<ForeignReaction>> foreign_;
   std::vector<ContactBatch> batch_;
   std::vector<OverlapRecord> worst_;
-  bool record_next_ = false;
+  struct ThreadSums {
+    std::size_t contacts = 0;
+    double virial = 0.0;  // [N m]
+  };
+  std::vector<ThreadSums> thread_sums_;
+  std::vector<DriftResult> drift_results_;
+  bool record_next_ = false, recording_ = false;
   std::vector<std::vector<ContactForce>> recorded_;
   double max_displacement2_ = 0.0;  // [m^2] largest residual displacement since the build
   double affine_rate_ = 0.0, affine_origin_z_ = 0.0;  // affine shear field of the rebuild test

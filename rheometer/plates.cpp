@@ -29,6 +29,7 @@ void Plates::refresh(const core::Particles& p, const core::PairList& list, std::
   }
   top_pair_i_.clear();
   top_pair_j_.clear();
+  top_pair_k_.clear();
   const auto& owner = list.owner();
   const auto& nbr = list.neighbour();
   for (std::size_t k = 0; k < nbr.size(); ++k) {
@@ -37,6 +38,7 @@ void Plates::refresh(const core::Particles& p, const core::PairList& list, std::
     if (ti == tj) continue;  // frozen-frozen pairs are not listed; free-free do not touch the plate
     top_pair_i_.push_back(ti ? owner[k] : nbr[k]);  // the plate grain first
     top_pair_j_.push_back(ti ? nbr[k] : owner[k]);
+    top_pair_k_.push_back(static_cast<std::uint32_t>(k));
   }
 }
 
@@ -58,11 +60,13 @@ namespace {
 template <int A>
 LayerResponse response_along(const core::Particles& p, const core::Box& box, double force,
                              const std::vector<std::uint32_t>& pair_i, const std::vector<std::uint32_t>& pair_j,
+                             const std::vector<std::uint32_t>& pair_k, const std::uint8_t* touching,
                              double effective_modulus, double effective_shear_modulus, double alpha,
                              double tangential_ratio, bool frictional) {
   LayerResponse r;
   r.force = force;
   for (std::size_t k = 0; k < pair_i.size(); ++k) {
+    if (touching && !touching[pair_k[k]]) continue;  // apart at the last evaluation, and still
     const std::uint32_t i = pair_i[k], j = pair_j[k];
     const Vec3 d = box.minimum_image(p.position[i] - p.position[j]);
     const double dist = norm(d), rsum = p.radius[i] + p.radius[j];
@@ -86,11 +90,12 @@ LayerResponse response_along(const core::Particles& p, const core::Box& box, dou
 
 }  // namespace
 
-LayerResponse Plates::top_response(const core::Particles& p, const core::Box& box, double force, int axis) const {
+LayerResponse Plates::top_response(const core::Particles& p, const core::Box& box, double force, int axis,
+                                   const std::uint8_t* touching) const {
   require(axis == 0 || axis == 2, "layer response axis", axis, "0 (x) or 2 (z)");
   const auto along = axis == 0 ? response_along<0> : response_along<2>;
-  return along(p, box, force, top_pair_i_, top_pair_j_, effective_modulus_, effective_shear_modulus_, alpha_,
-               tangential_ratio_, frictional_);
+  return along(p, box, force, top_pair_i_, top_pair_j_, top_pair_k_, touching, effective_modulus_,
+               effective_shear_modulus_, alpha_, tangential_ratio_, frictional_);
 }
 
 }  // namespace granrheo::rheometer

@@ -30,8 +30,11 @@ class Plates {
 
   /// Stiffness -dF_a/da and damping -dF_a/da' of the contacts on the top plate along axis a
   /// (2: z, the pressure servo; 0: x, the shear-stress servo): Hertz tangent stiffness 2 E* a
-  /// along n_a^2, Mindlin 8 G* a across it; with the held force F_a.
-  LayerResponse top_response(const core::Particles& p, const core::Box& box, double force, int axis = 2) const;
+  /// along n_a^2, Mindlin 8 G* a across it; with the held force F_a. `touching`: the list's
+  /// flags of the last force evaluation (the positions since), if the model keeps them; then
+  /// only the entries flagged are visited (the others are apart), else all.
+  LayerResponse top_response(const core::Particles& p, const core::Box& box, double force, int axis = 2,
+                             const std::uint8_t* touching = nullptr) const;
 
  private:
   const ShearCell& cell_;
@@ -40,6 +43,7 @@ class Plates {
   std::size_t builds_seen_ = static_cast<std::size_t>(-1);
   std::vector<std::uint32_t> bottom_, top_;
   std::vector<std::uint32_t> top_pair_i_, top_pair_j_;  // list entries with a top-plate grain
+  std::vector<std::uint32_t> top_pair_k_;               // and their slots in the list
 };
 
 }  // namespace granrheo::rheometer

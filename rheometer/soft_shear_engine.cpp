@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "contact/model_choice.hpp"
 #include "core/soft_sphere_engine.hpp"
@@ -161,7 +162,8 @@ class SoftShearEngine final : public ShearEngine, public DriveHost {
   double max_step_fraction() const override { return engine_.options().max_step_fraction; }
   Vec3 top_force_now() const override { return top_force_now_; }
   LayerResponse top_response(double force, int axis) const override {
-    return plates_.top_response(p_, engine_.box(), force, axis);
+    const auto& list = std::as_const(engine_).neighbor_list();
+    return plates_.top_response(p_, engine_.box(), force, axis, list.touching());
   }
   double box_normal_stress() const override {
     double kinetic = 0.0;

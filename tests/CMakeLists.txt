@@ -16,7 +16,7 @@ endfunction()
 
 granrheo_test_binary(test_core main.cpp core/test_box_and_lists.cpp core/test_engine.cpp
                      core/test_event_driven.cpp core/test_event_queue.cpp core/test_packing.cpp
-                     core/test_contact_dynamics.cpp)
+                     core/test_contact_dynamics.cpp core/test_simd.cpp)
 granrheo_test_binary(test_contact main.cpp contact/test_laws.cpp contact/test_collisions.cpp
                      contact/test_table_friction.cpp contact/test_rough_collision.cpp
                      contact/test_speed_friction.cpp contact/test_friction_registry.cpp)
