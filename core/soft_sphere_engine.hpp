@@ -574,26 +574,12 @@ class SoftSphereEngine {
         for (int c = 0; c < nc; ++c)
           recorded->push_back({batch.i[c], batch.j[c], {batch.dx[c], batch.dy[c], batch.dz[c]},
                                batch.force(c)});
-      // The row owner's force and torque stay in registers while its contacts follow one
-      // another (j > i: no reaction of the batch lands on the row being summed), added in
-      // the same order as f[ci] += fc would.
-      std::size_t row = last;
-      Vec3 f_row{}, t_row{};
       for (int c = 0; c < nc; ++c) {
         const std::size_t ci = batch.i[c], cj = batch.j[c];
         const Vec3 fc = batch.force(c);
         virial += fc.z * batch.dz[c];
-        if (ci != row) {
-          if (row != last) {
-            f[row] = f_row;
-            if constexpr (rotation) tq[row] = t_row;
-          }
-          row = ci;
-          f_row = f[ci];
-          if constexpr (rotation) t_row = tq[ci];
-        }
-        f_row += fc;
-        if constexpr (rotation) t_row += batch.torque_i(c);
+        f[ci] += fc;
+        if constexpr (rotation) tq[ci] += batch.torque_i(c);
         if (cj < last) {
           f[cj] -= fc;
           if constexpr (rotation) tq[cj] += batch.torque_j(c);
@@ -605,10 +591,6 @@ class SoftSphereEngine {
               batch.overlap[c] / (2.0 * std::min(p_.radius[ci], p_.radius[cj]));
           if (frac > w.fraction) w = {frac, batch.overlap[c], ci, cj};
         }
-      }
-      if (row != last) {
-        f[row] = f_row;
-        if constexpr (rotation) tq[row] = t_row;
       }
       contacts += static_cast<std::size_t>(nc);
       nc = 0;
