@@ -274,7 +274,7 @@ class SoftSphereEngine {
   };
   struct DriftResult {
     double disp2 = 0.0;  // [m^2] largest residual displacement since the build
-    std::size_t fast = 0;  // first grain that moved too far in one step (n: none)
+    std::size_t fast = std::numeric_limits<std::size_t>::max();  // first grain that moved too far in one step (>= n: none)
   };
 
   // Counts the step against the list, then moves the Lees-Edwards images to where the
@@ -345,7 +345,7 @@ class SoftSphereEngine {
     const std::size_t n = p_.size();
     const DriftPlan plan = begin_drift();
     drift_results_.resize(static_cast<std::size_t>(nthreads));
-    const bool record = begin_forces(nthreads);
+    begin_forces(nthreads);
     DriftResult all{0.0, n};
     bool due = false;
 #pragma omp parallel num_threads(nthreads)
@@ -364,7 +364,7 @@ class SoftSphereEngine {
     }
     end_drift(all);
     if (due) {
-      record_next_ = record;  // the recording goes to the evaluation after the rebuild
+      record_next_ = recording_;  // the recording goes to the evaluation after the rebuild
       return false;
     }
     end_forces();
@@ -494,11 +494,6 @@ class SoftSphereEngine {
       block_[t] = i;
     }
     blocks_for_build_ = list_.builds();
-    size_thread_buffers(nthreads);
-  }
-
-  void size_thread_buffers(int nthreads) {
-    const auto& start = list_.pairs().row_start();
     // Room for every reaction a block can send elsewhere (its entries with j beyond the
     // block), so that the force loop never allocates.
     foreign_.resize(static_cast<std::size_t>(nthreads));
@@ -530,14 +525,13 @@ class SoftSphereEngine {
     end_forces();
   }
 
-  // Per-thread state of one force evaluation; returns whether it records the contacts.
-  bool begin_forces(int nthreads) {
+  // Per-thread state of one force evaluation (recording_: whether it records the contacts).
+  void begin_forces(int nthreads) {
     worst_.assign(static_cast<std::size_t>(nthreads), OverlapRecord{});
     thread_sums_.assign(static_cast<std::size_t>(nthreads), ThreadSums{});
     recording_ = record_next_;
     record_next_ = false;
     if (recording_) recorded_.resize(static_cast<std::size_t>(nthreads));
-    return recording_;
   }
 
   // The forces of thread t's row block (called by every thread of the region, which contains
