@@ -12,7 +12,7 @@ add_library(granrheo_rheometer
             drives/make_drives.cpp drives/pressure_plate.cpp drives/stress_plate.cpp drives/pressure_lees_edwards.cpp
             shear_cell.cpp plates.cpp wall_servo.cpp observables.cpp scene_physics.cpp run_outcome.cpp
             sample_series.cpp statistics.cpp steady_state.cpp restart.cpp interrupt.cpp checkpoint_file.cpp
-            run_cost.cpp error_model.cpp)
+            run_cost.cpp error_model.cpp target_error.cpp)
 add_library(granrheo::rheometer ALIAS granrheo_rheometer)
 target_link_libraries(granrheo_rheometer PUBLIC granrheo::rheometer_io granrheo::contact
                       PRIVATE tomlplusplus::tomlplusplus SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared

@@ -15,6 +15,7 @@
 #include "core/toml_reader.hpp"
 #include "rheometer/engine_choice.hpp"
 #include "rheometer/shear_run.hpp"
+#include "rheometer/target_error.hpp"
 
 namespace granrheo::rheometer {
 
@@ -37,13 +38,13 @@ RunWork run_work(const Scene& s, bool chained) {
   w.time_step = w.contact_dynamics ? s.time.cd_strain_per_step / imposed_shear_rate(s, s.cell.height_d * d)
                                    : scene_time_step(s);
   w.shear_rate = imposed_shear_rate(s, s.cell.height_d * d);
-  w.strain = s.run.strain;
   w.transient_strain = s.run.transient_strain >= 0.0 ? s.run.transient_strain : std::min(1.0, 0.5 * s.run.strain);
+  w.strain = expected_stop_strain(s, w.transient_strain);
   // The rigid engine's work is counted in collisions, contact dynamics' in grains and strain
   // (estimate_cost).
   if (w.rigid || w.contact_dynamics) return w;
-  const double shear_steps = s.run.strain / (w.shear_rate * w.time_step);
-  w.transient_steps = shear_steps * w.transient_strain / s.run.strain;
+  const double shear_steps = w.strain / (w.shear_rate * w.time_step);
+  w.transient_steps = shear_steps * w.transient_strain / w.strain;
   w.averaging_steps = shear_steps - w.transient_steps;
   if (!volume && !chained && s.run.start_from.empty()) {
     // The plate settles in (0.45 h/d + 2.5) d sqrt(rho/P) of simulated time (measured 2,500
@@ -235,10 +236,16 @@ CostEstimate estimate_cost(const Scene& s, const ThroughputCalibration& c, bool 
   e.threads = e.work.rigid ? 1 : scene_threads(s);
   e.basis = c.measured ? "calibrated on " + c.machine + " (" + c.date + ")"
                        : "uncalibrated (" + c.machine + "; run granrheo bench --calibrate for this machine)";
+  if (s.run.target_relative_error > 0.0) {
+    std::ostringstream note;
+    note << "run.target_relative_error = " << s.run.target_relative_error << ": priced to the expected stop at strain "
+         << e.work.strain << " of run.strain = " << s.run.strain << " (error laws of the paper cell, docs/accuracy.md)";
+    e.notes.push_back(note.str());
+  }
   if (e.work.contact_dynamics) {
     // Its CPU per free grain and unit strain (the model auto uses), scaled by this machine's
     // factor; the wall time by its measured speedup.
-    e.cpu_seconds = contact_dynamics_per_grain_strain(s) * c.cd_factor * e.work.free_grains * s.run.strain +
+    e.cpu_seconds = contact_dynamics_per_grain_strain(s) * c.cd_factor * e.work.free_grains * e.work.strain +
                     1e-9 * c.setup_ns_per_grain * e.work.free_grains;
     e.wall_seconds = e.threads > 1 ? e.cpu_seconds / c.cd_speedup : e.cpu_seconds;
     if (s.drive.mode == DriveMode::pressure) e.notes.push_back("contact dynamics' settling under the plate is not priced");
@@ -247,7 +254,7 @@ CostEstimate estimate_cost(const Scene& s, const ThroughputCalibration& c, bool 
   if (e.work.rigid) {
     // The event-driven engine runs on one thread; its CPU per free grain and unit strain is
     // the measured model auto uses, scaled by this machine's factor.
-    e.cpu_seconds = rigid_cost_model(s).rigid_per_grain_strain * c.rigid_factor * e.work.free_grains * s.run.strain +
+    e.cpu_seconds = rigid_cost_model(s).rigid_per_grain_strain * c.rigid_factor * e.work.free_grains * e.work.strain +
                     1e-9 * c.setup_ns_per_grain * e.work.free_grains;
     e.wall_seconds = e.cpu_seconds;
     return e;
@@ -292,6 +299,7 @@ std::string describe_estimate(const CostEstimate& e) {
   if (w.rigid) {
     o << "cost estimate (rigid engine, one thread): " << w.free_grains << " grains over strain " << w.strain
       << ": CPU " << e.cpu_seconds << " s; " << e.basis << "\n";
+    for (const auto& note : e.notes) o << "  (" << note << ")\n";
     return o.str();
   }
   if (w.contact_dynamics) {

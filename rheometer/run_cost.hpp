@@ -21,7 +21,7 @@ struct RunWork {
   double compression_steps = 0.0;  ///< DEM steps settling the plate (pressure mode, fresh start)
   double transient_steps = 0.0;    ///< shear steps before the steady state (an estimate when auto)
   double averaging_steps = 0.0;    ///< shear steps averaged
-  double strain = 0.0;             ///< [-] run.strain
+  double strain = 0.0;             ///< [-] run.strain, or where the target-error stop is expected
   double transient_strain = 0.0;   ///< [-] run.transient_strain, or the estimate used for "auto"
   double time_step = 0.0;          ///< [s]
   double shear_rate = 0.0;         ///< [1/s] imposed

@@ -22,6 +22,7 @@
 #include "rheometer/shear_engine.hpp"
 #include "rheometer/shear_run.hpp"
 #include "rheometer/steady_state.hpp"
+#include "rheometer/target_error.hpp"
 
 namespace granrheo::rheometer {
 
@@ -333,16 +334,16 @@ class ShearLoop {
   }
 
   bool target_error_reached() const {
-    // Block averaging needs blocks longer than the correlation time (~0.1-1 strain): at least
-    // 256 steady samples (16 blocks of 16) and 2 strain units before an error is trusted.
     const std::size_t first = steady_start(series_, scene_.run.transient_strain);
-    if (series_.size() < first + 256) return false;
-    if (series_.strain.back() - (first > 0 ? series_.strain[first - 1] : 0.0) < 2.0) return false;
+    if (series_.size() < first + target_error_min_samples) return false;
+    if (series_.strain.back() - (first > 0 ? series_.strain[first - 1] : 0.0) < target_error_min_strain) return false;
     const SteadyState st = analyse_steady_state(series_, first, steady_inputs());
-    const SteadyValue& mu = find_value(st.values, "mu");
-    const SteadyValue& phi = find_value(st.values, "volume_fraction");
     const double target = scene_.run.target_relative_error;
-    return mu.error <= target * std::abs(mu.mean) && phi.error <= target * phi.mean;
+    for (std::string_view name : target_error_observables(scene_)) {
+      const SteadyValue& v = find_value(st.values, std::string(name));
+      if (!(v.error <= target * std::abs(v.mean))) return false;
+    }
+    return true;
   }
 
   void report(const std::string& stage, double strain, double eta, double p, double mu, double phi, double inertial) {

@@ -16,16 +16,19 @@ namespace {
 
 struct Fig2Ranges {
   std::vector<double> inertial, ratios, pressures;
+  double target_error;  ///< run.target_relative_error of every point (0: the whole run.strain)
 };
 
 Fig2Ranges fig2_ranges(FigurePreset p) {
   switch (p) {
     // Pressures not in ratios of powers of 2: at fixed P/E, P and 4P would be the same run
     // scaled exactly in floating point (bit-identical, measured), not an independent check.
-    case FigurePreset::smoke: return {{0.1, 0.3}, {0.03, 3.0}, {1000.0, 3000.0}};
-    case FigurePreset::quick: return {{0.02, 0.05, 0.1, 0.2, 0.4}, {0.01, 0.1, 0.3, 1.0, 5.0}, {1000.0, 3000.0}};
+    case FigurePreset::smoke: return {{0.1, 0.3}, {0.03, 3.0}, {1000.0, 3000.0}, 0.0};
+    case FigurePreset::quick: return {{0.02, 0.05, 0.1, 0.2, 0.4}, {0.01, 0.1, 0.3, 1.0, 5.0}, {1000.0, 3000.0}, 0.0};
     case FigurePreset::paper:
-      return {{0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.4}, {0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 5.0}, {300.0, 1000.0, 3000.0}};
+      // mu to 0.5% (the branches of neighbouring F*/(P d^2) lie ~4% apart in mu): about 12
+      // strain units averaged in the paper cell instead of 44; phi then has 0.03%.
+      return {{0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.4}, {0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 5.0}, {300.0, 1000.0, 3000.0}, 0.005};
   }
   return {};
 }
@@ -45,16 +48,19 @@ FigurePlan fig2_plan(FigurePreset p, FigureStages&) {
   const Fig2Ranges r = fig2_ranges(p);
   std::ostringstream s;
   s << "# Fig. 2: pressure-imposed mu(I), phi(I): constant mu_p = 0.2, 0.7 and the tanh law (Eq. 1)\n"
-       "# at several F*/(P d^2), each at several P (so several F*), P/E = 1e-4.\n";
+       "# at several F*/(P d^2), each at several P (so several F*), P/E = 1e-4; the constant-mu_p\n"
+       "# branches at the lowest P only (at a fixed P/E they are one dimensionless run).\n";
+  if (r.target_error > 0.0) s << "set = [\"run.target_relative_error=" << r.target_error << "\"]\n";
   // Each P with E = 1e4 P: P/E = 1e-4 throughout, so that runs at the same F*/(P d^2) differ
   // in P and F* only and dimensional analysis says they must agree (and each costs the same
   // steps per strain: dt ~ E^(-1/2), gdot ~ P^(1/2)).
   for (double pressure : r.pressures) {
     s << "\n[[sweeps]]\nname = \"P" << pressure << "\"\n"
       << "set = [\"drive.pressure=" << pressure << "\", \"material.youngs_modulus=" << 1e4 * pressure << "\"]\n"
-      << "grid = { \"drive.inertial_number\" = [" << toml_list(r.inertial) << "], "
-      << "\"friction\" = [{law = \"coulomb\", mu = 0.2}, {law = \"coulomb\", mu = 0.7}";
-    for (double x : r.ratios) s << ", {law = \"tanh\", mu1 = 0.2, mu2 = 0.7, critical_force_pd2 = " << x << "}";
+      << "grid = { \"drive.inertial_number\" = [" << toml_list(r.inertial) << "], \"friction\" = [";
+    const char* sep = "";
+    if (pressure == r.pressures.front()) s << "{law = \"coulomb\", mu = 0.2}, {law = \"coulomb\", mu = 0.7}", sep = ", ";
+    for (double x : r.ratios) s << sep << "{law = \"tanh\", mu1 = 0.2, mu2 = 0.7, critical_force_pd2 = " << x << "}", sep = ", ";
     s << "] }\n";
   }
   return {base_scene_toml(p), s.str()};
@@ -74,7 +80,7 @@ FigureData fig2_build(const SweepSpec& spec, FigurePreset preset, const FigureIn
   const int pb = f.add_panel({.label = "(b)", .row = 0, .col = 1, .xlabel = "$I$", .ylabel = "$\\phi$ (central region)", .xscale = "log"});
 
   // Constant mu_p: squares (blue mu_1, red mu_2); the tanh law: circles coloured by F*/(P d^2).
-  std::map<double, std::vector<const PointResult*>> constant;  // by mu_p (P = lowest only)
+  std::map<double, std::vector<const PointResult*>> constant;  // by mu_p (run at the lowest P only)
   Series tanh_mu{.panel = pa, .label = "tanh law, Eq. (1)", .color_label = "$F^*/(P d^2)$", .log_color = true};
   tanh_mu.colormap = "plasma";
   Series tanh_phi = tanh_mu;

@@ -31,21 +31,26 @@ struct Fig3Ranges {
   std::vector<double> family_ratios, inset_ratios, family_rates;
   std::vector<double> dst_phis, dst_rates;
   double fresh_strain, chained_strain;
+  /// run.target_relative_error of the calibration, family and inset runs (0: their whole
+  /// strain); the DST sweeps keep their fixed strains, which set the sweep's pace.
+  double target_error;
 };
 
 Fig3Ranges fig3_ranges(FigurePreset p) {
   switch (p) {
     case FigurePreset::smoke:
-      return {{0.55, 0.565}, {1}, 0.576, 0.587, {1e-5}, {1e-5}, {10.0, 40.0}, {0.576}, {10.0, 40.0}, 1.5, 1.0};
+      return {{0.55, 0.565}, {1}, 0.576, 0.587, {1e-5}, {1e-5}, {10.0, 40.0}, {0.576}, {10.0, 40.0}, 1.5, 1.0, 0.0};
     case FigurePreset::quick:
       return {{0.550, 0.560, 0.570}, {1, 2}, 0.576, 0.587, {1e-6, 5e-6, 1e-5, 2.5e-5}, {5e-6, 1e-5},
               {2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0}, {0.560, 0.565, 0.570, 0.578, 0.582, 0.585},
-              {3.0, 4.5, 7.0, 10.0, 15.0, 22.0, 33.0, 50.0, 75.0}, 12.0, 6.0};
+              {3.0, 4.5, 7.0, 10.0, 15.0, 22.0, 33.0, 50.0, 75.0}, 12.0, 6.0, 0.0};
     case FigurePreset::paper:
       return {{0.555, 0.560, 0.565, 0.570}, {1, 2, 3}, 0.576, 0.587, {5e-7, 1e-6, 2.5e-6, 5e-6, 1e-5, 2.5e-5},
               {2.5e-6, 5e-6, 1e-5}, {0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 500.0},
               {0.570, 0.576, 0.580, 0.583, 0.585, 0.587},
-              {2.0, 3.0, 4.5, 7.0, 10.0, 15.0, 22.0, 33.0, 50.0, 75.0, 110.0}, 20.0, 8.0};
+              // P/(rho d^2 gdot^2) to 2% (the flow curves span decades; the DST jump is x10 and
+              // more): about 5 strain units averaged in the paper cell.
+              {2.0, 3.0, 4.5, 7.0, 10.0, 15.0, 22.0, 33.0, 50.0, 75.0, 110.0}, 20.0, 8.0, 0.02};
   }
   return {};
 }
@@ -60,7 +65,7 @@ struct CurvePoint {
 FigurePlan fig3_plan(FigurePreset p, FigureStages& stages) {
   const Fig3Ranges r = fig3_ranges(p);
   const Calibration c =
-      calibrate(stages.run("calibration", {volume_base_toml(p), calibration_sweep(r.calibration_global, r.calibration_seeds)}));
+      calibrate(stages.run("calibration", {volume_base_toml(p), calibration_sweep(r.calibration_global, r.calibration_seeds, r.target_error)}));
 
   std::ostringstream s;
   s << std::setprecision(6);
@@ -69,11 +74,13 @@ FigurePlan fig3_plan(FigurePreset p, FigureStages& stages) {
     << "set = [\"drive={mode=\\\"volume\\\", volume_fraction=0.56, shear_rate=10.0}\", \"~cell.packing_fraction\", "
     << "\"run.strain=" << r.fresh_strain << "\"]\n";
   const auto family = [&](const std::string& name, double bulk, const std::vector<double>& ratios,
-                          const std::vector<double>& rates, const std::string& direction, bool constants) {
+                          const std::vector<double>& rates, const std::string& direction, bool constants,
+                          double target_error) {
     // The global phi is an axis (of one value) so that it names the points: a changed
     // calibration never reuses results made at another phi.
-    s << "\n[[sweeps]]\nname = \"" << name << "\"\n"
-      << "grid = { \"drive.volume_fraction\" = [" << std::setprecision(5) << c.global_for(bulk) << std::setprecision(6)
+    s << "\n[[sweeps]]\nname = \"" << name << "\"\n";
+    if (target_error > 0.0) s << "set = [\"run.target_relative_error=" << target_error << "\"]\n";
+    s << "grid = { \"drive.volume_fraction\" = [" << std::setprecision(5) << c.global_for(bulk) << std::setprecision(6)
       << "], \"friction\" = [";
     bool first = true;
     if (constants) {
@@ -86,12 +93,12 @@ FigurePlan fig3_plan(FigurePreset p, FigureStages& stages) {
       << "chain = { key = \"drive.shear_rate\", direction = \"" << direction << "\", set = [\"run.strain="
       << r.chained_strain << "\"] }\n";
   };
-  family("family", r.family_phi, r.family_ratios, r.family_rates, "up", true);
-  family("inset", r.inset_phi, r.inset_ratios, r.family_rates, "up", false);
+  family("family", r.family_phi, r.family_ratios, r.family_rates, "up", true, r.target_error);
+  family("inset", r.inset_phi, r.inset_ratios, r.family_rates, "up", false, r.target_error);
   for (double phi : r.dst_phis) {
     std::ostringstream name;
     name << "dst" << std::setprecision(4) << phi;
-    family(name.str(), phi, {1e-5}, r.dst_rates, "both", false);
+    family(name.str(), phi, {1e-5}, r.dst_rates, "both", false, 0.0);
   }
   return {volume_base_toml(p), s.str()};
 }

@@ -23,8 +23,9 @@ struct Calibration {
 std::string volume_base_toml(FigurePreset p);
 
 /// The sweep of a calibration stage: constant mu_p 0.2 and 0.7 at 10/s, the given global phi
-/// and seeds.
-std::string calibration_sweep(const std::vector<double>& global_phi, const std::vector<double>& seeds);
+/// and seeds; target_error > 0 stops each run at that relative error (run.target_relative_error).
+std::string calibration_sweep(const std::vector<double>& global_phi, const std::vector<double>& seeds,
+                              double target_error = 0.0);
 
 /// The straight line through the finished calibration runs (the default with fewer than 2).
 Calibration calibrate(const SweepSpec& spec);

@@ -8,6 +8,7 @@
 #include "rheometer/run_cost.hpp"
 #include "rheometer/scene.hpp"
 #include "rheometer/shear_run.hpp"
+#include "rheometer/target_error.hpp"
 #include "support/error_message.hpp"
 
 using namespace granrheo;
@@ -34,6 +35,35 @@ TEST_CASE("The work of a scene follows from its cell, rate, time step and strain
   const RunWork rigid = run_work(scene({"engine.kind=\"rigid\"", "drive={mode=\"volume\", volume_fraction=0.55, shear_rate=10.0}"}));
   CHECK(rigid.rigid);
   CHECK(rigid.steps() == 0.0);
+}
+
+TEST_CASE("A target error is priced to where the run is expected to stop", "[accuracy][cost]") {
+  // Paper cell (20 d): mu's law 1.72% / sqrt(strain) binds; 0.5% needs (1.72 / 0.5)^2 = 11.8
+  // strain units after the transient of 1 (auto), checked each unit: the stop at strain 13.
+  const Scene paper = parse_scene("preset = \"paper\"\n", "test", {"run.strain=45", "run.target_relative_error=0.005"});
+  CHECK(error_prefactor("mu", paper) == Approx(0.0172));
+  CHECK(expected_stop_strain(paper, 1.0) == 13.0);
+  const RunWork w = run_work(paper);
+  CHECK(w.strain == 13.0);
+  CHECK(w.transient_steps + w.averaging_steps == Approx(13.0 / (w.shear_rate * w.time_step)).epsilon(1e-12));
+  // Never beyond run.strain; at least the smallest steady part the stop trusts (2.56 strain
+  // units of 256 samples at 0.01); off without a target.
+  CHECK(expected_stop_strain(parse_scene("preset = \"paper\"\n", "test", {"run.strain=10", "run.target_relative_error=0.001"}), 1.0) == 10.0);
+  CHECK(expected_stop_strain(parse_scene("preset = \"paper\"\n", "test", {"run.strain=45", "run.target_relative_error=0.5"}), 1.0) == 4.0);
+  CHECK(expected_stop_strain(parse_scene("preset = \"paper\"\n", "test", {"run.strain=45"}), 1.0) == 45.0);
+  // The quick cell (10 d) has the prefactors the strain knob measured there: mu 3.2%, phi 0.48%.
+  const Scene quick = scene({"run.target_relative_error=0.01"});
+  CHECK(error_prefactor("mu", quick) == Approx(0.0316).epsilon(0.02));
+  CHECK(error_prefactor("volume_fraction", quick) == Approx(0.0048).epsilon(0.07));
+  // Under imposed volume the stop also waits for P/(rho d^2 gdot^2), whose law (4.3% in the
+  // paper cell) binds: 2% needs 4.6 strain units.
+  const Scene volume = parse_scene("preset = \"paper\"\n", "test",
+                                   {"drive={mode=\"volume\", volume_fraction=0.56, shear_rate=10.0}", "~cell.packing_fraction",
+                                    "run.strain=20", "run.target_relative_error=0.02"});
+  CHECK(target_error_observables(volume).size() == 3);
+  CHECK(target_error_observables(paper).size() == 2);
+  CHECK(expected_stop_strain(volume, 1.0) == 6.0);
+  REQUIRE_THROWS_AS(error_prefactor("gap", paper), InputError);
 }
 
 TEST_CASE("A calibration file round-trips, and a damaged one is refused naming the key", "[accuracy][cost]") {

@@ -163,6 +163,18 @@ TEST_CASE("a run stops at the target relative error", "[rheometer][integration]"
   CHECK(r.result("volume_fraction").error <= 0.02 * r.result("volume_fraction").mean);
 }
 
+TEST_CASE("under imposed volume the target error also waits for P/(rho d^2 gdot^2)", "[rheometer][integration]") {
+  // P*'s relative error is 3-5 times mu's here: a stop on mu and phi alone would leave it above.
+  Scene s = quick_scene("[friction]\nlaw = \"coulomb\"\nmu = 0.5\n[drive]\nmode = \"volume\"\n"
+                        "volume_fraction = 0.55\nshear_rate = 30.0\n"
+                        "[run]\nstrain = 40.0\ntarget_relative_error = 0.05\nprogress_seconds = 0.0\n");
+  const RunOutcome r = run_shear_cell(s);
+  CHECK(r.stop_reason == "target error reached");
+  CHECK(r.result("steady_strain").mean + r.result("transient_strain").mean < 40.0);
+  CHECK(r.result("pressure_rescaled").error <= 0.05 * r.result("pressure_rescaled").mean);
+  CHECK(r.result("mu").error <= 0.05 * r.result("mu").mean);
+}
+
 TEST_CASE("the Adams servo holds the pressure of a default plate", "[rheometer][integration]") {
   // Default plate mass: the servo is not stiff, and CVODE's non-stiff method suffices.
   const Scene s = quick_scene("[friction]\nlaw = \"coulomb\"\nmu = 0.5\n[drive]\nmode = \"pressure\"\n"
