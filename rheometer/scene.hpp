@@ -83,6 +83,7 @@ struct RunSpec {
   double strain = 45.0;                ///< [-] total shear strain V_top t / h
   double transient_strain = -1.0;      ///< [-] strain dropped before averaging; < 0: detected (MSER)
   double target_relative_error = 0.0;  ///< [-] stop once mu, phi (and P* at imposed volume) reach it (0: off)
+  double target_min_steady_strain = 2.0;  ///< [-] and only after this much steady strain
   double sample_strain = 0.01;         ///< [-] strain between samples of the time series
   double central_exclusion_d = 3.0;    ///< [d] excluded next to each plate for bulk observables
   double profile_bin_d = 0.5;          ///< [d] bin width of the profiles v_x(z), phi(z)

@@ -382,6 +382,7 @@ SceneSection run_section() {
               else o << "transient_strain = " << toml_double(s.run.transient_strain) << "\n";
             }},
            number_key("target_relative_error", [](auto& s) -> auto& { return s.run.target_relative_error; }, Range::ge(0)),
+           number_key("target_min_steady_strain", [](auto& s) -> auto& { return s.run.target_min_steady_strain; }, Range::ge(0)),
            {"sample_strain",
             [](const Reader& r, Scene& s) {
               auto& u = s.run;

@@ -336,7 +336,8 @@ class ShearLoop {
   bool target_error_reached() const {
     const std::size_t first = steady_start(series_, scene_.run.transient_strain);
     if (series_.size() < first + target_error_min_samples) return false;
-    if (series_.strain.back() - (first > 0 ? series_.strain[first - 1] : 0.0) < target_error_min_strain) return false;
+    if (series_.strain.back() - (first > 0 ? series_.strain[first - 1] : 0.0) < scene_.run.target_min_steady_strain)
+      return false;
     const SteadyState st = analyse_steady_state(series_, first, steady_inputs());
     const double target = scene_.run.target_relative_error;
     for (std::string_view name : target_error_observables(scene_)) {

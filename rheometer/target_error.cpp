@@ -39,7 +39,7 @@ double expected_stop_strain(const Scene& scene, double transient_strain) {
   const RunSpec& run = scene.run;
   const double target = run.target_relative_error;
   if (!(target > 0.0)) return run.strain;
-  double averaging = std::max(target_error_min_strain, static_cast<double>(target_error_min_samples) * run.sample_strain);
+  double averaging = std::max(run.target_min_steady_strain, static_cast<double>(target_error_min_samples) * run.sample_strain);
   for (std::string_view v : target_error_observables(scene)) {
     const double a = error_prefactor(v, scene) / target;
     averaging = std::max(averaging, a * a);

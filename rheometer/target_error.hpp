@@ -11,9 +11,9 @@
 namespace granrheo::rheometer {
 
 /// The stop trusts a block-averaging error only over at least 256 steady samples (16 blocks of
-/// 16) and 2 steady strain units (blocks longer than the correlation strain, ~0.1-1).
+/// 16) and run.target_min_steady_strain steady strain units (default 2; blocks must outlast
+/// the correlation strain, which reaches ~1 for phi at I <= 0.02).
 constexpr std::size_t target_error_min_samples = 256;
-constexpr double target_error_min_strain = 2.0;
 
 /// The steady values whose relative standard error must reach the target: mu and the bulk
 /// volume fraction; under imposed volume also P/(rho d^2 gdot^2), what the volume-imposed

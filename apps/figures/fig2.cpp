@@ -26,8 +26,8 @@ Fig2Ranges fig2_ranges(FigurePreset p) {
     case FigurePreset::smoke: return {{0.1, 0.3}, {0.03, 3.0}, {1000.0, 3000.0}, 0.0};
     case FigurePreset::quick: return {{0.02, 0.05, 0.1, 0.2, 0.4}, {0.01, 0.1, 0.3, 1.0, 5.0}, {1000.0, 3000.0}, 0.0};
     case FigurePreset::paper:
-      // mu to 0.5% (the branches of neighbouring F*/(P d^2) lie ~4% apart in mu): about 12
-      // strain units averaged in the paper cell instead of 44; phi then has 0.03%.
+      // mu to 0.5% (the branches of neighbouring F*/(P d^2) lie ~4% apart in mu), at least 10
+      // strain units averaged (target_error_sets): about 12 in the paper cell instead of 44.
       return {{0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.4}, {0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 5.0}, {300.0, 1000.0, 3000.0}, 0.005};
   }
   return {};
@@ -50,7 +50,7 @@ FigurePlan fig2_plan(FigurePreset p, FigureStages&) {
   s << "# Fig. 2: pressure-imposed mu(I), phi(I): constant mu_p = 0.2, 0.7 and the tanh law (Eq. 1)\n"
        "# at several F*/(P d^2), each at several P (so several F*), P/E = 1e-4; the constant-mu_p\n"
        "# branches at the lowest P only (at a fixed P/E they are one dimensionless run).\n";
-  if (r.target_error > 0.0) s << "set = [\"run.target_relative_error=" << r.target_error << "\"]\n";
+  if (r.target_error > 0.0) s << "set = [" << target_error_sets(r.target_error) << "]\n";
   // Each P with E = 1e4 P: P/E = 1e-4 throughout, so that runs at the same F*/(P d^2) differ
   // in P and F* only and dimensional analysis says they must agree (and each costs the same
   // steps per strain: dt ~ E^(-1/2), gdot ~ P^(1/2)).

@@ -49,7 +49,7 @@ Fig3Ranges fig3_ranges(FigurePreset p) {
               {2.5e-6, 5e-6, 1e-5}, {0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 500.0},
               {0.570, 0.576, 0.580, 0.583, 0.585, 0.587},
               // P/(rho d^2 gdot^2) to 2% (the flow curves span decades; the DST jump is x10 and
-              // more): about 5 strain units averaged in the paper cell.
+              // more), at least 10 strain units averaged (target_error_sets).
               {2.0, 3.0, 4.5, 7.0, 10.0, 15.0, 22.0, 33.0, 50.0, 75.0, 110.0}, 20.0, 8.0, 0.02};
   }
   return {};
@@ -79,7 +79,7 @@ FigurePlan fig3_plan(FigurePreset p, FigureStages& stages) {
     // The global phi is an axis (of one value) so that it names the points: a changed
     // calibration never reuses results made at another phi.
     s << "\n[[sweeps]]\nname = \"" << name << "\"\n";
-    if (target_error > 0.0) s << "set = [\"run.target_relative_error=" << target_error << "\"]\n";
+    if (target_error > 0.0) s << "set = [" << target_error_sets(target_error) << "]\n";
     s << "grid = { \"drive.volume_fraction\" = [" << std::setprecision(5) << c.global_for(bulk) << std::setprecision(6)
       << "], \"friction\" = [";
     bool first = true;

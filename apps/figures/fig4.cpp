@@ -24,8 +24,8 @@ Fig4Ranges fig4_ranges(FigurePreset p) {
     case FigurePreset::smoke: return {{0.1, 0.4, 0.6, 0.9}, {0.1, 0.2, 0.4}, 0.0};  // 4 mu_p: the laws against mu_p
     case FigurePreset::quick: return {{0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 0.9}, {0.02, 0.05, 0.1, 0.2, 0.4}, 0.0};
     case FigurePreset::paper:
-      // mu to 0.5% and phi to 0.03% (about 12 strain units averaged instead of 44): the fitted
-      // mu_c, phi_c then carry 0.2-0.3% and 0.0002, below the laws' spread between mu_p values.
+      // mu to 0.5%, at least 10 strain units averaged (target_error_sets), instead of 44: the
+      // fitted mu_c, phi_c then carry 0.2-0.3% and 0.0002-0.0006 (measured, docs/figures.md).
       return {{0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9}, {0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.4}, 0.005};
   }
   return {};
@@ -43,7 +43,7 @@ FigurePlan fig4_plan(FigurePreset p, FigureStages&) {
   const Fig4Ranges r = fig4_ranges(p);
   std::ostringstream s;
   s << "# Fig. 4: constant mu_p, pressure imposed (P = 1000 Pa): mu(I), phi(I) and Eqs. (4)-(5) fits.\n"
-    << (r.target_error > 0.0 ? "set = [\"run.target_relative_error=" + toml_list({r.target_error}) + "\"]\n" : "")
+    << (r.target_error > 0.0 ? "set = [" + target_error_sets(r.target_error) + "]\n" : "")
     << "[grid]\n\"friction.mu\" = [" << toml_list(r.mu_p) << "]\n\"drive.inertial_number\" = [" << toml_list(r.inertial) << "]\n";
   return {base_scene_toml(p), s.str()};
 }

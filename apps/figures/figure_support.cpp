@@ -175,6 +175,10 @@ std::string toml_list(const std::vector<double>& values) {
   return s.str();
 }
 
+std::string target_error_sets(double target) {
+  return "\"run.target_relative_error=" + toml_list({target}) + "\", \"run.target_min_steady_strain=10\"";
+}
+
 std::string with_error(double value, double error, int digits) {
   std::ostringstream s;
   s << std::setprecision(digits) << value << " +- " << std::setprecision(2) << error;

@@ -85,6 +85,12 @@ std::string own_onset_finding(const FigureInputs& inputs, double force_over_modu
 /// Numbers as the inside of a TOML array: "0.1, 0.2, 0.5".
 std::string toml_list(const std::vector<double>& values);
 
+/// The --set items (quoted, comma-separated, for a sweep's `set = [...]`) that stop a figure's
+/// run at `target` relative error (run.target_relative_error) after at least 10 steady strain
+/// units: over 4-6 units the block-averaging error of phi at I <= 0.02 came out 3 times too
+/// small (the paper cell's fig4, docs/figures.md).
+std::string target_error_sets(double target);
+
 /// "x = 0.1 +- 0.01" with `digits` significant digits.
 std::string with_error(double value, double error, int digits = 3);
 

@@ -16,7 +16,7 @@ std::string calibration_sweep(const std::vector<double>& global_phi, const std::
   std::ostringstream cal;
   cal << "# Bulk (central) phi against the imposed global phi of this cell, constant mu_p, gammadot = 10/s.\n"
       << "set = [\"drive={mode=\\\"volume\\\", volume_fraction=0.56, shear_rate=10.0}\", \"~cell.packing_fraction\"";
-  if (target_error > 0.0) cal << ", \"run.target_relative_error=" << target_error << "\"";
+  if (target_error > 0.0) cal << ", " << target_error_sets(target_error);
   cal << "]\n"
       << "[grid]\n\"drive.volume_fraction\" = [" << toml_list(global_phi) << "]\n"
       << "\"friction.mu\" = [0.2, 0.7]\n\"seed\" = [" << toml_list(seeds) << "]\n";

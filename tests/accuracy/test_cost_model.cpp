@@ -51,6 +51,10 @@ TEST_CASE("A target error is priced to where the run is expected to stop", "[acc
   CHECK(expected_stop_strain(parse_scene("preset = \"paper\"\n", "test", {"run.strain=10", "run.target_relative_error=0.001"}), 1.0) == 10.0);
   CHECK(expected_stop_strain(parse_scene("preset = \"paper\"\n", "test", {"run.strain=45", "run.target_relative_error=0.5"}), 1.0) == 4.0);
   CHECK(expected_stop_strain(parse_scene("preset = \"paper\"\n", "test", {"run.strain=45"}), 1.0) == 45.0);
+  // run.target_min_steady_strain raises the smallest steady part: 10 units, the stop at 11.
+  CHECK(expected_stop_strain(parse_scene("preset = \"paper\"\n", "test",
+                                         {"run.strain=45", "run.target_relative_error=0.5", "run.target_min_steady_strain=10"}),
+                             1.0) == 11.0);
   // The quick cell (10 d) has the prefactors the strain knob measured there: mu 3.2%, phi 0.48%.
   const Scene quick = scene({"run.target_relative_error=0.01"});
   CHECK(error_prefactor("mu", quick) == Approx(0.0316).epsilon(0.02));

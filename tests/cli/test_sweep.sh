@@ -41,6 +41,12 @@ check "every point done" test "$(column grid/index.csv status | sort -u)" = done
 check "mu finite with errors" all_finite <<< "$(column grid/index.csv mu; column grid/index.csv mu_error)"
 check "bulk and global phi, I, P, tau, P/(rho d^2 gdot^2), cost" all_finite <<< "$(for c in volume_fraction volume_fraction_global inertial_number pressure shear_stress pressure_rescaled particle_steps cpu_seconds; do column grid/index.csv $c; done)"
 check "names derived from the overrides" test -s grid/points/mu-0.7_inertial_number-0.05.h5
+# Costliest units first: I = 0.05 takes 4 times the steps of I = 0.2, so on one worker both
+# I = 0.05 points run before either I = 0.2 one (the sweep's order alternates them).
+sed 's/^output = "grid"/output = "lpt"/' grid.toml > lpt.toml
+out=$("$bin" sweep lpt.toml --jobs 1 2>&1)
+check "one worker runs the costliest points first" test "$(grep ' done in ' <<< "$out" | head -2 | grep -c 'inertial_number-0.05 ')" -eq 2
+check "the index keeps the sweep's order" test "$(column lpt/index.csv name | head -2 | tr '\n' ' ')" = "mu-0.2_inertial_number-0.05 mu-0.2_inertial_number-0.2 "
 if /usr/bin/python3 -c 'import h5py' 2>/dev/null; then
   check "index.h5 holds the same rows" /usr/bin/python3 -c '
 import h5py, sys

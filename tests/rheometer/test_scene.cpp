@@ -65,6 +65,7 @@ void require_same(const Scene& a, const Scene& b) {
   CHECK(a.run.strain == b.run.strain);
   CHECK(a.run.transient_strain == b.run.transient_strain);
   CHECK(a.run.target_relative_error == b.run.target_relative_error);
+  CHECK(a.run.target_min_steady_strain == b.run.target_min_steady_strain);
   CHECK(a.run.sample_strain == b.run.sample_strain);
   CHECK(a.run.central_exclusion_d == b.run.central_exclusion_d);
   CHECK(a.run.profile_bin_d == b.run.profile_bin_d);
