@@ -8,7 +8,9 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "core/errors.hpp"
 #include "meanfield/coulombian_rheology.hpp"
@@ -152,27 +154,33 @@ TEST_CASE("Bagnold scaling within 10%, bent by softness at high rates", "[rheome
   CHECK(fast.result("pressure_rescaled").mean < 0.5 * b.rescaled_pressure);
 }
 
-TEST_CASE("a run stops at the target relative error", "[rheometer][integration]") {
-  Scene s = quick_scene("[friction]\nlaw = \"coulomb\"\nmu = 0.5\n[drive]\nmode = \"pressure\"\n"
-                        "pressure = 1000.0\ninertial_number = 0.1\n"
-                        "[run]\nstrain = 40.0\ntarget_relative_error = 0.02\nprogress_seconds = 0.0\n");
-  const RunOutcome r = run_shear_cell(s);
+namespace {
+
+// A quick-cell run of at most 40 strain units with a target error: it stops early, with every
+// named steady value at the target.
+void check_target_stop(const std::string& drive, double target, const std::vector<std::string>& values) {
+  std::ostringstream run;
+  run << "[run]\nstrain = 40.0\ntarget_relative_error = " << target << "\nprogress_seconds = 0.0\n";
+  const RunOutcome r = run_shear_cell(quick_scene("[friction]\nlaw = \"coulomb\"\nmu = 0.5\n" + drive + run.str()));
   CHECK(r.stop_reason == "target error reached");
   CHECK(r.result("steady_strain").mean + r.result("transient_strain").mean < 40.0);
-  CHECK(r.result("mu").error <= 0.02 * r.result("mu").mean);
-  CHECK(r.result("volume_fraction").error <= 0.02 * r.result("volume_fraction").mean);
+  for (const auto& v : values) {
+    INFO(v << " = " << r.result(v).mean << " +- " << r.result(v).error);
+    CHECK(r.result(v).error <= target * r.result(v).mean);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("a run stops at the target relative error", "[rheometer][integration]") {
+  check_target_stop("[drive]\nmode = \"pressure\"\npressure = 1000.0\ninertial_number = 0.1\n", 0.02,
+                    {"mu", "volume_fraction"});
 }
 
 TEST_CASE("under imposed volume the target error also waits for P/(rho d^2 gdot^2)", "[rheometer][integration]") {
   // P*'s relative error is 3-5 times mu's here: a stop on mu and phi alone would leave it above.
-  Scene s = quick_scene("[friction]\nlaw = \"coulomb\"\nmu = 0.5\n[drive]\nmode = \"volume\"\n"
-                        "volume_fraction = 0.55\nshear_rate = 30.0\n"
-                        "[run]\nstrain = 40.0\ntarget_relative_error = 0.05\nprogress_seconds = 0.0\n");
-  const RunOutcome r = run_shear_cell(s);
-  CHECK(r.stop_reason == "target error reached");
-  CHECK(r.result("steady_strain").mean + r.result("transient_strain").mean < 40.0);
-  CHECK(r.result("pressure_rescaled").error <= 0.05 * r.result("pressure_rescaled").mean);
-  CHECK(r.result("mu").error <= 0.05 * r.result("mu").mean);
+  check_target_stop("[drive]\nmode = \"volume\"\nvolume_fraction = 0.55\nshear_rate = 30.0\n", 0.05,
+                    {"pressure_rescaled", "mu", "volume_fraction"});
 }
 
 TEST_CASE("the Adams servo holds the pressure of a default plate", "[rheometer][integration]") {
