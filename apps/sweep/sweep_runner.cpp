@@ -144,7 +144,7 @@ class SweepRun {
 
   void select_units() {
     std::vector<int> todo;
-    std::map<int, double> unit_cost;  // [s] estimated CPU of each unit's points to run
+    std::vector<double> unit_cost(spec_.units.size(), 0.0);  // [s] estimated CPU of each unit's points to run
     for (std::size_t u = 0; u < spec_.units.size(); ++u) {
       if (!in_shard(u)) continue;
       shard_points_ += static_cast<int>(spec_.units[u].size());
@@ -158,7 +158,7 @@ class SweepRun {
         scene.threads = threads_;
         const rheometer::CostEstimate e = rheometer::estimate_cost(scene, calibration_, chained);
         estimate_[k] = e.cpu_seconds;
-        unit_cost[static_cast<int>(u)] += e.cpu_seconds;
+        unit_cost[u] += e.cpu_seconds;
         remaining_ += e.cpu_seconds;
         particle_steps_ += e.work.particle_steps();  // 0 for the rigid engine: it counts no steps
         point_wall_ += e.wall_seconds;
@@ -169,7 +169,9 @@ class SweepRun {
     // Costliest units first (the LPT rule): the long ones start while short ones fill the other
     // workers, so the sweep ends on a short unit instead of idling behind a long one. Equal
     // costs keep the sweep's order; the results do not depend on it.
-    std::stable_sort(todo.begin(), todo.end(), [&](int a, int b) { return unit_cost[a] > unit_cost[b]; });
+    std::stable_sort(todo.begin(), todo.end(), [&](int a, int b) {
+      return unit_cost[static_cast<std::size_t>(a)] > unit_cost[static_cast<std::size_t>(b)];
+    });
     queue_.set_units(todo);
   }
 
