@@ -451,12 +451,16 @@ EngineChoice checked_choice(const Scene& scene) {
   return choice;
 }
 
+const int process_threads = omp_get_max_threads();  // before any run set another count
+
 void use_threads(const Scene& scene, EngineKind kind) {
   if (kind == EngineKind::rigid) return;  // one thread always
-  if (scene.threads > 0) omp_set_num_threads(scene.threads);
+  omp_set_num_threads(scene.threads > 0 ? scene.threads : default_threads());
 }
 
 }  // namespace
+
+int default_threads() { return process_threads; }
 
 RunOutcome run_shear_cell(const Scene& scene, const std::function<void(const RunProgress&)>& progress) {
   return run_shear_cell(scene, CheckpointControl{}, false, RunHooks{progress, {}});

@@ -65,6 +65,10 @@ struct RunOutcome {
 RunOutcome run_shear_cell(const Scene& scene,
                           const std::function<void(const RunProgress&)>& progress = {});
 
+/// The OpenMP threads a scene with threads = 0 runs on: those the process started with (all
+/// cores, or OMP_NUM_THREADS), whatever an earlier run in the same process set.
+int default_threads();
+
 /// What the caller adds to a run: progress lines, and the jamming volume fraction phi_c(mu_p)
 /// of rigid grains for the message of a volume-imposed run stopped at the overlap limit (the
 /// rheometer has no jamming model; the apps pass the mean field's paper fit,

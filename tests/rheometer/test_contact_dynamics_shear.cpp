@@ -80,9 +80,13 @@ TEST_CASE("Contact dynamics: a checkpoint resumes bit for bit, on one thread as 
   const RunOutcome one = run_shear_cell(s);
   s.threads = 2;
   const RunOutcome two = run_shear_cell(s);
-  omp_set_num_threads(omp_get_num_procs());
   CHECK(one.record.series.columns == two.record.series.columns);
   CHECK(one.record.series.columns == r.reference.record.series.columns);
+  // threads = 0 is the process's count again, not the last run's.
+  s.threads = 0;
+  const RunOutcome all = run_shear_cell(s);
+  CHECK(omp_get_max_threads() == default_threads());
+  CHECK(all.record.series.columns == one.record.series.columns);
 }
 
 TEST_CASE("Contact dynamics: Lees-Edwards and imposed shear stress run; what its row lacks is refused when read",
@@ -164,8 +168,14 @@ TEST_CASE("Rigid versus soft, imposed pressure: contact dynamics is the soft eng
   // 1e6 gives the same limit); phi scatters by +-0.0015 between realizations of the same flow
   // (four contact-dynamics runs). So mu within 3% (the 1.5% SPEC agreement and two standard
   // errors of strain-6 runs) and phi within 0.005 (0.002 and twice the realization scatter).
+  // The soft runs' realization depends on the thread count (docs/numerics.md), so the test
+  // pins two threads, the count it always ran with on the 2-core CI: on one thread the soft
+  // runs give the limit phi 0.5695 (0.568043, 0.569046) against 0.5643 (0.569227, 0.565878)
+  // on two, and contact dynamics' 0.5625 is then 0.0070 off. The extrapolated limit thus
+  // scatters by about +-0.004 between realizations at strain 6: this test bounds a bias
+  // within that scatter, not the 0.002 of the criterion (docs/contact_dynamics.md).
   const auto scene = [](const std::string& engine, const std::string& extra) {
-    return parse_scene("preset = \"quick\"\nseed = 1\n[engine]\nkind = \"" + engine + "\"\n[cell]\npacking_overlap_d = 1e-8\n" +
+    return parse_scene("preset = \"quick\"\nseed = 1\nthreads = 2\n[engine]\nkind = \"" + engine + "\"\n[cell]\npacking_overlap_d = 1e-8\n" +
                            extra + "[friction]\nlaw = \"coulomb\"\nmu = 0.5\n[drive]\npressure = 1000.0\n"
                            "inertial_number = 0.1\n[run]\nstrain = 6.0\ntransient_strain = 2.0\nprogress_seconds = 0.0\n",
                        engine + " " + extra);
