@@ -182,6 +182,7 @@ void EventDrivenEngine::grow_lists() {
   neighbours_.swap(moved);
   back_.swap(moved_back);
   capacity_ = wider;
+  kept_.resize(capacity_);
 }
 
 void EventDrivenEngine::add_neighbour(std::uint32_t i, std::uint32_t j, std::uint8_t code) {
@@ -231,11 +232,21 @@ void EventDrivenEngine::for_each_listable(std::uint32_t i, Visit&& visit) const 
     const Vec3 x = ci - Vec3{a * box_.length(0), b * box_.length(1), m * box_.length(2)};
     const CellSlot* slot = &cell_slots_[cell * cell_capacity_];
     const std::uint32_t count = cell_size_[cell];
-    for (std::uint32_t k = 0; k < count; ++k) {
-      const CellSlot& cu = slot[k];
-      const double reach = ri + cu.radius + shell_;
-      if (norm2(x - cu.x) < reach * reach && cu.grain != i && !(frozen_i && p_.frozen[cu.grain]))
-        visit(cu.grain, code);
+    // The distance test first, without a branch (a few in ten of a cell's grains are within
+    // reach, at random), then the visits in cell order.
+    constexpr std::uint32_t chunk = 32;
+    std::uint32_t within[chunk];
+    for (std::uint32_t k0 = 0; k0 < count; k0 += chunk) {
+      const std::uint32_t k1 = std::min(count, k0 + chunk);
+      std::uint32_t m = 0;
+      for (std::uint32_t k = k0; k < k1; ++k) {
+        const CellSlot& cu = slot[k];
+        const double reach = ri + cu.radius + shell_;
+        within[m] = cu.grain;
+        m += static_cast<std::uint32_t>((norm2(x - cu.x) < reach * reach) & (cu.grain != i));
+      }
+      for (std::uint32_t q = 0; q < m; ++q)
+        if (!(frozen_i && p_.frozen[within[q]])) visit(within[q], code);
     }
   };
   // Across a Lees-Edwards face the image's x runs over m d0 .. m d1 before the next tick:
@@ -357,6 +368,7 @@ void EventDrivenEngine::restart() {
   for (float r : listed_radius_) largest = std::max(largest, r);
   largest_reach_ = 2.0 * largest + shell_;
   if (capacity_ == 0) capacity_ = 16;
+  kept_.resize(capacity_);
   neighbours_.resize(n * capacity_);
   back_.resize(n * capacity_);
   neighbour_count_.assign(n, 0);
@@ -388,22 +400,33 @@ void EventDrivenEngine::check_initial_overlaps() {
   }
 }
 
+namespace {
+// a.b with its fused multiply-adds spelled out, as GCC contracts a.x b.x + a.y b.y + a.z b.z
+// where it has the choice (the y product rounded, x and z fused): left to the compiler, each
+// inlined copy may fuse other terms, and the same pair's collision time then differs by
+// round-off between two loops (or two builds).
+[[gnu::always_inline]] inline double fused_dot(const Vec3& a, const Vec3& b) {
+  return std::fma(a.z, b.z, std::fma(a.x, b.x, a.y * b.y));
+}
+}  // namespace
+
 // Inlined into the list walk: as a call it took half of the time (perf, 108000 grains).
-[[gnu::always_inline]] inline double EventDrivenEngine::pair_time(const Vec3& xi, const Vec3& vi, double ri,
-                                                                  std::uint32_t j, const Vec3& shift,
-                                                                  const Vec3& vshift, double within) const {
+[[gnu::always_inline]] inline EventDrivenEngine::PairTerms EventDrivenEngine::pair_terms(
+    const Vec3& xi, const Vec3& vi, double ri, std::uint32_t j, const Vec3& shift, const Vec3& vshift) const {
   const GrainState& g = state_[j];
   const Vec3 dv = vi - (g.v + vshift);
   const Vec3 dr = xi - (g.x + (now_ - g.t) * g.v + shift);
-  const double b = dot(dr, dv);
-  if (b >= 0.0) return never;
   const double sigma = ri + g.r;
-  const double c = dot(dr, dr) - sigma * sigma;
-  if (c <= 0.0) return now_;  // touching or overlapping by round-off, and approaching
-  if (c >= -2.0 * b * within) return never;  // t >= c / (-2 b): not within `within`
-  const double disc = b * b - dot(dv, dv) * c;
+  return {fused_dot(dr, dv), std::fma(-sigma, sigma, fused_dot(dr, dr)), fused_dot(dv, dv)};
+}
+
+[[gnu::always_inline]] inline double EventDrivenEngine::collision_time(const PairTerms& p, double within) const {
+  if (p.b >= 0.0) return never;
+  if (p.c <= 0.0) return now_;  // touching or overlapping by round-off, and approaching
+  if (p.c >= -2.0 * p.b * within) return never;  // t >= c / (-2 b): not within `within`
+  const double disc = std::fma(p.b, p.b, -(p.dv2 * p.c));
   if (disc <= 0.0) return never;
-  return now_ + c / (-b + std::sqrt(disc));  // the smaller root, without cancellation
+  return now_ + p.c / (-p.b + std::sqrt(disc));  // the smaller root, without cancellation
 }
 
 double EventDrivenEngine::exit_time(std::uint32_t i) const {
@@ -426,10 +449,24 @@ void EventDrivenEngine::rescan(std::uint32_t i) {
   const Neighbour* list = &neighbours_[i * capacity_];
   const std::uint32_t n = neighbour_count_[i];
   if (le_) update_image_shifts();  // (without Lees-Edwards the shifts are fixed, the image velocities 0)
+  // Two passes. The first keeps, without a branch, the partners approaching (b < 0) that can
+  // meet i before its list event (c < -2 b within, a bound on the root): about half the pairs
+  // approach, at random, so a branch per pair is mispredicted half the time. The second
+  // solves the few kept from the same terms in list order, as one pass would: the first
+  // pass's bound, from the list event, admits every partner that a bound shrinking with the
+  // best time so far admits.
+  const double within = best - now_;
+  Kept* kept = kept_.data();
+  std::uint32_t m = 0;
   for (std::uint32_t k = 0; k < n; ++k) {
     const Neighbour e = list[k];
-    const double t = pair_time(xi, vi, ri, e.j(), image_shift_[e.image()], image_velocity_[e.image()], best - now_);
-    if (t < best) best = t, partner = e.j();
+    const PairTerms p = pair_terms(xi, vi, ri, e.j(), image_shift_[e.image()], image_velocity_[e.image()]);
+    kept[m] = {p, e.j()};
+    m += static_cast<std::uint32_t>((p.b < 0.0) & (p.c < -2.0 * p.b * within));
+  }
+  for (std::uint32_t q = 0; q < m; ++q) {
+    const double t = collision_time(kept[q].terms, best - now_);
+    if (t < best) best = t, partner = kept[q].j;
   }
   candidate_[i] = best < exit_time_[i] ? Candidate{best, partner, count_[partner]} : Candidate{};
 }
@@ -449,8 +486,8 @@ void EventDrivenEngine::offer_frozen_collisions(std::uint32_t f) {
     if (p_.frozen[j]) continue;
     // The free grain's view: f's image as seen from j is the mirror image.
     const std::uint8_t back = mirror(static_cast<std::uint8_t>(list[k].image()));
-    const double t = pair_time(position_at(j, now_), state_[j].v, state_[j].r, f, image_shift_[back],
-                               image_velocity_[back], never);
+    const double t = collision_time(
+        pair_terms(position_at(j, now_), state_[j].v, state_[j].r, f, image_shift_[back], image_velocity_[back]), never);
     if (t < candidate_[j].time) {
       candidate_[j] = {t, f, count_[f]};
       schedule(j);
@@ -675,7 +712,7 @@ EventDrivenEngine::NextEvent EventDrivenEngine::brute_force_next_event() const {
             const double ox = a * box_.length(0) + (le_ ? m * offset_at(now_) : 0.0);
             const Vec3 shift{ox, b * box_.length(1), m * box_.length(2)};
             const Vec3 vshift{le_ ? m * options_.shear_velocity : 0.0, 0.0, 0.0};
-            const double t = pair_time(xi, state_[i].v, state_[i].r, j, shift, vshift, never);
+            const double t = collision_time(pair_terms(xi, state_[i].v, state_[i].r, j, shift, vshift), never);
             if (t < best.time) best = {t, i, j};
           }
         }

@@ -178,11 +178,18 @@ class EventDrivenEngine {
     state_[i].x += (now_ - state_[i].t) * state_[i].v;
     state_[i].t = now_;
   }
-  /// Absolute collision time [s] of a grain at xi (now) moving at vi with grain j, whose
-  /// image is shifted by `shift` [m] and moves `vshift` [m/s] faster (Lees-Edwards); never if
-  /// none or not within `within` [s] from now (rejected without the square root).
-  double pair_time(const Vec3& xi, const Vec3& vi, double ri, std::uint32_t j, const Vec3& shift,
-                   const Vec3& vshift, double within) const;
+  /// The terms of a pair's collision time, now: b = dr.dv [m^2/s], c = |dr|^2 - sigma^2 [m^2],
+  /// dv2 = |dv|^2 [m^2/s^2], for a grain at xi (now) moving at vi with grain j, whose image is
+  /// shifted by `shift` [m] and moves `vshift` [m/s] faster (Lees-Edwards).
+  struct PairTerms {
+    double b, c, dv2;
+  };
+  PairTerms pair_terms(const Vec3& xi, const Vec3& vi, double ri, std::uint32_t j, const Vec3& shift,
+                       const Vec3& vshift) const;
+  /// Absolute collision time [s] of a pair from its terms (the smaller root of
+  /// dv2 t^2 + 2 b t + c = 0); never if none or not within `within` [s] from now (rejected
+  /// without the square root).
+  double collision_time(const PairTerms& p, double within) const;
   /// x_i - x_j to the nearest image of j now, and that image's extra velocity.
   Vec3 nearest_image(Vec3 d, Vec3& vshift) const;
   /// [m] Lees-Edwards offset at engine time t, in [0, L_x).
@@ -269,6 +276,11 @@ class EventDrivenEngine {
   std::vector<std::uint32_t> count_;               // collisions of each grain
   std::vector<double> last_collision_;             // [s] engine time of the previous collision
   std::vector<std::uint32_t> scratch_;             // grains listed again at a tick
+  struct Kept {
+    PairTerms terms;
+    std::uint32_t j;
+  };
+  std::vector<Kept> kept_;                         // rescan(): the partners its first pass keeps
   EventQueue queue_;
   double now_ = 0.0, origin_ = 0.0;
   EventDrivenStats stats_;
@@ -343,6 +355,7 @@ void EventDrivenEngine::serialize(Archive& ar) {
     for (const CollisionRecord& c : log_)
       if (c.i >= n || c.j >= n) bad();
     scratch_.clear();
+    kept_.resize(capacity_);
   }
 }
 
