@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <numeric>
 #include <sstream>
 
@@ -9,15 +10,56 @@
 
 namespace granrheo::core {
 
+double auto_list_shell(double phi) {
+  // Through the measured optima (docs/rigid.md): in a gas, by instructions per collision,
+  // about 1.0 d at phi 0.2, 0.8 at 0.3, 0.7 at 0.4, 0.6 at 0.5; in the dense shear cell (0.58
+  // and 0.63 of its occupied volume at bulk 0.50 and 0.55), by CPU time, 0.55 against 0.4;
+  // 1.2 d at most (a dilute gas lists a few partners either way).
+  return std::clamp(1.36 - 1.6 * phi, 0.55, 1.2);
+}
+
+namespace {
+
+/// Volume fraction of the grains in the part of the box they occupy: along a wall-bounded axis
+/// (the shear cell's z) from the lowest to the highest grain surface, plates included.
+double occupied_volume_fraction(const Particles& p, const Box& box) {
+  double grains = 0.0, volume = 1.0;
+  Vec3 lo = box.hi(), hi = box.lo();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double r = p.radius[i];
+    grains += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], p.position[i][k] - r);
+      hi[k] = std::max(hi[k], p.position[i][k] + r);
+    }
+  }
+  for (int k = 0; k < 3; ++k)
+    volume *= box.periodic(k) ? box.length(k) : std::clamp(hi[k] - lo[k], 0.0, box.length(k));
+  return volume > 0.0 ? grains / volume : 0.0;
+}
+
+}  // namespace
+
 EventDrivenEngine::EventDrivenEngine(Particles& p, const Box& box, const CollisionRule& rule,
                                      EventDrivenOptions options)
     : p_(p), box_(box), rule_(rule), options_(options), rotates_(rule.rotates()) {
   double largest = 0.0;
   for (double r : p_.radius) largest = std::max(largest, 2.0 * r);
-  if (!(options_.shell > 0.0) || !std::isfinite(options_.shell))
+  if (!(options_.shell >= 0.0) || !std::isfinite(options_.shell))
     throw InputError("event-driven engine: neighbour-list shell = " + std::to_string(options_.shell) +
-                     " largest diameters; allowed a finite value > 0");
-  shell_ = options_.shell * largest;
+                     " largest diameters; allowed a finite value > 0, or 0 for the choice from the volume fraction");
+  if (options_.shell > 0.0) {
+    list_shell_ = options_.shell;
+  } else {
+    list_shell_ = auto_list_shell(occupied_volume_fraction(p_, box_));
+    // A narrow periodic box holds three cells of one diameter plus the shell only with a
+    // thinner shell: the widest that fits (below 0.1 d the box is refused below).
+    for (int k = 0; k < 3; ++k) {
+      const double fits = box_.length(k) / (3.0 * largest) * (1.0 - 1e-9) - 1.0;
+      if (box_.periodic(k) && fits >= 0.1) list_shell_ = std::min(list_shell_, fits);
+    }
+  }
+  shell_ = list_shell_ * largest;
   const double width = std::max(options_.min_cell_width, largest + shell_);
   for (int k = 0; k < 3; ++k) {
     const double len = box_.length(k);
@@ -26,7 +68,7 @@ EventDrivenEngine::EventDrivenEngine(Particles& p, const Box& box, const Collisi
       std::ostringstream msg;
       msg << "event-driven engine: the periodic box is " << len / largest
           << " largest diameters wide along axis " << "xyz"[k] << "; allowed at least 3 cells of one "
-          << "largest diameter plus the neighbour shell (" << 3.0 * (1.0 + options_.shell) << " d)";
+          << "largest diameter plus the neighbour shell (" << 3.0 * (1.0 + list_shell_) << " d)";
       throw InputError(msg.str());
     }
     cell_width_[k] = len / cells_[k];

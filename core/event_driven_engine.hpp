@@ -39,8 +39,9 @@ struct EventDrivenOptions {
   /// [m] smallest cell width; 0: the largest diameter plus the shell (the least allowed).
   double min_cell_width = 0.0;
   /// Neighbour-list shell s in largest diameters (> 0): a wider shell lists more partners
-  /// per collision test, a thinner one rebuilds lists more often.
-  double shell = 0.4;
+  /// per collision test, a thinner one rebuilds lists more often; 0: auto_list_shell() of
+  /// the starting state's volume fraction.
+  double shell = 0.0;
   /// Inelastic collapse: within a window of max(1000, 50 N) collisions, one grain taking
   /// more than this fraction of them (and 100 times its fair share), or the window lasting
   /// less than 1e-9 of the free-flight time d/v_rms per collision, stops the run.
@@ -58,6 +59,13 @@ struct EventDrivenOptions {
   double shear_velocity = 0.0;
   double shear_offset = 0.0;  ///< [m] x offset of the +z image at time 0
 };
+
+/// [largest diameters] the neighbour-list shell that costs least per collision at volume
+/// fraction phi (all grains, frozen ones included, over the box volume), from the measured
+/// instruction counts of docs/rigid.md ("Neighbour-list shell"): a dilute gas rebuilds lists
+/// after long free flights and wants a wide shell, a dense flow rattles in cages and wants a
+/// thin one.
+double auto_list_shell(double phi);
 
 /// One recorded collision (force on i from j is impulse / time window).
 struct CollisionRecord {
@@ -122,6 +130,8 @@ class EventDrivenEngine {
   const EventDrivenStats& stats() const { return stats_; }
   const Box& box() const { return box_; }
   const std::array<int, 3>& cells() const { return cells_; }
+  /// [largest diameters] the neighbour-list shell in use (the option, or its auto choice).
+  double list_shell() const { return list_shell_; }
 
   /// Collisions recorded since the last take (record_collisions on).
   std::vector<CollisionRecord> take_collisions();
@@ -252,6 +262,7 @@ class EventDrivenEngine {
   const CollisionRule& rule_;
   EventDrivenOptions options_;
   bool rotates_ = false;
+  double list_shell_ = 0.0;                        // [largest diameters] s
   double shell_ = 0.0;                             // [m] s
   double largest_reach_ = 0.0;                     // [m] 2 r_max + s: the farthest listed centre
   std::array<int, 3> cells_{};

@@ -118,6 +118,7 @@ class RigidShearEngine final : public ShearEngine {
     a["tc_elastic_fraction"] = st.collisions ? static_cast<double>(st.elastic_collisions) / st.collisions : 0.0;
     a["sliding_fraction"] = st.collisions ? static_cast<double>(st.sliding_collisions) / st.collisions : 0.0;
     a["list_rebuilds"] = static_cast<double>(st.list_rebuilds);
+    a["list_shell_d"] = engine_->list_shell();  // [largest diameters] the shell in use
     if (cell_.lees_edwards) a["lees_edwards_offset"] = engine_->shear_offset();  // [m] +z image along x, at the end
   }
 
@@ -141,7 +142,8 @@ class RigidShearEngine final : public ShearEngine {
   void make_engine(double top_velocity, double offset) {
     engine_ = std::make_unique<core::EventDrivenEngine>(
         p_, cell_.box, rule_,
-        core::EventDrivenOptions{.record_collisions = true,
+        core::EventDrivenOptions{.shell = scene_.engine.list_shell,
+                                 .record_collisions = true,
                                  .shear_velocity = cell_.lees_edwards ? top_velocity : 0.0,
                                  .shear_offset = offset});
   }

@@ -113,6 +113,9 @@ struct EngineSpec {
   /// [-] `auto` takes the rigid engine when rho d^2 gamma_dot^2 / E is below this; 0: below
   /// the measured cost crossover at the scene's phi (rigid_cost_model()).
   double auto_rigid_below = 0.0;
+  /// [largest diameters] the rigid engine's neighbour-list shell; 0 ("auto"): chosen from the
+  /// volume fraction (core::auto_list_shell).
+  double list_shell = 0.0;
 };
 
 struct OutputSpec {

@@ -59,6 +59,32 @@ SceneKey boolean_key(std::string name, Field field, std::string comment = "") {
           [=](std::ostream& o, const Scene& s) { o << name << " = " << (field(s) ? "true" : "false") << comment << "\n"; }};
 }
 
+/// A number in `range`, or the string "auto" (stored as `automatic`, a value outside the range).
+template <class Field>
+SceneKey number_or_auto_key(std::string name, Field field, core::Range range, double automatic,
+                            std::string comment = "") {
+  return {name,
+          [=](const core::Reader& r, Scene& s) {
+            const toml::node* n = r.node(name);
+            if (!n) return;
+            if (const auto* str = n->as_string()) {
+              if (str->get() != "auto")
+                r.fail(name, r.assignment(name) + " is not allowed: allowed a number " + range.text() + ", or \"auto\"");
+              field(s) = automatic;
+            } else if (n->is_number()) {
+              const double v = *r.number(name);
+              if (!range.contains(v)) r.out_of_range(name, range.text() + ", or \"auto\"");
+              field(s) = v;
+            } else {
+              r.wrong_type(name, "a number or \"auto\"");
+            }
+          },
+          [=](std::ostream& o, const Scene& s) {
+            if (field(s) == automatic) o << name << " = \"auto\"" << comment << "\n";
+            else o << name << " = " << core::toml_double(field(s)) << comment << "\n";
+          }};
+}
+
 /// One of `values` (a string in the file, an enum or a bool in the scene); `what` names it in messages.
 template <class Field, class Value>
 SceneKey choice_key(std::string name, std::string what, std::vector<std::pair<std::string, Value>> values, Field field,

@@ -324,6 +324,8 @@ SceneSection engine_section() {
                           std::vector<std::pair<std::string, bool>>{{"soft", true}, {"walton", false}},
                           [](auto& s) -> auto& { return s.engine.collision.soft_coulomb_budget; },
                           "  # mu_p kappa(e) J_n as the soft bound, or mu_p J_n"),
+               number_or_auto_key("list_shell", [](auto& s) -> auto& { return s.engine.list_shell; }, Range::oc(0, 2), 0.0,
+                                  "  # [largest diameters] rigid engine's neighbour-list shell"),
                number_key("auto_rigid_below", [](auto& s) -> auto& { return s.engine.auto_rigid_below; }, Range::ge(0),
                           "  # rho d^2 gamma_dot^2 / E; 0: the measured crossover"),
                number_key("cd_tolerance", [](auto& s) -> auto& { return s.engine.cd.tolerance; }, Range::oo(0, 1),

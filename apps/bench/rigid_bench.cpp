@@ -22,7 +22,7 @@ struct RigidBenchOptions {
   double restitution = 1.0;
   double mu = 0.0;                         // 0: smooth spheres; > 0: Walton's rule with rotation
   double tangential_restitution = 0.0;
-  double shell = core::EventDrivenOptions{}.shell;  // [largest diameters] neighbour-list shell
+  double shell = 0.0;                      // [largest diameters] neighbour-list shell; 0: the engine's choice
   int repeat = 3;
 };
 
@@ -30,6 +30,7 @@ struct Measurement {
   double collisions_per_second = 0.0;
   double rebuilds_per_collision = 0.0;   ///< neighbour-list rebuilds per collision
   double invalid_per_collision = 0.0;    ///< stale predictions popped per collision
+  double shell = 0.0;                    ///< [largest diameters] the shell in use
 };
 
 Measurement measure(const RigidBenchOptions& o, int n, std::uint64_t seed) {
@@ -53,7 +54,7 @@ Measurement measure(const RigidBenchOptions& o, int n, std::uint64_t seed) {
   const core::EventDrivenStats& s1 = engine.stats();
   const auto collisions = static_cast<double>(s1.collisions - s0.collisions);
   return {collisions / wall, static_cast<double>(s1.list_rebuilds - s0.list_rebuilds) / collisions,
-          static_cast<double>(s1.invalid_events - s0.invalid_events) / collisions};
+          static_cast<double>(s1.invalid_events - s0.invalid_events) / collisions, engine.list_shell()};
 }
 
 int run(const RigidBenchOptions& o) {
@@ -70,7 +71,7 @@ int run(const RigidBenchOptions& o) {
     std::sort(rates.begin(), rates.end());
     std::cout << "bench-rigid grains=" << 4 * n * n * n << " collisions_per_second=" << rates[rates.size() / 2]
               << " min=" << rates.front() << " max=" << rates.back()
-              << " rebuilds_per_collision=" << last.rebuilds_per_collision
+              << " shell=" << last.shell << " rebuilds_per_collision=" << last.rebuilds_per_collision
               << " invalid_per_collision=" << last.invalid_per_collision << "\n";
   }
   return 0;
@@ -88,7 +89,8 @@ void add_rigid_bench_command(CLI::App& app) {
   cmd->add_option("--restitution", opt->restitution, "[-] e")->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--mu", opt->mu, "[-] Coulomb friction (0: smooth spheres)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--tangential-restitution", opt->tangential_restitution, "[-] beta0")->check(CLI::Range(-1.0, 1.0));
-  cmd->add_option("--shell", opt->shell, "[largest diameters] neighbour-list shell")->check(CLI::Range(0.01, 2.0));
+  cmd->add_option("--shell", opt->shell, "[largest diameters] neighbour-list shell (0: the engine's choice from phi)")
+      ->check(CLI::Range(0.0, 2.0));
   cmd->add_option("--repeat", opt->repeat, "measurements per size (median reported)")->check(CLI::Range(1, 100));
   cmd->callback([opt]() { throw CLI::RuntimeError(run(*opt)); });
 }

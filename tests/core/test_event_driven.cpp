@@ -63,6 +63,32 @@ TEST_CASE("The event queue gives the brute-force next event, with list rebuilds"
   }
 }
 
+TEST_CASE("The neighbour-list shell: the choice from the volume fraction, or the one given",
+          "[core][event_driven][list]") {
+  // A dilute gas wants a wide shell, a dense flow a thin one: never wider at a higher phi.
+  double previous = core::auto_list_shell(0.0);
+  for (double phi = 0.0; phi <= 0.75; phi += 0.01) {
+    const double s = core::auto_list_shell(phi);
+    CHECK(s <= previous);
+    CHECK(s >= 0.5);
+    CHECK(s <= 1.2);
+    previous = s;
+  }
+  CHECK(core::auto_list_shell(0.1) > core::auto_list_shell(0.5));
+  contact::RoughCollision rule({.restitution = 1.0, .tangential_restitution = -1.0}, contact::SmoothSurface{});
+  for (double phi : {0.1, 0.3, 0.45}) {
+    // A periodic gas occupies its whole box: the fraction is the gas's own.
+    core::HardSphereGas gas = core::make_hard_sphere_gas(4, phi);
+    core::EventDrivenEngine automatic(gas.particles, gas.box, rule);
+    CHECK(automatic.list_shell() == Approx(core::auto_list_shell(phi)).epsilon(1e-9));
+    core::EventDrivenEngine given(gas.particles, gas.box, rule, {.shell = 0.55});
+    CHECK(given.list_shell() == 0.55);
+  }
+  core::HardSphereGas gas = core::make_hard_sphere_gas(4, 0.3);
+  CHECK_THROWS_WITH(core::EventDrivenEngine(gas.particles, gas.box, rule, {.shell = -0.1}),
+                    Catch::Contains("neighbour-list shell = -0.1") && Catch::Contains("allowed a finite value > 0"));
+}
+
 TEST_CASE("Elastic hard-sphere gas: Carnahan-Starling pressure, Enskog collision frequency, "
           "energy conserved",
           "[core][event_driven][gas]") {

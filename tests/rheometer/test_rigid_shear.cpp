@@ -94,6 +94,14 @@ TEST_CASE("Rigid shear cell: frictionless grains do not spin; impossible request
   CHECK_THROWS_AS(parse_scene("[engine]\nsliding_impulse = \"mean\"\n", "bad"), InputError);
   CHECK_THROWS_AS(parse_scene("[engine]\ntc_smooth_below = 2\n", "bad"), InputError);
   CHECK_THROWS_AS(parse_scene("[engine]\ntc_friction = 1\n", "bad"), InputError);
+  CHECK(parse_scene("", "default list shell").engine.list_shell == 0.0);  // auto
+  CHECK(parse_scene("[engine]\nlist_shell = \"auto\"\n", "auto").engine.list_shell == 0.0);
+  CHECK(parse_scene("[engine]\nlist_shell = 0.55\n", "given").engine.list_shell == 0.55);
+  CHECK_THROWS_WITH(parse_scene("[engine]\nlist_shell = \"wide\"\n", "bad"),
+                    Catch::Contains("engine.list_shell = \"wide\"") && Catch::Contains("or \"auto\""));
+  CHECK_THROWS_WITH(parse_scene("[engine]\nlist_shell = 0\n", "bad"),
+                    Catch::Contains("engine.list_shell = 0") && Catch::Contains("(0, 2]"));
+  CHECK_THROWS_AS(parse_scene("[engine]\nlist_shell = true\n", "bad"), InputError);
   CHECK_THROWS_AS(parse_scene("[cell]\npacking_overlap_d = 0.5\n", "bad"), InputError);
   CHECK_THROWS_AS(parse_scene("[cell]\npacking_overlap_d = 1e-3\n[engine]\nkind = \"rigid\"\n", "bad"), InputError);
   CHECK(parse_scene("[cell]\npacking_overlap_d = 1e-8\n", "soft, hard-sphere packing").cell.packing_overlap_d == 1e-8);
