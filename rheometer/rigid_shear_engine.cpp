@@ -54,7 +54,7 @@ class RigidShearEngine final : public ShearEngine {
     // Wall-free: the +z image slides at V_top = gamma_dot h; the flow is centred on zero momentum.
     if (cell_.lees_edwards)
       for (Vec3& v : p_.velocity) v.x -= 0.5 * state.top_velocity;
-    make_engine(state.top_velocity, 0.0);
+    make_engine(state.top_velocity, 0.0, scene_.engine.list_shell);
   }
 
   bool window_open() const override { return false; }
@@ -95,16 +95,19 @@ class RigidShearEngine final : public ShearEngine {
       p_.serialize(out);
     }
     out("lees_edwards_offset", engine_->shear_offset());
+    out("list_shell_d", engine_->list_shell());
     Scope e(out, "event_driven");
     engine_->serialize(out);
   }
 
   // A resumed Lees-Edwards cell starts from the images' offset at the checkpoint (the grains,
-  // loaded by the loop, are mapped into the box with it).
+  // loaded by the loop, are mapped into the box with it), and the engine with the shell it
+  // had (an auto shell chosen again from the resumed state could differ).
   void load(CheckpointReader& in) override {
-    double offset = 0.0;  // [m]
+    double offset = 0.0, shell = 0.0;  // [m], [largest diameters]
     in("lees_edwards_offset", offset);
-    make_engine(rate_ * cell_.gap(cell_.top_plane), offset);
+    in("list_shell_d", shell);
+    make_engine(rate_ * cell_.gap(cell_.top_plane), offset, shell);
     Scope e(in, "event_driven");
     engine_->serialize(in);
   }
@@ -139,10 +142,10 @@ class RigidShearEngine final : public ShearEngine {
   }
 
  private:
-  void make_engine(double top_velocity, double offset) {
+  void make_engine(double top_velocity, double offset, double shell) {
     engine_ = std::make_unique<core::EventDrivenEngine>(
         p_, cell_.box, rule_,
-        core::EventDrivenOptions{.shell = scene_.engine.list_shell,
+        core::EventDrivenOptions{.shell = shell,
                                  .record_collisions = true,
                                  .shear_velocity = cell_.lees_edwards ? top_velocity : 0.0,
                                  .shear_offset = offset});
