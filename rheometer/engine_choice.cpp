@@ -19,9 +19,11 @@ double rigidity_number(const Scene& s) {
 RigidCostModel rigid_cost_model(const Scene& s) {
   // Measured on the quick cell (1441 and 1566 grains, mu_p = 0.5, e = 0.2, one core,
   // docs/rigid.md): soft CPU per grain and strain A k^(-1/2), A = 1.1e-7 s at global phi 0.50
-  // and 1.55e-7 s at 0.55 (dt ∝ E^(-1/2)); rigid 8.7e-5 s at 0.50 and 7.4e-4 s at 0.55
-  // (250 and 2500 collisions per grain and strain, E-independent to within a factor 2; the
-  // neighbour-list engine, 0.55 and 0.40 of the cell-crossing engine's 1.6e-4 and 1.85e-3).
+  // and 1.55e-7 s at 0.55 (dt ∝ E^(-1/2)); rigid 7.0e-5 s at 0.50 and 5.5e-4 s at 0.55
+  // (250 and 2500 collisions per grain and strain, E-independent to within a factor 2): the
+  // neighbour-list engine's 8.7e-5 and 7.4e-4 (0.55 and 0.40 of the cell-crossing engine's
+  // 1.6e-4 and 1.85e-3) times 0.80 and 0.74, its branch-free list walks on the same
+  // trajectories (the auto shell's further ~10% left out: it changes the realization).
   // Both interpolated log-linearly in phi and extrapolated within [0.40, 0.60]; the
   // statistical error per unit strain was the same for both engines to within 20%.
   const double phi = std::clamp(s.drive.volume_fraction, 0.40, 0.60);
@@ -29,7 +31,7 @@ RigidCostModel rigid_cost_model(const Scene& s) {
   RigidCostModel m;
   m.rigidity = rigidity_number(s);
   m.soft_per_grain_strain = 1.1e-7 * std::pow(1.55e-7 / 1.1e-7, w) / std::sqrt(m.rigidity);
-  m.rigid_per_grain_strain = 8.7e-5 * std::pow(7.4e-4 / 8.7e-5, w);
+  m.rigid_per_grain_strain = 7.0e-5 * std::pow(5.5e-4 / 7.0e-5, w);
   m.crossover = std::pow(1.1e-7 * std::pow(1.55e-7 / 1.1e-7, w) / m.rigid_per_grain_strain, 2.0);
   return m;
 }

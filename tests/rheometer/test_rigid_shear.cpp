@@ -151,14 +151,14 @@ TEST_CASE("engine auto: rigid where rho d^2 gamma_dot^2 / E is small, soft other
   CHECK(stiff.kind == EngineKind::rigid);
   CHECK(stiff.reason.find("2.5e-10") != std::string::npos);
   CHECK(stiff.reason.find("below the soft engine's") != std::string::npos);  // what rigid costs in accuracy
-  s.material.youngs_modulus = 1e5;  // 2.5e-6
+  s.material.youngs_modulus = 5e4;  // 5e-6
   CHECK(choose_engine(s).kind == EngineKind::soft);
-  // The measured crossover: 1.6e-6 at global phi 0.50, 4.4e-8 at 0.55, where the rigid engine
+  // The measured crossover: 2.5e-6 at global phi 0.50, 7.9e-8 at 0.55, where the rigid engine
   // pays ~2500 collisions per grain and strain; soft cost ∝ k^(-1/2).
   const RigidCostModel at50 = rigid_cost_model(s);
-  CHECK(at50.crossover == Approx(1.6e-6).epsilon(0.02));
+  CHECK(at50.crossover == Approx(2.47e-6).epsilon(0.02));
   s.drive.volume_fraction = 0.55;
-  CHECK(rigid_cost_model(s).crossover == Approx(4.39e-8).epsilon(0.02));
+  CHECK(rigid_cost_model(s).crossover == Approx(7.94e-8).epsilon(0.02));
   s.material.youngs_modulus = 2e6;  // k = 1.25e-7: rigid at 0.50, soft at 0.55
   CHECK(choose_engine(s).kind == EngineKind::soft);
   s.drive.volume_fraction = 0.50;
