@@ -274,9 +274,16 @@ CostEstimate estimate_cost(const Scene& s, const ThroughputCalibration& c, bool 
   const double law_factor = law != c.law_factor.end() ? law->second : 1.0;
   // From the calibration's state (imposed P, I = 0.1) to the scene's: the drive, and the
   // list rebuilds as the top grains move faster or slower per step relative to the skin.
+  // The sensitivity was measured at imposed volume, where a slower shear rebuilds less; under
+  // an imposed pressure the plate's servo and the grains' elastic vibrations carry them
+  // across the skin at any rate, so a slower shear costs as much per step as the
+  // calibration's (the paper fig4 preset: 41-47 ns per particle-step at I = 0.005-0.05 against
+  // 43 at I = 0.1; docs/accuracy.md).
   const double drive = s.drive.mode == DriveMode::volume ? c.volume_factor : 1.0;
-  const double rebuilds = std::max(
-      0.3, 1.0 + c.rebuild_sensitivity * (affine_displacement_number(e.work, s) - calibration_displacement_number(s)));
+  const double faster = affine_displacement_number(e.work, s) - calibration_displacement_number(s);
+  const double rebuilds = s.drive.mode == DriveMode::pressure && faster < 0.0
+                              ? 1.0
+                              : std::max(0.3, 1.0 + c.rebuild_sensitivity * faster);
   e.ns_per_particle_step = soft_ns_per_particle_step(c, e.work.grains, e.threads) * law_factor * drive * rebuilds;
   e.wall_seconds = 1e-9 * (e.ns_per_particle_step * e.work.particle_steps() + c.setup_ns_per_grain * e.work.grains);
   const ThroughputPoint& p = calibrated_point(c, e.threads);

@@ -132,3 +132,19 @@ TEST_CASE("The estimate of a small run is within a factor 2 of what it costs", "
   CHECK(r.cost.cpu_seconds / e.cpu_seconds > 0.5);
   CHECK(r.cost.cpu_seconds / e.cpu_seconds < 2.0);
 }
+
+TEST_CASE("A slower shear rebuilds less at imposed volume, not under an imposed pressure", "[accuracy][cost]") {
+  ThroughputCalibration c = default_calibration();
+  c.volume_factor = 1.0;
+  c.rebuild_sensitivity = 5.0;
+  const auto ns = [&](const std::vector<std::string>& o) { return estimate_cost(scene(o), c).ns_per_particle_step; };
+  // Imposed pressure: I = 0.1 is the calibration's state; a tenth of it costs as much per step
+  // (the servo and the grains' vibrations rebuild the lists at any rate), four times more.
+  const double at = ns({"threads=1"});
+  CHECK(ns({"threads=1", "drive.inertial_number=0.01"}) == Approx(at));
+  CHECK(ns({"threads=1", "drive.inertial_number=0.4"}) > 1.1 * at);
+  // Imposed volume: the measured sensitivity below the calibration's rate as well.
+  const std::string slow = "drive={mode=\"volume\", volume_fraction=0.56, shear_rate=6.3}";
+  const std::string same = "drive={mode=\"volume\", volume_fraction=0.56, shear_rate=63.2}";
+  CHECK(ns({"threads=1", slow, "~cell.packing_fraction"}) < 0.95 * ns({"threads=1", same, "~cell.packing_fraction"}));
+}
