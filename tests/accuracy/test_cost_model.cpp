@@ -139,7 +139,7 @@ TEST_CASE("A slower shear rebuilds less at imposed volume, not under an imposed 
   c.rebuild_sensitivity = 5.0;
   const auto ns = [&](const std::vector<std::string>& o) { return estimate_cost(scene(o), c).ns_per_particle_step; };
   // Imposed pressure: I = 0.1 is the calibration's state; a tenth of it costs as much per step
-  // (the servo and the grains' vibrations rebuild the lists at any rate), four times more.
+  // (measured on the paper fig4 preset), four times more costs more.
   const double at = ns({"threads=1"});
   CHECK(ns({"threads=1", "drive.inertial_number=0.01"}) == Approx(at));
   CHECK(ns({"threads=1", "drive.inertial_number=0.4"}) > 1.1 * at);
