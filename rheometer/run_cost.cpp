@@ -276,9 +276,9 @@ CostEstimate estimate_cost(const Scene& s, const ThroughputCalibration& c, bool 
   // list rebuilds as the top grains move faster or slower per step relative to the skin.
   // The sensitivity was measured at imposed volume, where a slower shear rebuilds less. Under
   // an imposed pressure a slower shear than the calibration's was measured to cost as much
-  // per step (the paper fig4 preset: 41-47 ns per particle-step at I = 0.005-0.05 against 43
-  // at I = 0.1; docs/accuracy.md), the servoed plate and the grains' elastic vibrations, not
-  // the shear, setting how often the lists are rebuilt there, presumably.
+  // per step (the paper fig4 preset, medians per rate: 41-55 ns per particle-step at
+  // I = 0.005-0.05 against 43 at I = 0.1; docs/figures.md), the servoed plate and the grains'
+  // elastic vibrations, not the shear, setting how often the lists are rebuilt there, presumably.
   const double drive = s.drive.mode == DriveMode::volume ? c.volume_factor : 1.0;
   const double faster = affine_displacement_number(e.work, s) - calibration_displacement_number(s);
   const double rebuilds = s.drive.mode == DriveMode::pressure && faster < 0.0
