@@ -107,22 +107,53 @@ alignas(16) inline constexpr auto compress_indices = index_lanes();
 }  // namespace avx2
 #endif
 
-/// Pack of base[stride * idx[l]] for the lanes l of one pack (hardware gather where present).
+#ifdef GRANRHEO_AVX512
+namespace avx512 {
+/// The 512-bit register lo | hi (lo in the lower half); a masked broadcast, since GCC 12's
+/// _mm512_insertf64x4 warns of its own undefined operand.
+GRANRHEO_INLINE __m512d join(__m256d lo, __m256d hi) {
+  return _mm512_mask_broadcast_f64x4(_mm512_castpd256_pd512(lo), 0xF0, hi);
+}
+}  // namespace avx512
+#endif
+/// Pack of base[stride * idx[l]] for the lanes l of one pack. With AVX-512, eight scalar loads
+/// into halves of 128-bit registers, then three inserts: on AMD Zen 5 this takes 2/3 of the
+/// time of the hardware gather (vgatherdpd), which the contact loop issues a dozen times a pack.
 GRANRHEO_INLINE Pack gather(const double* base, const std::uint32_t* idx, int stride) {
 #ifdef GRANRHEO_AVX512
   if constexpr (width == 8) {
-    __m256i vi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(idx));
-    if (stride != 1) vi = _mm256_mullo_epi32(vi, _mm256_set1_epi32(stride));
-    return Pack(_mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xFF, vi, base, 8));
+    const auto at = [&](int l) { return base + static_cast<std::size_t>(stride) * idx[l]; };
+    const __m128d l01 = _mm_loadh_pd(_mm_load_sd(at(0)), at(1));
+    const __m128d l23 = _mm_loadh_pd(_mm_load_sd(at(2)), at(3));
+    const __m128d l45 = _mm_loadh_pd(_mm_load_sd(at(4)), at(5));
+    const __m128d l67 = _mm_loadh_pd(_mm_load_sd(at(6)), at(7));
+    const __m256d lo = _mm256_insertf128_pd(_mm256_zextpd128_pd256(l01), l23, 1);
+    const __m256d hi = _mm256_insertf128_pd(_mm256_zextpd128_pd256(l45), l67, 1);
+    return Pack(avx512::join(lo, hi));
   }
 #endif
   return Pack([&](auto l) { return base[static_cast<std::size_t>(stride) * idx[l]]; });
 }
 
 /// The three packs x, y, z of base[3 idx[l] + 0, 1, 2]: one pack-wide gather of 3-vectors
-/// stored as consecutive triples (positions, velocities, spins, spring histories). With AVX2
-/// each triple is one masked load (nothing read beyond it) and the four are transposed.
+/// stored as consecutive triples (positions, velocities, spins, spring histories). Each triple
+/// is one masked load (nothing read beyond it) and the packs are transposed: with AVX-512 on
+/// AMD Zen 5, 2/3 of the time of three hardware gathers.
 GRANRHEO_INLINE void gather3(const double* base, const std::uint32_t* idx, Pack& x, Pack& y, Pack& z) {
+#ifdef GRANRHEO_AVX512
+  if constexpr (width == 8) {
+    const auto row = [&](int l) { return _mm256_maskz_loadu_pd(0x7, base + 3 * static_cast<std::size_t>(idx[l])); };
+    const auto two = [&](int l) { return avx512::join(row(l), row(l + 1)); };
+    const __m512d r01 = two(0), r23 = two(2), r45 = two(4), r67 = two(6);  // x y z . | x y z .
+    const __m512d xz0123 = _mm512_unpacklo_pd(r01, r23), xz4567 = _mm512_unpacklo_pd(r45, r67);  // x0 x2 z0 z2 x1 x3 z1 z3
+    const __m512d y0123 = _mm512_unpackhi_pd(r01, r23), y4567 = _mm512_unpackhi_pd(r45, r67);
+    const __m512i first = _mm512_setr_epi64(0, 4, 1, 5, 8, 12, 9, 13), second = _mm512_setr_epi64(2, 6, 3, 7, 10, 14, 11, 15);
+    x = Pack(_mm512_permutex2var_pd(xz0123, first, xz4567));
+    y = Pack(_mm512_permutex2var_pd(y0123, first, y4567));
+    z = Pack(_mm512_permutex2var_pd(xz0123, second, xz4567));
+    return;
+  }
+#endif
 #ifdef GRANRHEO_AVX2
   if constexpr (width == 4) {
     const __m256i xyz = _mm256_setr_epi64x(-1, -1, -1, 0);

@@ -53,6 +53,19 @@ TEST_CASE("lane comparisons give one bit per lane", "[simd]") {
   }
 }
 
+TEST_CASE("gather picks base[stride idx] in every lane, at the ends of the array too", "[simd]") {
+  const std::size_t n = 41;
+  std::vector<double> a(n);
+  for (std::size_t k = 0; k < n; ++k) a[k] = -3.0 + 0.75 * static_cast<double>(k);
+  std::uint32_t idx[W];
+  for (int stride : {1, 3}) {
+    for (int l = 0; l < W; ++l)  // lane 0 the last element, then scattered ones down to 0
+      idx[l] = static_cast<std::uint32_t>(l == W - 1 ? 0 : (n - 1 - 4 * static_cast<std::size_t>(l)) / static_cast<std::size_t>(stride));
+    const Pack g = simd::gather(a.data(), idx, stride);
+    for (int l = 0; l < W; ++l) CHECK(g[l] == a[static_cast<std::size_t>(stride) * idx[l]]);
+  }
+}
+
 TEST_CASE("gather3 and scatter3 move 3-vector triples, the last one of an array included", "[simd]") {
   const std::size_t n = 37;
   std::vector<double> a(3 * n);
