@@ -116,12 +116,23 @@ GRANRHEO_INLINE __m512d join(__m256d lo, __m256d hi) {
 }
 }  // namespace avx512
 #endif
-/// Pack of base[stride * idx[l]] for the lanes l of one pack. With AVX-512, eight scalar loads
-/// into halves of 128-bit registers, then three inserts: on AMD Zen 5 this takes 2/3 of the
-/// time of the hardware gather (vgatherdpd), which the contact loop issues a dozen times a pack.
+/// How packs are gathered with AVX-512 (other builds ignore it). `loads`: lane loads and
+/// shuffles, 2/3 of the time of the hardware gather on AMD Zen 5 while the data sit in cache
+/// (paper cell +19%, 1e4 grains +28%); `hardware`: vgatherdpd, 1.15-1.45 times faster once
+/// the state is far beyond the caches (1e6 grains), where the loads' extra instructions leave
+/// fewer misses in flight (docs/numerics.md).
+enum class Gather { loads, hardware };
+
+/// Pack of base[stride * idx[l]] for the lanes l of one pack. With AVX-512 and Gather::loads,
+/// eight scalar loads into halves of 128-bit registers, then three inserts.
+template <Gather G = Gather::loads>
 GRANRHEO_INLINE Pack gather(const double* base, const std::uint32_t* idx, int stride) {
 #ifdef GRANRHEO_AVX512
-  if constexpr (width == 8) {
+  if constexpr (width == 8 && G == Gather::hardware) {
+    __m256i vi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(idx));
+    if (stride != 1) vi = _mm256_mullo_epi32(vi, _mm256_set1_epi32(stride));
+    return Pack(_mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xFF, vi, base, 8));
+  } else if constexpr (width == 8) {
     const auto at = [&](int l) { return base + static_cast<std::size_t>(stride) * idx[l]; };
     const __m128d l01 = _mm_loadh_pd(_mm_load_sd(at(0)), at(1));
     const __m128d l23 = _mm_loadh_pd(_mm_load_sd(at(2)), at(3));
@@ -137,11 +148,17 @@ GRANRHEO_INLINE Pack gather(const double* base, const std::uint32_t* idx, int st
 
 /// The three packs x, y, z of base[3 idx[l] + 0, 1, 2]: one pack-wide gather of 3-vectors
 /// stored as consecutive triples (positions, velocities, spins, spring histories). Each triple
-/// is one masked load (nothing read beyond it) and the packs are transposed: with AVX-512 on
-/// AMD Zen 5, 2/3 of the time of three hardware gathers.
+/// is one masked load (nothing read beyond it) and the packs are transposed (with AVX-512 and
+/// Gather::hardware: three hardware gathers).
+template <Gather G = Gather::loads>
 GRANRHEO_INLINE void gather3(const double* base, const std::uint32_t* idx, Pack& x, Pack& y, Pack& z) {
 #ifdef GRANRHEO_AVX512
-  if constexpr (width == 8) {
+  if constexpr (width == 8 && G == Gather::hardware) {
+    x = gather<G>(base, idx, 3);
+    y = gather<G>(base + 1, idx, 3);
+    z = gather<G>(base + 2, idx, 3);
+    return;
+  } else if constexpr (width == 8) {
     const auto row = [&](int l) { return _mm256_maskz_loadu_pd(0x7, base + 3 * static_cast<std::size_t>(idx[l])); };
     const auto two = [&](int l) { return avx512::join(row(l), row(l + 1)); };
     const __m512d r01 = two(0), r23 = two(2), r45 = two(4), r67 = two(6);  // x y z . | x y z .

@@ -407,6 +407,7 @@ class SoftSphereEngine {
 
   // Full packs of contacts go through the SIMD instantiation of the model (gathers in,
   // scatters out); the remainder through the scalar one. Both are the same source.
+  template <simd::Gather G>
   void evaluate_batch(ContactBatch& b, int nc, History* history) const {
     using simd::Pack;
     constexpr int W = simd::width;
@@ -427,25 +428,25 @@ class SoftSphereEngine {
       in.distance = r;
       in.normal = {Pack(b.dx + c, aligned) * inv_r, Pack(b.dy + c, aligned) * inv_r,
                    Pack(b.dz + c, aligned) * inv_r};
-      in.radius_i = simd::gather(p_.radius.data(), bi, 1);
-      in.radius_j = simd::gather(p_.radius.data(), bj, 1);
+      in.radius_i = simd::gather<G>(p_.radius.data(), bi, 1);
+      in.radius_j = simd::gather<G>(p_.radius.data(), bj, 1);
       in.overlap = in.radius_i + in.radius_j - r;
-      in.effective_mass = 1.0 / (simd::gather(inv_m, bi, 1) + simd::gather(inv_m, bj, 1));
+      in.effective_mass = 1.0 / (simd::gather<G>(inv_m, bi, 1) + simd::gather<G>(inv_m, bj, 1));
       BasicVec3<Pack> vi, vj;
-      simd::gather3(v, bi, vi.x, vi.y, vi.z);
-      simd::gather3(v, bj, vj.x, vj.y, vj.z);
+      simd::gather3<G>(v, bi, vi.x, vi.y, vi.z);
+      simd::gather3<G>(v, bj, vj.x, vj.y, vj.z);
       in.relative_velocity = vi - vj;
       if (box_.sheared()) in.relative_velocity.x -= Pack(b.z_image + c, aligned) * box_.shear_velocity();
       if constexpr (rotation) {
-        simd::gather3(w, bi, in.omega_i.x, in.omega_i.y, in.omega_i.z);
-        simd::gather3(w, bj, in.omega_j.x, in.omega_j.y, in.omega_j.z);
+        simd::gather3<G>(w, bi, in.omega_i.x, in.omega_i.y, in.omega_i.z);
+        simd::gather3<G>(w, bj, in.omega_j.x, in.omega_j.y, in.omega_j.z);
       }
       typename Model::template HistoryT<Pack> h{};
       double* xi = nullptr;
       if constexpr (NeighborList<History>::has_history) {
         static_assert(sizeof(History) == 3 * sizeof(double));
         xi = &history[0].xi.x;
-        simd::gather3(xi, b.k + c, h.xi.x, h.xi.y, h.xi.z);
+        simd::gather3<G>(xi, b.k + c, h.xi.x, h.xi.y, h.xi.z);
       }
       const BasicPairForce<Pack> pf = model_.evaluate(in, h);
       if constexpr (NeighborList<History>::has_history) {
@@ -494,6 +495,7 @@ class SoftSphereEngine {
       block_[t] = i;
     }
     blocks_for_build_ = list_.builds();
+    hardware_gathers_ = n >= hardware_gather_grains;
     // Room for every reaction a block can send elsewhere (its entries with j beyond the
     // block), so that the force loop never allocates.
     foreign_.resize(static_cast<std::size_t>(nthreads));
@@ -537,6 +539,11 @@ class SoftSphereEngine {
   // The forces of thread t's row block (called by every thread of the region, which contains
   // a barrier when nthreads > 1).
   void force_block(int t, int nthreads, double kick_h) {
+    if (hardware_gathers_) force_block<simd::Gather::hardware>(t, nthreads, kick_h);
+    else force_block<simd::Gather::loads>(t, nthreads, kick_h);
+  }
+  template <simd::Gather G>
+  void force_block(int t, int nthreads, double kick_h) {
     const auto& start = list_.pairs().row_start();
     const auto& nbr = list_.pairs().neighbour();
     History* history = list_.history();
@@ -563,7 +570,7 @@ class SoftSphereEngine {
     const std::uint32_t* j_of = nbr.data();
     int nc = 0;
     auto flush = [&]() {
-      evaluate_batch(batch, nc, history);
+      evaluate_batch<G>(batch, nc, history);
       if (recorded)
         for (int c = 0; c < nc; ++c)
           recorded->push_back({batch.i[c], batch.j[c], {batch.dx[c], batch.dy[c], batch.dz[c]},
@@ -599,12 +606,12 @@ class SoftSphereEngine {
       const std::uint32_t* oi = owner + k;
       const std::uint32_t* oj = j_of + k;
       BasicVec3<Pack> xi, xj;
-      simd::gather3(x, oi, xi.x, xi.y, xi.z);
-      simd::gather3(x, oj, xj.x, xj.y, xj.z);
+      simd::gather3<G>(x, oi, xi.x, xi.y, xi.z);
+      simd::gather3<G>(x, oj, xj.x, xj.y, xj.z);
       const BasicVec3<Pack> raw = xi - xj;
       const BasicVec3<Pack> d = box_.minimum_image(raw);
       const Pack r2 = norm2(d);
-      const Pack rsum = simd::gather(p_.radius.data(), oi, 1) + simd::gather(p_.radius.data(), oj, 1);
+      const Pack rsum = simd::gather<G>(p_.radius.data(), oi, 1) + simd::gather<G>(p_.radius.data(), oj, 1);
       const unsigned touching = simd::less_bits(r2, rsum * rsum);
       for (int l = 0; l < W; ++l) lane_k[l] = k + static_cast<std::uint32_t>(l);
       simd::compress_store(batch.i + nc, touching, oi);
@@ -701,6 +708,11 @@ class SoftSphereEngine {
   NeighborList<History> list_;
   std::vector<std::size_t> block_;  // thread t owns rows [block_[t], block_[t+1])
   std::size_t blocks_for_build_ = 0;
+  // From this many grains on, the force loop gathers with the hardware instruction (the state
+  // is then beyond the caches: 1e5 grains were even, 1e6 15-45% faster, 1e4 28% slower;
+  // simd::Gather). Fixed by the grain count, so a run's arithmetic does not depend on it.
+  static constexpr std::size_t hardware_gather_grains = 200000;
+  bool hardware_gathers_ = false;
   std::vector<std::vector<ForeignReaction>> foreign_;
   std::vector<ContactBatch> batch_;
   std::vector<OverlapRecord> worst_;

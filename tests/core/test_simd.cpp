@@ -53,7 +53,7 @@ TEST_CASE("lane comparisons give one bit per lane", "[simd]") {
   }
 }
 
-TEST_CASE("gather picks base[stride idx] in every lane, at the ends of the array too", "[simd]") {
+TEST_CASE("gather picks base[stride idx] in every lane, at the ends of the array too, in both forms", "[simd]") {
   const std::size_t n = 41;
   std::vector<double> a(n);
   for (std::size_t k = 0; k < n; ++k) a[k] = -3.0 + 0.75 * static_cast<double>(k);
@@ -62,7 +62,9 @@ TEST_CASE("gather picks base[stride idx] in every lane, at the ends of the array
     for (int l = 0; l < W; ++l)  // lane 0 the last element, then scattered ones down to 0
       idx[l] = static_cast<std::uint32_t>(l == W - 1 ? 0 : (n - 1 - 4 * static_cast<std::size_t>(l)) / static_cast<std::size_t>(stride));
     const Pack g = simd::gather(a.data(), idx, stride);
+    const Pack h = simd::gather<simd::Gather::hardware>(a.data(), idx, stride);
     for (int l = 0; l < W; ++l) CHECK(g[l] == a[static_cast<std::size_t>(stride) * idx[l]]);
+    for (int l = 0; l < W; ++l) CHECK(h[l] == g[l]);
   }
 }
 
@@ -74,10 +76,13 @@ TEST_CASE("gather3 and scatter3 move 3-vector triples, the last one of an array 
   for (int l = 0; l < W; ++l) idx[l] = static_cast<std::uint32_t>(n - 1 - 5 * static_cast<std::size_t>(l));
   Pack x, y, z;
   simd::gather3(a.data(), idx, x, y, z);
+  Pack hx, hy, hz;
+  simd::gather3<simd::Gather::hardware>(a.data(), idx, hx, hy, hz);
   for (int l = 0; l < W; ++l) {
     CHECK(x[l] == a[3 * idx[l]]);
     CHECK(y[l] == a[3 * idx[l] + 1]);
     CHECK(z[l] == a[3 * idx[l] + 2]);
+    CHECK((hx[l] == x[l] && hy[l] == y[l] && hz[l] == z[l]));
   }
   std::vector<double> b(3 * n, -2.0);
   simd::scatter3(b.data(), idx, x + 1.0, y + 2.0, z + 3.0);
