@@ -118,7 +118,7 @@ GRANRHEO_INLINE __m512d join(__m256d lo, __m256d hi) {
 #endif
 /// How packs are gathered with AVX-512 (other builds ignore it). `loads`: lane loads and
 /// shuffles, 2/3 of the time of the hardware gather on AMD Zen 5 while the data sit in cache
-/// (paper cell +19%, 1e4 grains +28%); `hardware`: vgatherdpd, 1.15-1.45 times faster once
+/// (paper cell +19%, 1e4 grains +28%); `hardware`: vgatherdpd, 1.15-1.27 times faster once
 /// the state is far beyond the caches (1e6 grains), where the loads' extra instructions leave
 /// fewer misses in flight (docs/numerics.md).
 enum class Gather { loads, hardware };

@@ -709,8 +709,8 @@ class SoftSphereEngine {
   std::vector<std::size_t> block_;  // thread t owns rows [block_[t], block_[t+1])
   std::size_t blocks_for_build_ = 0;
   // From this many grains on, the force loop gathers with the hardware instruction (the state
-  // is then beyond the caches: 1e5 grains were even, 1e6 15-45% faster, 1e4 28% slower;
-  // simd::Gather). Fixed by the grain count, so a run's arithmetic does not depend on it.
+  // is then beyond the caches; on Zen 5 1e6 grains ran 15-27% faster with it, 1e5 even, 1e4
+  // 28% slower; simd::Gather). Both forms move the same data: results do not depend on it.
   static constexpr std::size_t hardware_gather_grains = 200000;
   bool hardware_gathers_ = false;
   std::vector<std::vector<ForeignReaction>> foreign_;
