@@ -145,6 +145,7 @@ class SweepRun {
   void select_units() {
     std::vector<int> todo;
     std::vector<double> unit_cost(spec_.units.size(), 0.0);  // [s] estimated CPU of each unit's points to run
+    std::vector<double> unit_wall(spec_.units.size(), 0.0);  // [s] and their wall, one after another
     for (std::size_t u = 0; u < spec_.units.size(); ++u) {
       if (!in_shard(u)) continue;
       shard_points_ += static_cast<int>(spec_.units[u].size());
@@ -161,7 +162,7 @@ class SweepRun {
         unit_cost[u] += e.cpu_seconds;
         remaining_ += e.cpu_seconds;
         particle_steps_ += e.work.particle_steps();  // 0 for the rigid engine: it counts no steps
-        point_wall_ += e.wall_seconds;
+        unit_wall[u] += e.wall_seconds;
         ++to_run_;
       }
       if (pending) todo.push_back(static_cast<int>(u));
@@ -173,6 +174,18 @@ class SweepRun {
       return unit_cost[static_cast<std::size_t>(a)] > unit_cost[static_cast<std::size_t>(b)];
     });
     queue_.set_units(todo);
+    for (int u : todo) todo_wall_.push_back(unit_wall[static_cast<std::size_t>(u)]);
+  }
+
+  // [s] Estimated wall time of the units to run: the points of a unit (a chain) run one after
+  // another, the units jobs at a time on each rank, costliest first; each goes to the worker
+  // that frees first (the queue's order). At least the longest unit, at least the sum over
+  // the workers.
+  double estimated_wall() const {
+    const std::size_t workers = static_cast<std::size_t>(jobs_) * static_cast<std::size_t>(queue_.size());
+    std::vector<double> busy(std::max<std::size_t>(1, workers), 0.0);
+    for (double w : todo_wall_) *std::min_element(busy.begin(), busy.end()) += w;
+    return *std::max_element(busy.begin(), busy.end());
   }
 
   void print_plan() {
@@ -182,9 +195,7 @@ class SweepRun {
       done += s == PointStatus::done;
       failed += s == PointStatus::failed;
     }
-    // Points run jobs at a time on each rank; the slowest unit of chained points bounds it below.
-    const double parallel = std::min<double>(jobs_ * queue_.size(), std::max(1, to_run_));
-    const double wall = point_wall_ / parallel;
+    const double wall = estimated_wall();
     out_ << std::setprecision(3) << "sweep " << spec_.source << ": " << spec_.points.size() << " points in "
          << spec_.units.size() << " units (" << done << " done, " << failed << " failed before)";
     if (opt_.shard > 0) out_ << "; shard " << opt_.shard << "/" << opt_.shards << " holds " << shard_points_;
@@ -364,7 +375,8 @@ class SweepRun {
   std::vector<rheometer::Scene> scenes_;
   std::map<int, double> estimate_;  ///< [s] estimated CPU of each point to run here
   double remaining_ = 0.0, done_estimate_ = 0.0;  ///< [s] estimated CPU
-  double particle_steps_ = 0.0, point_wall_ = 0.0;  ///< to run here; [s] sum of the points' wall
+  double particle_steps_ = 0.0;  ///< to run here
+  std::vector<double> todo_wall_;  ///< [s] estimated wall of each unit to run, in the queue's order
   rheometer::ThroughputCalibration calibration_ = rheometer::load_calibration(rheometer::calibration_path());
   int to_run_ = 0, shard_points_ = 0, finished_here_ = 0, failed_here_ = 0, jobs_ = 1, threads_ = 1;
   std::string exe_;

@@ -164,6 +164,14 @@ check "each starts from its neighbour" test "$(column chain/index.csv start_from
 check "a chained point read its neighbour's state" grep -q 'start_from = ".*shear_rate-5.0_up.h5"' chain/points/shear_rate-10.0_up.log
 check "chained points use the chain's strain" grep -q '^strain = 0.5' chain/points/shear_rate-10.0_up.log
 check "only the first point compressed from rest" grep -q '^strain = 1.0' chain/points/shear_rate-5.0_up.log
+# One chain is one unit: its points run one after another, so on 2 jobs the estimated wall is
+# the whole chain's, not half of it (the other worker has nothing to do).
+sed 's/direction = "both"/direction = "up"/; s/^output = "chain"/output = "chain-up"/' chain.toml > chain-up.toml
+out=$("$bin" sweep chain-up.toml --jobs 2 --threads 1 --estimate 2>&1)
+check "a lone chain's estimated wall is its CPU on one thread ($(grep '^estimate:' <<< "$out"))" python3 -c '
+import re, sys
+w, c = (float(re.search(k + r"=([0-9.e+-]+)", sys.argv[1]).group(1)) for k in ("wall_s", "cpu_s"))
+sys.exit(0 if 0.9 * c <= w <= 1.1 * c else 1)' "$out"
 
 # Sub-sweeps: two grids in one sweep, each with its own overrides (and chain).
 cat > subs.toml <<TOML
