@@ -153,12 +153,7 @@ GRANRHEO_INLINE Pack gather(const double* base, const std::uint32_t* idx, int st
 template <Gather G = Gather::loads>
 GRANRHEO_INLINE void gather3(const double* base, const std::uint32_t* idx, Pack& x, Pack& y, Pack& z) {
 #ifdef GRANRHEO_AVX512
-  if constexpr (width == 8 && G == Gather::hardware) {
-    x = gather<G>(base, idx, 3);
-    y = gather<G>(base + 1, idx, 3);
-    z = gather<G>(base + 2, idx, 3);
-    return;
-  } else if constexpr (width == 8) {
+  if constexpr (width == 8 && G == Gather::loads) {
     const auto row = [&](int l) { return _mm256_maskz_loadu_pd(0x7, base + 3 * static_cast<std::size_t>(idx[l])); };
     const auto two = [&](int l) { return avx512::join(row(l), row(l + 1)); };
     const __m512d r01 = two(0), r23 = two(2), r45 = two(4), r67 = two(6);  // x y z . | x y z .
@@ -186,9 +181,9 @@ GRANRHEO_INLINE void gather3(const double* base, const std::uint32_t* idx, Pack&
     return;
   }
 #endif
-  x = gather(base, idx, 3);
-  y = gather(base + 1, idx, 3);
-  z = gather(base + 2, idx, 3);
+  x = gather<G>(base, idx, 3);
+  y = gather<G>(base + 1, idx, 3);
+  z = gather<G>(base + 2, idx, 3);
 }
 
 /// base[stride * idx[l]] = value[l] for every lane (indices distinct).

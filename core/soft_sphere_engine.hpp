@@ -495,7 +495,6 @@ class SoftSphereEngine {
       block_[t] = i;
     }
     blocks_for_build_ = list_.builds();
-    hardware_gathers_ = n >= hardware_gather_grains;
     // Room for every reaction a block can send elsewhere (its entries with j beyond the
     // block), so that the force loop never allocates.
     foreign_.resize(static_cast<std::size_t>(nthreads));
@@ -539,7 +538,7 @@ class SoftSphereEngine {
   // The forces of thread t's row block (called by every thread of the region, which contains
   // a barrier when nthreads > 1).
   void force_block(int t, int nthreads, double kick_h) {
-    if (hardware_gathers_) force_block<simd::Gather::hardware>(t, nthreads, kick_h);
+    if (p_.size() >= hardware_gather_grains) force_block<simd::Gather::hardware>(t, nthreads, kick_h);
     else force_block<simd::Gather::loads>(t, nthreads, kick_h);
   }
   template <simd::Gather G>
@@ -712,7 +711,6 @@ class SoftSphereEngine {
   // is then beyond the caches; on Zen 5 1e6 grains ran 15-27% faster with it, 1e5 even, 1e4
   // 28% slower; simd::Gather). Both forms move the same data: results do not depend on it.
   static constexpr std::size_t hardware_gather_grains = 200000;
-  bool hardware_gathers_ = false;
   std::vector<std::vector<ForeignReaction>> foreign_;
   std::vector<ContactBatch> batch_;
   std::vector<OverlapRecord> worst_;
