@@ -187,6 +187,21 @@ TEST_CASE("Same seed and thread count give a bit-identical trajectory; 1 and 2 t
   for (std::size_t i = 0; i < c.size(); ++i) worst = std::max(worst, norm(c[i] - e[i]));
   INFO("max |x(1 thread) - x(2 threads)| after 50 steps: " << worst << " m");
   CHECK(worst < 1e-12);  // round-off in force summation, amplified by a few collisions
+  // More blocks than cores: a block's grains take reactions from one or two earlier blocks
+  // (and across the periodic faces), added by their owner after the barrier in thread order;
+  // a lost, doubled or racing reaction would break the agreement or the repetition.
+  for (int threads : {3, 4}) {
+    const auto m = run(threads, 50), again = run(threads, 50);
+    double off = 0.0;
+    bool repeated = true;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      off = std::max(off, norm(c[i] - m[i]));
+      repeated &= m[i].x == again[i].x && m[i].y == again[i].y && m[i].z == again[i].z;
+    }
+    INFO(threads << " threads: max |x(1 thread) - x| after 50 steps: " << off << " m");
+    CHECK(off < 1e-12);
+    CHECK(repeated);
+  }
 }
 
 TEST_CASE("The affine rebuild test never misses a contact of a sheared packing", "[core][engine][list]") {
