@@ -31,7 +31,7 @@ MeanFieldModel tanh_model() {
 MeasuredCurve stress_sweep(double phi, const std::vector<double>& stresses) {
   const SoftVolumeImposed model(tanh_model(), phi, 1e-5);
   const FlowCurve c = trace_flow_curve(model, {.shear_rate_min = 1e-3, .shear_rate_max = 10.0, .points = 600});
-  MeasuredCurve m{.label = "mean field", .volume_fraction = phi};
+  MeasuredCurve m{.label = "mean field", .volume_fraction = phi, .points = {}};
   for (double tau : stresses) {
     double rate = 0.0;
     for (std::size_t k = 0; k + 1 < c.points.size() && rate == 0.0; ++k) {
