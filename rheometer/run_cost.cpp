@@ -285,6 +285,11 @@ CostEstimate estimate_cost(const Scene& s, const ThroughputCalibration& c, bool 
                               ? 1.0
                               : std::max(0.3, 1.0 + c.rebuild_sensitivity * faster);
   e.ns_per_particle_step = soft_ns_per_particle_step(c, e.work.grains, e.threads) * law_factor * drive * rebuilds;
+  // The calibration's flow has ~4 contacts per grain; a volume-imposed flow may settle on a
+  // sparse branch with far fewer (measured on two fig3 paper points, docs/figures.md).
+  if (s.drive.mode == DriveMode::volume)
+    e.notes.push_back("imposed volume: priced at the calibration's contacts per grain; a flow that settles in a "
+                      "sparse low-pressure state runs faster (0.57 of its price measured at 1.36 contacts per grain)");
   e.wall_seconds = 1e-9 * (e.ns_per_particle_step * e.work.particle_steps() + c.setup_ns_per_grain * e.work.grains);
   const ThroughputPoint& p = calibrated_point(c, e.threads);
   const double cpu_per_wall = p.cpu_per_wall * (e.threads > p.threads ? double(e.threads) / p.threads : 1.0);

@@ -159,6 +159,11 @@ class SweepRun {
         scene.threads = threads_;
         const rheometer::CostEstimate e = rheometer::estimate_cost(scene, calibration_, chained);
         estimate_[k] = e.cpu_seconds;
+        for (const std::string& note : e.notes) {
+          auto seen = std::find_if(notes_.begin(), notes_.end(), [&](const auto& n) { return n.first == note; });
+          if (seen == notes_.end()) notes_.emplace_back(note, 1);
+          else ++seen->second;
+        }
         unit_cost[u] += e.cpu_seconds;
         remaining_ += e.cpu_seconds;
         particle_steps_ += e.work.particle_steps();  // 0 for the rigid engine: it counts no steps
@@ -205,8 +210,15 @@ class SweepRun {
          << (queue_.size() > 1 ? " on each of " + std::to_string(queue_.size()) + " ranks" : "") << "; "
          << (calibration_.measured ? "calibrated on " + calibration_.machine + " (" + calibration_.date + ")"
                                    : "uncalibrated: the development machine's throughput (granrheo bench --calibrate)")
-         << "\n"
-         << rheometer::estimate_line(particle_steps_, wall, remaining_) << "\n"
+         << "\n";
+    // What the estimate leaves out, as for a single run: the notes of the most points first.
+    std::vector<std::pair<std::string, int>> notes = notes_;
+    std::stable_sort(notes.begin(), notes.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
+    constexpr std::size_t shown = 3;
+    for (std::size_t k = 0; k < std::min(shown, notes.size()); ++k)
+      out_ << "  (" << notes[k].second << (notes[k].second == 1 ? " point: " : " points: ") << notes[k].first << ")\n";
+    if (notes.size() > shown) out_ << "  (and " << notes.size() - shown << " other notes)\n";
+    out_ << rheometer::estimate_line(particle_steps_, wall, remaining_) << "\n"
          << "output: " << spec_.output << "\n"
          << std::flush;
   }
@@ -374,6 +386,7 @@ class SweepRun {
   PointFiles files_;
   std::vector<rheometer::Scene> scenes_;
   std::map<int, double> estimate_;  ///< [s] estimated CPU of each point to run here
+  std::vector<std::pair<std::string, int>> notes_;  ///< the estimates' notes and how many points each concerns
   double remaining_ = 0.0, done_estimate_ = 0.0;  ///< [s] estimated CPU
   double particle_steps_ = 0.0;  ///< to run here
   std::vector<double> todo_wall_;  ///< [s] estimated wall of each unit to run, in the queue's order

@@ -271,5 +271,16 @@ check "bad shard: named" grep -q -- '--shard 4/3 is invalid: allowed K/N' <<< "$
 out=$("$bin" sweep grid.toml --out estimate-only --estimate 2>&1); rc=$?
 check "--estimate exits 0 and writes nothing" test $rc -eq 0 -a ! -e estimate-only
 check "--estimate prints the estimate" grep -q '^estimate: particle_steps=' <<< "$out"
+# The points' estimate notes, each once with the number of points it concerns.
+cat > volume.toml <<TOML
+scene = "$root/apps/scenes/volume_bagnold.toml"
+output = "volume"
+[grid]
+"drive.shear_rate" = [5.0, 10.0, 20.0]
+TOML
+out=$("$bin" sweep volume.toml --estimate 2>&1); rc=$?
+check "a volume-imposed sweep's estimate exits 0 (got $rc)" test $rc -eq 0
+check "... and says once, for its 3 points, what the price leaves out ($out)" \
+  test "$(grep -c '^  (3 points: imposed volume: priced at the calibration.s contacts per grain' <<< "$out")" -eq 1
 
 finish
