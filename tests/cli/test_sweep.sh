@@ -46,7 +46,7 @@ check "names derived from the overrides" test -s grid/points/mu-0.7_inertial_num
 sed 's/^output = "grid"/output = "lpt"/' grid.toml > lpt.toml
 out=$("$bin" sweep lpt.toml --jobs 1 2>&1)
 check "one worker runs the costliest points first" test "$(grep ' done in ' <<< "$out" | head -2 | grep -c 'inertial_number-0.05 ')" -eq 2
-check "the index keeps the sweep's order" test "$(column lpt/index.csv name | head -2 | tr '\n' ' ')" = "mu-0.2_inertial_number-0.05 mu-0.2_inertial_number-0.2 "
+check "the index keeps the sweep's order" test "$(column lpt/index.csv name | sed -n 1,2p | tr '\n' ' ')" = "mu-0.2_inertial_number-0.05 mu-0.2_inertial_number-0.2 "
 if /usr/bin/python3 -c 'import h5py' 2>/dev/null; then
   check "index.h5 holds the same rows" /usr/bin/python3 -c '
 import h5py, sys
