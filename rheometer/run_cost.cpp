@@ -285,8 +285,9 @@ CostEstimate estimate_cost(const Scene& s, const ThroughputCalibration& c, bool 
                               ? 1.0
                               : std::max(0.3, 1.0 + c.rebuild_sensitivity * faster);
   e.ns_per_particle_step = soft_ns_per_particle_step(c, e.work.grains, e.threads) * law_factor * drive * rebuilds;
-  // The calibration's flow has ~4 contacts per grain; a volume-imposed flow may settle on a
-  // sparse branch with far fewer (measured on two fig3 paper points, docs/figures.md).
+  // The calibration's flow is dense (imposed P, I = 0.1); a volume-imposed flow may settle on
+  // a sparse branch with far fewer contacts (two fig3 paper points at the same phi: 1.36 and
+  // 4.0 per grain, 0.57 and 0.93 of their prices; docs/figures.md).
   if (s.drive.mode == DriveMode::volume)
     e.notes.push_back("imposed volume: priced at the calibration's contacts per grain; a flow that settles in a "
                       "sparse low-pressure state runs faster (0.57 of its price measured at 1.36 contacts per grain)");
