@@ -6,6 +6,8 @@
 #include <numeric>
 #include <sstream>
 
+#include <unistd.h>
+
 #include "core/errors.hpp"
 
 namespace granrheo::core {
@@ -36,6 +38,12 @@ double occupied_volume_fraction(const Particles& p, const Box& box) {
   for (int k = 0; k < 3; ++k)
     volume *= box.periodic(k) ? box.length(k) : std::clamp(hi[k] - lo[k], 0.0, box.length(k));
   return volume > 0.0 ? grains / volume : 0.0;
+}
+
+/// [B] the core's own cache (L2), which holds the grain states of a small system.
+std::size_t state_cache_bytes() {
+  const long l2 = sysconf(_SC_LEVEL2_CACHE_SIZE);
+  return l2 > 0 ? static_cast<std::size_t>(l2) : std::size_t{1} << 20;
 }
 
 }  // namespace
@@ -180,7 +188,7 @@ void EventDrivenEngine::remove(std::uint32_t i) {
 
 void EventDrivenEngine::grow_cells() {
   const std::size_t cells = cell_size_.size(), wider = std::max<std::size_t>(8, 2 * cell_capacity_);
-  std::vector<CellSlot> moved(cells * wider);
+  CacheAlignedVector<CellSlot> moved(cells * wider);
   for (std::size_t c = 0; c < cells; ++c)
     std::copy_n(cell_slots_.begin() + static_cast<std::ptrdiff_t>(c * cell_capacity_), cell_size_[c],
                 moved.begin() + static_cast<std::ptrdiff_t>(c * wider));
@@ -210,12 +218,12 @@ bool EventDrivenEngine::wrap_into_box(std::uint32_t i) {
 }
 
 void EventDrivenEngine::grow_lists() {
-  const std::size_t n = p_.size(), wider = std::max<std::size_t>(16, capacity_ + 8);
+  const std::size_t n = p_.size(), wider = capacity_ + 16;  // rows of whole lines
   if (wider > std::numeric_limits<std::uint16_t>::max())
     throw SimulationError("event-driven engine: more than 65535 neighbours in one grain's list; "
                           "lower the neighbour shell or the size ratio");
-  std::vector<Neighbour> moved(n * wider);
-  std::vector<std::uint16_t> moved_back(n * wider);
+  CacheAlignedVector<Neighbour> moved(n * wider);
+  CacheAlignedVector<std::uint16_t> moved_back(n * wider);
   for (std::size_t i = 0; i < n; ++i) {
     const auto from = static_cast<std::ptrdiff_t>(i * capacity_), to = static_cast<std::ptrdiff_t>(i * wider);
     std::copy_n(neighbours_.begin() + from, neighbour_count_[i], moved.begin() + to);
@@ -354,7 +362,10 @@ void EventDrivenEngine::relist(std::uint32_t i) {
   for (std::uint32_t k = 0; k < neighbour_count_[i]; ++k)
     drop_entry(neighbours_[i * capacity_ + k].j(), back_[i * capacity_ + k]);
   neighbour_count_[i] = 0;
-  for_each_listable(i, [&](std::uint32_t j, std::uint8_t code) { add_neighbour(i, j, code); });
+  for_each_listable(i, [&](std::uint32_t j, std::uint8_t code) {
+    if (outgrows_cache_) __builtin_prefetch(&state_[j]);  // for the prediction that follows
+    add_neighbour(i, j, code);
+  });
 }
 
 void EventDrivenEngine::rebuild_list(std::uint32_t i) {
@@ -385,6 +396,7 @@ void EventDrivenEngine::restart() {
   listed_radius_.resize(n);
   cell_of_.resize(n);
   state_.resize(n);
+  outgrows_cache_ = n * sizeof(GrainState) > state_cache_bytes();
   centre_.resize(n);
   image_ = p_.image;
   candidate_.assign(n, Candidate{});
@@ -544,6 +556,8 @@ void EventDrivenEngine::list_event(std::uint32_t i) {
 }
 
 void EventDrivenEngine::collide(std::uint32_t i, std::uint32_t j) {
+  prefetch_partner_states(i);
+  prefetch_partner_states(j);
   bring_to_now(i);
   bring_to_now(j);
   GrainState &a = state_[i], &b = state_[j];
@@ -632,6 +646,34 @@ void EventDrivenEngine::check_collapse() {
   window_count_ = count_;
 }
 
+void EventDrivenEngine::prefetch_partner_states(std::uint32_t i) const {
+  if (!outgrows_cache_) return;
+  const Neighbour* list = &neighbours_[i * capacity_];
+  for (std::uint32_t k = 0, n = neighbour_count_[i]; k < n; ++k) __builtin_prefetch(&state_[list[k].j()]);
+}
+
+void EventDrivenEngine::prefetch_list(std::uint32_t i) const {
+  const Neighbour* row = &neighbours_[i * capacity_];  // a row of whole lines (grow_lists)
+  __builtin_prefetch(row);
+  if (capacity_ > 16) __builtin_prefetch(row + 16);
+}
+
+void EventDrivenEngine::prefetch_upcoming() const {
+  if (!outgrows_cache_) return;
+  // Only addresses known without loading anything of the grain (its candidate and list are
+  // read by prefetch_next, once they are here).
+  const std::size_t last = std::min<std::size_t>(4, queue_.size() - 1);
+  for (std::size_t c = 1; c <= last; ++c) {
+    const std::uint32_t r = queue_.at(c);
+    if (r == tick_slot_) continue;
+    __builtin_prefetch(&state_[r]);
+    __builtin_prefetch(&candidate_[r]);
+    __builtin_prefetch(&exit_time_[r]);
+    __builtin_prefetch(&count_[r]);
+    prefetch_list(r);
+  }
+}
+
 void EventDrivenEngine::prefetch_next() const {
   // The next event's grain is known now: start loading what its event will read.
   const std::uint32_t i = queue_.top();
@@ -639,8 +681,7 @@ void EventDrivenEngine::prefetch_next() const {
   __builtin_prefetch(&state_[i]);
   __builtin_prefetch(&candidate_[i]);
   __builtin_prefetch(&exit_time_[i]);
-  __builtin_prefetch(&neighbours_[i * capacity_]);
-  __builtin_prefetch(&neighbours_[i * capacity_] + 8);
+  prefetch_list(i);
   if (exit_time_[i] <= candidate_[i].time) {
     // A list event: the cells about the new centre and the partners' entries it leaves.
     const Vec3 x = position_at(i, exit_time_[i]);
@@ -660,8 +701,7 @@ void EventDrivenEngine::prefetch_next() const {
   const std::uint32_t j = candidate_[i].partner;
   __builtin_prefetch(&state_[j]);
   __builtin_prefetch(&count_[j]);
-  __builtin_prefetch(&neighbours_[j * capacity_]);
-  __builtin_prefetch(&neighbours_[j * capacity_] + 8);
+  prefetch_list(j);
 }
 
 bool EventDrivenEngine::process_next(double limit) {
@@ -670,6 +710,7 @@ bool EventDrivenEngine::process_next(double limit) {
   if (!(t < never) || !(t <= limit)) return false;
   const std::uint32_t i = queue_.top();
   now_ = t;
+  prefetch_upcoming();
   if (i == tick_slot_) {
     shear_tick();
   } else if (exit_time_[i] <= candidate_[i].time) {
@@ -678,6 +719,7 @@ bool EventDrivenEngine::process_next(double limit) {
     collide(i, c.partner);
   } else {
     ++stats_.invalid_events;
+    prefetch_partner_states(i);
     rescan(i);
     schedule(i);
   }

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "core/box.hpp"
+#include "core/cache_aligned.hpp"
 #include "core/errors.hpp"
 #include "core/collision_rule.hpp"
 #include "core/event_queue.hpp"
@@ -253,6 +254,14 @@ class EventDrivenEngine {
   void offer_frozen_collisions(std::uint32_t f);
   bool process_next(double limit);
   void prefetch_next() const;
+  /// Where the states outgrow the core's cache: starts loading the states of grain i's listed
+  /// partners (a prediction reads them all).
+  void prefetch_partner_states(std::uint32_t i) const;
+  /// Where the states outgrow the core's cache: starts loading, an event ahead, the lines of
+  /// the grains whose events come next (the heap top's children: one of them holds the next
+  /// event unless this one schedules an earlier).
+  void prefetch_upcoming() const;
+  void prefetch_list(std::uint32_t i) const;  // the first two lines of grain i's list
   void list_event(std::uint32_t i);
   void collide(std::uint32_t i, std::uint32_t j);
   void check_collapse();
@@ -262,13 +271,14 @@ class EventDrivenEngine {
   const CollisionRule& rule_;
   EventDrivenOptions options_;
   bool rotates_ = false;
+  bool outgrows_cache_ = false;                    // the grain states do not fit the core's cache (L2)
   double list_shell_ = 0.0;                        // [largest diameters] s
   double shell_ = 0.0;                             // [m] s
   double largest_reach_ = 0.0;                     // [m] 2 r_max + s: the farthest listed centre
   std::array<int, 3> cells_{};
   Vec3 cell_width_{};
   std::size_t cell_capacity_ = 0;                  // slots per cell
-  std::vector<CellSlot> cell_slots_;               // cell c's grains at [c cell_capacity_, ...)
+  CacheAlignedVector<CellSlot> cell_slots_;        // cell c's grains at [c cell_capacity_, ...)
   std::vector<std::uint32_t> cell_size_;
   std::vector<std::uint32_t> slot_of_;             // each grain's place in its cell
   std::vector<std::array<int, 3>> cell_of_;        // cell of each list centre
@@ -277,8 +287,8 @@ class EventDrivenEngine {
   std::vector<float> listed_radius_;               // [m] radii rounded up (to list conservatively)
   std::vector<std::array<int, 3>> image_;          // periodic images crossed (Particles::image)
   std::size_t capacity_ = 0;                       // list entries per grain
-  std::vector<Neighbour> neighbours_;              // grain i's list at [i capacity_, ...)
-  std::vector<std::uint16_t> back_;                // for each entry, where its partner lists this grain
+  CacheAlignedVector<Neighbour> neighbours_;       // grain i's list at [i capacity_, ...), whole lines
+  CacheAlignedVector<std::uint16_t> back_;         // for each entry, where its partner lists this grain
   std::vector<std::uint32_t> neighbour_count_;
   std::array<Vec3, image_codes> image_shift_{};    // [m] by image code, now
   std::array<Vec3, image_codes> image_velocity_{}; // [m/s] by image code (Lees-Edwards)

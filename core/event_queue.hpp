@@ -28,6 +28,8 @@ class EventQueue {
   std::uint32_t top() const { return heap_[0].grain; }
   double top_key() const { return heap_[0].key; }
   double key(std::uint32_t i) const { return heap_[slot_[i]].key; }
+  /// The grain at heap position k (1 to 4: the top's children, the next events but one).
+  std::uint32_t at(std::size_t k) const { return heap_[k].grain; }
 
   /// Sets grain i's key [s] and restores the heap order.
   void update(std::uint32_t i, double t) {

@@ -40,9 +40,9 @@ class CheckpointWriter {
   void operator()(const std::string& name, const T& v) {
     bytes(name, &v, 1, sizeof(T));
   }
-  template <class T>
+  template <class T, class A>
     requires std::is_trivially_copyable_v<T>
-  void operator()(const std::string& name, const std::vector<T>& v) {
+  void operator()(const std::string& name, const std::vector<T, A>& v) {
     bytes(name, v.data(), v.size(), sizeof(T));
   }
   void operator()(const std::string& name, const std::string& s) { bytes(name, s.data(), s.size(), 1); }
@@ -76,9 +76,9 @@ class CheckpointReader {
     const std::vector<unsigned char> b = bytes(name, sizeof(T), 1);
     std::memcpy(&v, b.data(), sizeof(T));
   }
-  template <class T>
+  template <class T, class A>
     requires std::is_trivially_copyable_v<T>
-  void operator()(const std::string& name, std::vector<T>& v) {
+  void operator()(const std::string& name, std::vector<T, A>& v) {
     const std::vector<unsigned char> b = bytes(name, sizeof(T));
     v.resize(b.size() / sizeof(T));
     if (!b.empty()) std::memcpy(static_cast<void*>(v.data()), b.data(), b.size());
