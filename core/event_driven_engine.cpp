@@ -363,7 +363,7 @@ void EventDrivenEngine::relist(std::uint32_t i) {
     drop_entry(neighbours_[i * capacity_ + k].j(), back_[i * capacity_ + k]);
   neighbour_count_[i] = 0;
   for_each_listable(i, [&](std::uint32_t j, std::uint8_t code) {
-    if (outgrows_cache_) __builtin_prefetch(&state_[j]);  // for the prediction that follows
+    if (prefetches_) __builtin_prefetch(&state_[j]);  // for the prediction that follows
     add_neighbour(i, j, code);
   });
 }
@@ -396,7 +396,7 @@ void EventDrivenEngine::restart() {
   listed_radius_.resize(n);
   cell_of_.resize(n);
   state_.resize(n);
-  outgrows_cache_ = n * sizeof(GrainState) > state_cache_bytes();
+  prefetches_ = prefetch_pays();
   centre_.resize(n);
   image_ = p_.image;
   candidate_.assign(n, Candidate{});
@@ -429,6 +429,17 @@ void EventDrivenEngine::restart() {
   build_all_lists();
   check_initial_overlaps();
   for (std::uint32_t i = 0; i < n; ++i) predict(i);  // free grains list their frozen partners
+}
+
+bool EventDrivenEngine::prefetch_pays() const {
+  using Prefetch = EventDrivenOptions::Prefetch;
+  return options_.prefetch == Prefetch::always ||
+         (options_.prefetch == Prefetch::automatic && p_.size() * sizeof(GrainState) > state_cache_bytes());
+}
+
+void EventDrivenEngine::set_prefetch(EventDrivenOptions::Prefetch prefetch) {
+  options_.prefetch = prefetch;
+  prefetches_ = prefetch_pays();
 }
 
 void EventDrivenEngine::check_initial_overlaps() {
@@ -647,7 +658,7 @@ void EventDrivenEngine::check_collapse() {
 }
 
 void EventDrivenEngine::prefetch_partner_states(std::uint32_t i) const {
-  if (!outgrows_cache_) return;
+  if (!prefetches_) return;
   const Neighbour* list = &neighbours_[i * capacity_];
   for (std::uint32_t k = 0, n = neighbour_count_[i]; k < n; ++k) __builtin_prefetch(&state_[list[k].j()]);
 }
@@ -659,7 +670,7 @@ void EventDrivenEngine::prefetch_list(std::uint32_t i) const {
 }
 
 void EventDrivenEngine::prefetch_upcoming() const {
-  if (!outgrows_cache_) return;
+  if (!prefetches_) return;
   // Only addresses known without loading anything of the grain (its candidate and list are
   // read by prefetch_next, once they are here).
   const std::size_t last = std::min<std::size_t>(4, queue_.size() - 1);

@@ -59,6 +59,13 @@ struct EventDrivenOptions {
   /// 0: plain periodic images. No frozen grains with it.
   double shear_velocity = 0.0;
   double shear_offset = 0.0;  ///< [m] x offset of the +z image at time 0
+  /// The prefetches for states beyond the core's own cache (every listed partner's state
+  /// before a prediction, the heap top's children's lines an event ahead; the next event's
+  /// own grain, partner, lists and cells are prefetched in any case): `automatic` where the
+  /// grain states (64 B each) outgrow the L2 (from sysconf; 1 MB if it does not say), where
+  /// they hide the loads' latency (docs/rigid.md); `always` and `never` for measurements and
+  /// tests. Prefetches never change results.
+  enum class Prefetch { automatic, always, never } prefetch = Prefetch::automatic;
 };
 
 /// [largest diameters] the neighbour-list shell that costs least per collision at volume
@@ -112,6 +119,9 @@ class EventDrivenEngine {
   /// Takes positions and velocities from Particles again and recomputes every prediction,
   /// after they were changed from outside (synchronize() first).
   void restart();
+  /// Switches the prefetches (EventDrivenOptions::prefetch) between events: the run goes on
+  /// as it would have (bench-rigid --prefetch-ab compares both inside one process).
+  void set_prefetch(EventDrivenOptions::Prefetch prefetch);
   /// Saves or loads the engine's complete state (Archive: rheometer/checkpoint_archive.hpp),
   /// after synchronize(): loaded into an engine built for the same grains, box and options
   /// (with Lees-Edwards images, any shear_offset: the saved one is restored), the run goes on
@@ -254,10 +264,10 @@ class EventDrivenEngine {
   void offer_frozen_collisions(std::uint32_t f);
   bool process_next(double limit);
   void prefetch_next() const;
-  /// Where the states outgrow the core's cache: starts loading the states of grain i's listed
+  /// With prefetches on (options_.prefetch): starts loading the states of grain i's listed
   /// partners (a prediction reads them all).
   void prefetch_partner_states(std::uint32_t i) const;
-  /// Where the states outgrow the core's cache: starts loading, an event ahead, the lines of
+  /// With prefetches on: starts loading, an event ahead, the lines of
   /// the grains whose events come next (the heap top's children: one of them holds the next
   /// event unless this one schedules an earlier).
   void prefetch_upcoming() const;
@@ -265,13 +275,15 @@ class EventDrivenEngine {
   void list_event(std::uint32_t i);
   void collide(std::uint32_t i, std::uint32_t j);
   void check_collapse();
+  /// Prefetches on where options_.prefetch says so for these N grains.
+  bool prefetch_pays() const;
 
   Particles& p_;
   Box box_;
   const CollisionRule& rule_;
   EventDrivenOptions options_;
   bool rotates_ = false;
-  bool outgrows_cache_ = false;                    // the grain states do not fit the core's cache (L2)
+  bool prefetches_ = false;                        // options_.prefetch resolved for this N
   double list_shell_ = 0.0;                        // [largest diameters] s
   double shell_ = 0.0;                             // [m] s
   double largest_reach_ = 0.0;                     // [m] 2 r_max + s: the farthest listed centre

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -24,13 +25,40 @@ struct RigidBenchOptions {
   double tangential_restitution = 0.0;
   double shell = 0.0;                      // [largest diameters] neighbour-list shell; 0: the engine's choice
   int repeat = 3;
+  core::EventDrivenOptions::Prefetch prefetch = core::EventDrivenOptions::Prefetch::automatic;
+  bool prefetch_ab = false;                // also: prefetches on against off, alternated inside one process
 };
+
+/// Two copies of one build run at once on a shared VM differ by up to ±20% (fixed when the
+/// process starts: docs/rigid.md), so a change is ranked inside one process: the prefetches
+/// switched on and off every collision per grain, 20 pairs on the same evolving state.
+struct PrefetchComparison {
+  double median = 0.0, lower_quartile = 0.0, upper_quartile = 0.0;  ///< speed on / speed off
+};
+
+PrefetchComparison compare_prefetch(core::EventDrivenEngine& engine, double grains) {
+  using Prefetch = core::EventDrivenOptions::Prefetch;
+  std::vector<double> ratios;
+  for (int pair = 0; pair < 20; ++pair) {
+    double wall[2];
+    for (int on = 0; on < 2; ++on) {
+      engine.set_prefetch(on ? Prefetch::always : Prefetch::never);
+      const auto t0 = std::chrono::steady_clock::now();
+      engine.run_collisions(static_cast<std::uint64_t>(grains));
+      wall[on] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+    ratios.push_back(wall[0] / wall[1]);
+  }
+  std::sort(ratios.begin(), ratios.end());
+  return {0.5 * (ratios[9] + ratios[10]), ratios[5], ratios[14]};
+}
 
 struct Measurement {
   double collisions_per_second = 0.0;
   double rebuilds_per_collision = 0.0;   ///< neighbour-list rebuilds per collision
   double invalid_per_collision = 0.0;    ///< stale predictions popped per collision
   double shell = 0.0;                    ///< [largest diameters] the shell in use
+  PrefetchComparison prefetch;           ///< with --prefetch-ab
 };
 
 Measurement measure(const RigidBenchOptions& o, int n, std::uint64_t seed) {
@@ -44,9 +72,14 @@ Measurement measure(const RigidBenchOptions& o, int n, std::uint64_t seed) {
     rule = std::make_unique<contact::RoughCollision>(
         contact::RoughCollisionParams{.restitution = o.restitution, .tangential_restitution = -1.0},
         contact::SmoothSurface{});
-  core::EventDrivenEngine engine(gas.particles, gas.box, *rule, {.shell = o.shell});
+  core::EventDrivenEngine engine(gas.particles, gas.box, *rule, {.shell = o.shell, .prefetch = o.prefetch});
   const auto grains = static_cast<double>(gas.particles.size());
   engine.run_collisions(static_cast<std::uint64_t>(20.0 * grains));
+  PrefetchComparison prefetch;
+  if (o.prefetch_ab) {
+    prefetch = compare_prefetch(engine, grains);
+    engine.set_prefetch(o.prefetch);
+  }
   const core::EventDrivenStats s0 = engine.stats();
   const auto t0 = std::chrono::steady_clock::now();
   engine.run_collisions(static_cast<std::uint64_t>(o.collisions_per_grain * grains));
@@ -54,7 +87,7 @@ Measurement measure(const RigidBenchOptions& o, int n, std::uint64_t seed) {
   const core::EventDrivenStats& s1 = engine.stats();
   const auto collisions = static_cast<double>(s1.collisions - s0.collisions);
   return {collisions / wall, static_cast<double>(s1.list_rebuilds - s0.list_rebuilds) / collisions,
-          static_cast<double>(s1.invalid_events - s0.invalid_events) / collisions, engine.list_shell()};
+          static_cast<double>(s1.invalid_events - s0.invalid_events) / collisions, engine.list_shell(), prefetch};
 }
 
 int run(const RigidBenchOptions& o) {
@@ -73,6 +106,10 @@ int run(const RigidBenchOptions& o) {
               << " min=" << rates.front() << " max=" << rates.back()
               << " shell=" << last.shell << " rebuilds_per_collision=" << last.rebuilds_per_collision
               << " invalid_per_collision=" << last.invalid_per_collision << "\n";
+    if (o.prefetch_ab)
+      std::cout << "bench-rigid-prefetch grains=" << 4 * n * n * n << " speed_on_over_off=" << last.prefetch.median
+                << " lower_quartile=" << last.prefetch.lower_quartile << " upper_quartile=" << last.prefetch.upper_quartile
+                << " (20 pairs of 1 collision per grain each, alternated in one process; last repeat)\n";
   }
   return 0;
 }
@@ -92,6 +129,20 @@ void add_rigid_bench_command(CLI::App& app) {
   cmd->add_option("--shell", opt->shell, "[largest diameters] neighbour-list shell (0: the engine's choice from phi)")
       ->check(CLI::Range(0.0, 2.0));
   cmd->add_option("--repeat", opt->repeat, "measurements per size (median reported)")->check(CLI::Range(1, 100));
+  cmd->add_option_function<std::string>(
+         "--prefetch",
+         [opt](const std::string& v) {
+           using Prefetch = core::EventDrivenOptions::Prefetch;
+           const std::map<std::string, Prefetch> kinds{
+               {"auto", Prefetch::automatic}, {"always", Prefetch::always}, {"never", Prefetch::never}};
+           const auto k = kinds.find(v);
+           if (k == kinds.end())
+             throw CLI::ValidationError("--prefetch", "'" + v + "'; allowed auto, always, never");
+           opt->prefetch = k->second;
+         },
+         "software prefetches: auto (where the grain states outgrow the L2), always, never");
+  cmd->add_flag("--prefetch-ab", opt->prefetch_ab,
+                "also compare prefetches on and off inside one process (20 alternated pairs after the melt)");
   cmd->callback([opt]() { throw CLI::RuntimeError(run(*opt)); });
 }
 

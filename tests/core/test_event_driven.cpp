@@ -89,6 +89,53 @@ TEST_CASE("The neighbour-list shell: the choice from the volume fraction, or the
                     Catch::Contains("neighbour-list shell = -0.1") && Catch::Contains("allowed a finite value > 0"));
 }
 
+TEST_CASE("Prefetches never change the trajectory (on for every size against off)",
+          "[core][event_driven][prefetch]") {
+  // The prefetch path runs by default only where the grain states outgrow the L2 (some 16,000
+  // grains); forced on here for small scenes: frozen grains and rough collisions, a
+  // Lees-Edwards gas (its tick shares the queue), a smooth gas. Same events, same bits.
+  using Prefetch = core::EventDrivenOptions::Prefetch;
+  contact::RoughCollision rough({.restitution = 0.7, .tangential_restitution = 0.3}, contact::CoulombFriction(0.4));
+  const auto elastic = smooth(1.0);
+  struct Scene {
+    core::Particles particles;
+    core::Box box;
+    const contact::RoughCollision* rule;
+    core::EventDrivenOptions options;
+  };
+  const core::Box walled({0, 0, 0}, {6.0, 7.0, 5.5}, {true, true, true});
+  core::HardSphereGas sheared = core::make_hard_sphere_gas(5, 0.3, 3), gas = core::make_hard_sphere_gas(5, 0.3, 4);
+  std::vector<Scene> scenes{{random_grains(walled, 60, 3, 8), walled, &rough, {}},
+                            {sheared.particles, sheared.box, &elastic, {.shear_velocity = 2.0}},
+                            {gas.particles, gas.box, &elastic, {}}};
+  for (std::size_t k = 0; k < scenes.size(); ++k) {
+    INFO("scene " << k);
+    core::Particles on = scenes[k].particles, off = scenes[k].particles;
+    core::EventDrivenOptions with = scenes[k].options, without = scenes[k].options;
+    with.prefetch = Prefetch::always;
+    without.prefetch = Prefetch::never;
+    core::EventDrivenEngine a(on, scenes[k].box, *scenes[k].rule, with), b(off, scenes[k].box, *scenes[k].rule, without);
+    for (int event = 0; event < 20000; ++event) {
+      REQUIRE(a.process_one());
+      REQUIRE(b.process_one());
+    }
+    a.synchronize();
+    b.synchronize();
+    CHECK(a.stats().collisions == b.stats().collisions);
+    CHECK(a.stats().list_rebuilds == b.stats().list_rebuilds);
+    CHECK(a.stats().collisions > 900);
+    CHECK(a.elapsed() == b.elapsed());
+    for (std::size_t i = 0; i < on.size(); ++i) {
+      INFO("grain " << i);
+      for (int c = 0; c < 3; ++c) {
+        REQUIRE(on.position[i][c] == off.position[i][c]);
+        REQUIRE(on.velocity[i][c] == off.velocity[i][c]);
+        REQUIRE(on.angular_velocity[i][c] == off.angular_velocity[i][c]);
+      }
+    }
+  }
+}
+
 TEST_CASE("Elastic hard-sphere gas: Carnahan-Starling pressure, Enskog collision frequency, "
           "energy conserved",
           "[core][event_driven][gas]") {
