@@ -6,8 +6,6 @@
 #include <numeric>
 #include <sstream>
 
-#include <unistd.h>
-
 #include "core/errors.hpp"
 
 namespace granrheo::core {
@@ -38,12 +36,6 @@ double occupied_volume_fraction(const Particles& p, const Box& box) {
   for (int k = 0; k < 3; ++k)
     volume *= box.periodic(k) ? box.length(k) : std::clamp(hi[k] - lo[k], 0.0, box.length(k));
   return volume > 0.0 ? grains / volume : 0.0;
-}
-
-/// [B] the core's own cache (L2), which holds the grain states of a small system.
-std::size_t state_cache_bytes() {
-  const long l2 = sysconf(_SC_LEVEL2_CACHE_SIZE);
-  return l2 > 0 ? static_cast<std::size_t>(l2) : std::size_t{1} << 20;
 }
 
 }  // namespace
@@ -432,9 +424,8 @@ void EventDrivenEngine::restart() {
 }
 
 bool EventDrivenEngine::prefetch_pays() const {
-  using Prefetch = EventDrivenOptions::Prefetch;
-  return options_.prefetch == Prefetch::always ||
-         (options_.prefetch == Prefetch::automatic && p_.size() * sizeof(GrainState) > state_cache_bytes());
+  // The grain states of a small system stay in the core's own cache (L2).
+  return prefetch_on(options_.prefetch, p_.size() * sizeof(GrainState), core_cache_bytes());
 }
 
 void EventDrivenEngine::set_prefetch(EventDrivenOptions::Prefetch prefetch) {

@@ -33,6 +33,7 @@
 #include "core/collision_rule.hpp"
 #include "core/event_queue.hpp"
 #include "core/particles.hpp"
+#include "core/prefetch.hpp"
 
 namespace granrheo::core {
 
@@ -62,10 +63,11 @@ struct EventDrivenOptions {
   /// The prefetches for states beyond the core's own cache (every listed partner's state
   /// before a prediction, the heap top's children's lines an event ahead; the next event's
   /// own grain, partner, lists and cells are prefetched in any case): `automatic` where the
-  /// grain states (64 B each) outgrow the L2 (from sysconf; 1 MB if it does not say), where
+  /// grain states (64 B each) outgrow the L2 (core_cache_bytes()), where
   /// they hide the loads' latency (docs/rigid.md); `always` and `never` for measurements and
-  /// tests. Prefetches never change results.
-  enum class Prefetch { automatic, always, never } prefetch = Prefetch::automatic;
+  /// tests (core/prefetch.hpp). Prefetches never change results.
+  using Prefetch = core::Prefetch;
+  Prefetch prefetch = Prefetch::automatic;
 };
 
 /// [largest diameters] the neighbour-list shell that costs least per collision at volume

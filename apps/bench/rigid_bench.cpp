@@ -4,10 +4,10 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
-#include <map>
 #include <memory>
 #include <vector>
 
+#include "apps/bench/prefetch_ab.hpp"
 #include "contact/rough_collision.hpp"
 #include "core/event_driven_engine.hpp"
 #include "core/hard_sphere_gas.hpp"
@@ -25,33 +25,9 @@ struct RigidBenchOptions {
   double tangential_restitution = 0.0;
   double shell = 0.0;                      // [largest diameters] neighbour-list shell; 0: the engine's choice
   int repeat = 3;
-  core::EventDrivenOptions::Prefetch prefetch = core::EventDrivenOptions::Prefetch::automatic;
+  core::Prefetch prefetch = core::Prefetch::automatic;
   bool prefetch_ab = false;                // also: prefetches on against off, alternated inside one process
 };
-
-/// Two copies of one build run at once on a shared VM differ by up to ±20% (fixed when the
-/// process starts: docs/rigid.md), so a change is ranked inside one process: the prefetches
-/// switched on and off every collision per grain, 20 pairs on the same evolving state.
-struct PrefetchComparison {
-  double median = 0.0, lower_quartile = 0.0, upper_quartile = 0.0;  ///< speed on / speed off
-};
-
-PrefetchComparison compare_prefetch(core::EventDrivenEngine& engine, double grains) {
-  using Prefetch = core::EventDrivenOptions::Prefetch;
-  std::vector<double> ratios;
-  for (int pair = 0; pair < 20; ++pair) {
-    double wall[2];
-    for (int on = 0; on < 2; ++on) {
-      engine.set_prefetch(on ? Prefetch::always : Prefetch::never);
-      const auto t0 = std::chrono::steady_clock::now();
-      engine.run_collisions(static_cast<std::uint64_t>(grains));
-      wall[on] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    }
-    ratios.push_back(wall[0] / wall[1]);
-  }
-  std::sort(ratios.begin(), ratios.end());
-  return {0.5 * (ratios[9] + ratios[10]), ratios[5], ratios[14]};
-}
 
 struct Measurement {
   double collisions_per_second = 0.0;
@@ -77,7 +53,8 @@ Measurement measure(const RigidBenchOptions& o, int n, std::uint64_t seed) {
   engine.run_collisions(static_cast<std::uint64_t>(20.0 * grains));
   PrefetchComparison prefetch;
   if (o.prefetch_ab) {
-    prefetch = compare_prefetch(engine, grains);
+    prefetch = compare_prefetch([&](core::Prefetch p) { engine.set_prefetch(p); },
+                                [&] { engine.run_collisions(static_cast<std::uint64_t>(grains)); });
     engine.set_prefetch(o.prefetch);
   }
   const core::EventDrivenStats s0 = engine.stats();
@@ -107,8 +84,7 @@ int run(const RigidBenchOptions& o) {
               << " shell=" << last.shell << " rebuilds_per_collision=" << last.rebuilds_per_collision
               << " invalid_per_collision=" << last.invalid_per_collision << "\n";
     if (o.prefetch_ab)
-      std::cout << "bench-rigid-prefetch grains=" << 4 * n * n * n << " speed_on_over_off=" << last.prefetch.median
-                << " lower_quartile=" << last.prefetch.lower_quartile << " upper_quartile=" << last.prefetch.upper_quartile
+      std::cout << "bench-rigid-prefetch grains=" << 4 * n * n * n << describe(last.prefetch)
                 << " (20 pairs of 1 collision per grain each, alternated in one process; last repeat)\n";
   }
   return 0;
@@ -129,18 +105,7 @@ void add_rigid_bench_command(CLI::App& app) {
   cmd->add_option("--shell", opt->shell, "[largest diameters] neighbour-list shell (0: the engine's choice from phi)")
       ->check(CLI::Range(0.0, 2.0));
   cmd->add_option("--repeat", opt->repeat, "measurements per size (median reported)")->check(CLI::Range(1, 100));
-  cmd->add_option_function<std::string>(
-         "--prefetch",
-         [opt](const std::string& v) {
-           using Prefetch = core::EventDrivenOptions::Prefetch;
-           const std::map<std::string, Prefetch> kinds{
-               {"auto", Prefetch::automatic}, {"always", Prefetch::always}, {"never", Prefetch::never}};
-           const auto k = kinds.find(v);
-           if (k == kinds.end())
-             throw CLI::ValidationError("--prefetch", "'" + v + "'; allowed auto, always, never");
-           opt->prefetch = k->second;
-         },
-         "software prefetches: auto (where the grain states outgrow the L2), always, never");
+  add_prefetch_option(cmd, opt->prefetch, "where the grain states outgrow the L2");
   cmd->add_flag("--prefetch-ab", opt->prefetch_ab,
                 "also compare prefetches on and off inside one process (20 alternated pairs after the melt)");
   cmd->callback([opt]() { throw CLI::RuntimeError(run(*opt)); });
