@@ -18,6 +18,7 @@
 #include "core/neighbor_list.hpp"
 #include "core/pair_input.hpp"
 #include "core/particles.hpp"
+#include "core/prefetch.hpp"
 #include "core/simd.hpp"
 
 namespace granrheo::core {
@@ -43,6 +44,11 @@ struct EngineOptions {
   /// mass); true, m_i m_j/(m_i + m_j) with the frozen grain's own mass (LAMMPS without
   /// fix rigid). Only the damping uses m*.
   bool frozen_grain_own_mass = false;
+  /// The force loop's prefetches of the partners' lines (core/prefetch.hpp): `automatic`
+  /// where the engine's state (particles, lists, histories) outgrows the shared cache (L3),
+  /// where they hide the partners' loads from memory; below it they only cost instructions
+  /// (docs/numerics.md). Results do not depend on it.
+  Prefetch prefetch = Prefetch::automatic;
 };
 
 struct StepStats {
@@ -64,8 +70,17 @@ class SoftSphereEngine {
     list_.rebuild(p_, box_, opt_.resort_every_builds > 0);
     refresh_contact_masses();
     builds_seen_ = list_.builds();
+    set_prefetch(opt_.prefetch);
     compute_forces();
   }
+
+  /// Switches the force loop's partner prefetches (EngineOptions::prefetch) between steps:
+  /// the run goes on bit for bit as it would have (`granrheo bench --prefetch-ab`).
+  void set_prefetch(Prefetch prefetch) {
+    opt_.prefetch = prefetch;
+    prefetch_partners_ = prefetch_on(prefetch, p_.bytes() + bytes(), shared_cache_bytes());
+  }
+  bool prefetches_partners() const { return prefetch_partners_; }
 
   /// One velocity-Verlet step of dt: the opening half kick and the drift, the list rebuilt
   /// when an unlisted pair could touch, the forces with the closing half kick. A step without
@@ -541,6 +556,19 @@ class SoftSphereEngine {
     if (p_.size() >= hardware_gather_grains) force_block<simd::Gather::hardware>(t, nthreads, kick_h);
     else force_block<simd::Gather::loads>(t, nthreads, kick_h);
   }
+  /// Starts loading the lines a pack of partners' contacts will read and write: position
+  /// (the contact test), velocity and spin (the law), force and torque (the reaction).
+  GRANRHEO_INLINE void prefetch_partners(const std::uint32_t* j) const {
+    for (int l = 0; l < simd::width; ++l) {
+      __builtin_prefetch(&p_.position[j[l]]);
+      __builtin_prefetch(&p_.velocity[j[l]]);
+      __builtin_prefetch(&p_.force[j[l]], 1);
+      if constexpr (rotation) {
+        __builtin_prefetch(&p_.angular_velocity[j[l]]);
+        __builtin_prefetch(&p_.torque[j[l]], 1);
+      }
+    }
+  }
   template <simd::Gather G>
   void force_block(int t, int nthreads, double kick_h) {
     const auto& start = list_.pairs().row_start();
@@ -599,11 +627,17 @@ class SoftSphereEngine {
     const bool sheared = box_.sheared();
     const std::uint32_t k_end = start[last];
     std::uint32_t k = start[first];
+    // With prefetches on, each pack prefetches the partners of the entries prefetch_ahead on
+    // (where the list has them).
+    const std::uint32_t entries = start.back();
+    const std::uint32_t prefetch_until =
+        prefetch_partners_ && entries > prefetch_ahead + W ? entries - prefetch_ahead - W : 0;
     alignas(64) std::uint32_t lane_k[W];
     for (; k + W <= k_end; k += W) {
       if (nc > ContactBatch::size - W) flush();
       const std::uint32_t* oi = owner + k;
       const std::uint32_t* oj = j_of + k;
+      if (k < prefetch_until) prefetch_partners(j_of + k + prefetch_ahead);
       BasicVec3<Pack> xi, xj;
       simd::gather3<G>(x, oi, xi.x, xi.y, xi.z);
       simd::gather3<G>(x, oj, xj.x, xj.y, xj.z);
@@ -711,6 +745,10 @@ class SoftSphereEngine {
   // is then beyond the caches; on Zen 5 1e6 grains ran 15-27% faster with it, 1e5 even, 1e4
   // 28% slower; simd::Gather). Both forms move the same data: results do not depend on it.
   static constexpr std::size_t hardware_gather_grains = 200000;
+  // Partner prefetches (EngineOptions::prefetch), this many list entries ahead of the
+  // contact test (4 packs of 8: some 100 ns of the loop at 1e6 grains, a memory latency).
+  static constexpr std::uint32_t prefetch_ahead = 32;
+  bool prefetch_partners_ = false;
   std::vector<std::vector<ForeignReaction>> foreign_;
   std::vector<ContactBatch> batch_;
   std::vector<OverlapRecord> worst_;

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "apps/bench/calibrate.hpp"
+#include "apps/bench/prefetch_ab.hpp"
 #include "apps/common/lammps_data.hpp"
 #include "apps/common/memory.hpp"
 #include "apps/common/output_file.hpp"
@@ -42,6 +43,8 @@ struct BenchOptions {
   std::string lammps_data;          // write the initial state as a LAMMPS data file
   bool calibrate = false;           // measure the cost model of this machine instead
   std::string calibration_file;     // where to write it ("" : rheometer::calibration_path())
+  core::Prefetch prefetch = core::Prefetch::automatic;
+  bool prefetch_ab = false;         // also: partner prefetches on against off, alternated in one process
 };
 
 double translational_energy(const core::Particles& p) {
@@ -107,7 +110,15 @@ int run_bench(const BenchOptions& o) {
     std::visit(
         [&](const auto& m) {
           core::SoftSphereEngine engine(p, box, m,
-                                        {.time_step = dt, .skin = o.skin_d * d});
+                                        {.time_step = dt, .skin = o.skin_d * d, .prefetch = o.prefetch});
+          if (o.prefetch_ab) {
+            // Before the measured run: 20 pairs of 20 steps each way on the evolving state.
+            const PrefetchComparison c = compare_prefetch([&](core::Prefetch f) { engine.set_prefetch(f); },
+                                                          [&] { engine.run(20); });
+            engine.set_prefetch(o.prefetch);
+            std::cout << std::defaultfloat << std::setprecision(4) << "threads=" << nt << " prefetch"
+                      << describe(c) << " (20 pairs of 20 steps each, alternated in one process)\n";
+          }
           const std::size_t builds0 = engine.list_builds();
           const auto t1 = std::chrono::steady_clock::now();
           engine.run(o.steps);
@@ -122,7 +133,8 @@ int run_bench(const BenchOptions& o) {
                     << " list_entries_per_grain="
                     << static_cast<double>(engine.neighbor_list().pairs().pairs()) / o.grains
                     << " bytes_per_grain_held=" << static_cast<double>(held) / o.grains
-                    << " translational_ke_J=" << translational_energy(p) << "\n";
+                    << " translational_ke_J=" << translational_energy(p)
+                    << " prefetch=" << (engine.prefetches_partners() ? "on" : "off") << "\n";
         },
         model);
   }
@@ -159,6 +171,10 @@ void add_bench_command(CLI::App& app) {
   cmd->add_flag("--calibrate", opt->calibrate,
                 "measure this machine's throughput in the shear cell (each of --threads and all cores) "
                 "and store it for the cost estimates of runs and sweeps (docs/accuracy.md)");
+  add_prefetch_option(cmd, opt->prefetch, "where the engine's state outgrows the L3");
+  cmd->add_flag("--prefetch-ab", opt->prefetch_ab,
+                "also compare the partner prefetches on and off inside one process (20 alternated pairs "
+                "of 20 steps before each measurement)");
   cmd->add_option("--calibration-file", opt->calibration_file,
                   "where --calibrate writes (default: $GRANRHEO_CALIBRATION, else ~/.config/granrheo/calibration.toml)");
   cmd->callback([opt]() { throw CLI::RuntimeError(run_bench(*opt)); });

@@ -204,6 +204,45 @@ TEST_CASE("Same seed and thread count give a bit-identical trajectory; 1 and 2 t
   }
 }
 
+TEST_CASE("The force loop's partner prefetches never change the trajectory", "[core][engine][prefetch]") {
+  // On by default only where the state outgrows the L3 (~1e5 grains); forced on here for a
+  // small dense box with friction and spins, on 1 and 2 threads (prefetches across the
+  // blocks' ends), and switched between steps: the same bits as without.
+  using core::Prefetch;
+  auto run = [](int threads, Prefetch first, Prefetch then) {
+    ThreadCount tc(threads);
+    auto b = testing::make_dense_box(1000, 0.6, 0.5, 0.0, 6);
+    core::EngineOptions o = options(b.dt);
+    o.prefetch = first;
+    core::SoftSphereEngine engine(b.particles, b.box, frictional(Material{}, b.dt), o);
+    CHECK(engine.prefetches_partners() == (first == Prefetch::always));
+    engine.run(150);
+    engine.set_prefetch(then);
+    engine.run(150);
+    std::vector<Vec3> x(engine.particles().size()), w(x.size());
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      x[engine.particles().id[i]] = engine.particles().position[i];
+      w[engine.particles().id[i]] = engine.particles().angular_velocity[i];
+    }
+    return std::pair{x, w};
+  };
+  for (int threads : {1, 2}) {
+    INFO(threads << " threads");
+    const auto off = run(threads, Prefetch::never, Prefetch::never);
+    for (const auto& on : {run(threads, Prefetch::always, Prefetch::always), run(threads, Prefetch::always, Prefetch::never),
+                           run(threads, Prefetch::never, Prefetch::always)}) {
+      bool identical = true;
+      for (std::size_t i = 0; i < off.first.size(); ++i)
+        for (int c = 0; c < 3; ++c) identical &= on.first[i][c] == off.first[i][c] && on.second[i][c] == off.second[i][c];
+      CHECK(identical);
+    }
+  }
+  // Automatic: a thousand grains sit in any L3.
+  auto b = testing::make_dense_box(1000, 0.6, 0.5, 0.0, 6);
+  core::SoftSphereEngine engine(b.particles, b.box, frictional(Material{}, b.dt), options(b.dt));
+  CHECK(!engine.prefetches_partners());
+}
+
 TEST_CASE("The affine rebuild test never misses a contact of a sheared packing", "[core][engine][list]") {
   // Grains carried by a strong shear v_x = gdot (z - z0) plus fluctuations, in a box open
   // along z: with the affine flow declared, every overlapping pair found by brute force must
